@@ -1,0 +1,261 @@
+//! The task model's types: workcell, object types, objects, operations and precedence edges.
+
+use crate::span::Span;
+
+/// The only file format this version reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Where an element and its attributes were written; metadata that never takes part in equality.
+#[derive(Clone, Debug, Default)]
+pub struct Loc {
+    /// The element's start tag (that is what a diagnostic underlines).
+    pub span: Span,
+    /// Each attribute's value, by attribute name.
+    pub attrs: Vec<(String, Span)>,
+}
+
+impl PartialEq for Loc {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
+}
+
+impl Loc {
+    /// The span of an attribute's value, or of the element when the attribute is absent.
+    pub fn attr(&self, name: &str) -> Span {
+        self.attrs
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, s)| *s)
+            .unwrap_or(self.span)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Task {
+    pub name: String,
+    pub format: u32,
+    pub description: Option<String>,
+    pub robots: Vec<Robot>,
+    pub positions: Vec<Position>,
+    pub object_types: Vec<ObjectType>,
+    pub objects: Vec<Object>,
+    pub operations: Vec<Operation>,
+    pub edges: Vec<Edge>,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    pub id: String,
+    pub x: f64,
+    pub y: f64,
+    /// Metres from the base; `None` means reach is not limited.
+    pub reach: Option<f64>,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Position {
+    pub id: String,
+    pub x: f64,
+    pub y: f64,
+    /// Height of the surface the position lies on; the table when absent.
+    pub z: Option<f64>,
+    pub loc: Loc,
+}
+
+/// An sRGB colour as written `#rrggbb`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Rgb(pub [u8; 3]);
+
+impl Rgb {
+    pub fn parse(s: &str) -> Option<Rgb> {
+        let hex = s.strip_prefix('#')?;
+        if hex.len() != 6 || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return None;
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+        Some(Rgb([byte(0)?, byte(2)?, byte(4)?]))
+    }
+
+    pub fn to_hex(self) -> String {
+        let [r, g, b] = self.0;
+        format!("#{r:02x}{g:02x}{b:02x}")
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectType {
+    pub id: String,
+    pub color: Rgb,
+    /// Edge of the object's top face, metres.
+    pub size: f64,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    pub id: String,
+    pub object_type: String,
+    /// Initial position. Objects sharing a position form a stack, the first written at the bottom.
+    pub at: String,
+    pub loc: Loc,
+}
+
+/// A template parameter of an operation, e.g. `from="lid-in-1"`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub value: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Operation {
+    pub id: String,
+    pub template: String,
+    /// In the order written, so that writing the model back keeps attribute order.
+    pub params: Vec<Param>,
+    pub pre: Option<ConditionBlock>,
+    pub post: Option<ConditionBlock>,
+    pub loc: Loc,
+}
+
+impl Operation {
+    pub fn param(&self, name: &str) -> Option<&str> {
+        self.params
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| p.value.as_str())
+    }
+}
+
+/// The `<pre>` or `<post>` of an operation as written in the file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConditionBlock {
+    pub conditions: Vec<Condition>,
+    /// `override="true"`: the author's conditions replace the generated ones.
+    pub overridden: bool,
+    pub loc: Loc,
+    /// One per condition, the element's start tag.
+    pub condition_spans: Vec<Span>,
+}
+
+/// What a camera looking down at a position can tell: the top of the stack there.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Condition {
+    /// The topmost object at the position is of this type.
+    ObjectAt {
+        position: String,
+        object_type: String,
+    },
+    /// Nothing lies at the position.
+    Empty { position: String },
+    /// The topmost object at the position carries a stamp.
+    Stamped { position: String },
+    /// The topmost object at the position carries no stamp.
+    NotStamped { position: String },
+}
+
+impl Condition {
+    pub fn position(&self) -> &str {
+        match self {
+            Condition::ObjectAt { position, .. }
+            | Condition::Empty { position }
+            | Condition::Stamped { position }
+            | Condition::NotStamped { position } => position,
+        }
+    }
+
+    /// The element name used in the file.
+    pub fn element(&self) -> &'static str {
+        match self {
+            Condition::ObjectAt { .. } => "object-at",
+            Condition::Empty { .. } => "empty",
+            Condition::Stamped { .. } => "stamped",
+            Condition::NotStamped { .. } => "not-stamped",
+        }
+    }
+}
+
+impl std::fmt::Display for Condition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Condition::ObjectAt {
+                position,
+                object_type,
+            } => write!(f, "a {object_type} on top at {position}"),
+            Condition::Empty { position } => write!(f, "nothing at {position}"),
+            Condition::Stamped { position } => write!(f, "a stamped object at {position}"),
+            Condition::NotStamped { position } => write!(f, "an unstamped object at {position}"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Edge {
+    pub from: String,
+    pub to: String,
+    pub loc: Loc,
+}
+
+impl Task {
+    pub fn new(name: impl Into<String>) -> Self {
+        Task {
+            name: name.into(),
+            format: FORMAT_VERSION,
+            description: None,
+            robots: Vec::new(),
+            positions: Vec::new(),
+            object_types: Vec::new(),
+            objects: Vec::new(),
+            operations: Vec::new(),
+            edges: Vec::new(),
+            loc: Loc::default(),
+        }
+    }
+
+    pub fn position(&self, id: &str) -> Option<&Position> {
+        self.positions.iter().find(|p| p.id == id)
+    }
+
+    pub fn object(&self, id: &str) -> Option<&Object> {
+        self.objects.iter().find(|o| o.id == id)
+    }
+
+    pub fn object_type(&self, id: &str) -> Option<&ObjectType> {
+        self.object_types.iter().find(|t| t.id == id)
+    }
+
+    pub fn operation(&self, id: &str) -> Option<&Operation> {
+        self.operations.iter().find(|o| o.id == id)
+    }
+}
+
+/// XPaths that name model elements in diagnostics, so the studio can find the node or field.
+pub mod path {
+    pub fn task() -> String {
+        "/task".to_string()
+    }
+    pub fn robot(id: &str) -> String {
+        format!("/task/workcell/robot[@id='{id}']")
+    }
+    pub fn position(id: &str) -> String {
+        format!("/task/workcell/position[@id='{id}']")
+    }
+    pub fn object_type(id: &str) -> String {
+        format!("/task/object-types/object-type[@id='{id}']")
+    }
+    pub fn object(id: &str) -> String {
+        format!("/task/objects/object[@id='{id}']")
+    }
+    pub fn operation(id: &str) -> String {
+        format!("/task/operations/operation[@id='{id}']")
+    }
+    pub fn edge(from: &str, to: &str) -> String {
+        format!("/task/precedence/edge[@from='{from}'][@to='{to}']")
+    }
+    pub fn attr(element: &str, attr: &str) -> String {
+        format!("{element}/@{attr}")
+    }
+}

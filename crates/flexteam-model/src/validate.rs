@@ -1,0 +1,888 @@
+//! The checker: every rule of the format, reported all at once, and the expected world
+//! from which the conditions are generated.
+
+use crate::diag::{Code, Diagnostic};
+use crate::graph::{Precedence, Reach, op_index};
+use crate::model::{Condition, ConditionBlock, Task, path};
+use crate::span::Span;
+use crate::template::{Conditions, Effect, Expected, ExpectedWorld, ParamKind, Registry};
+use std::cell::RefCell;
+use std::collections::{HashMap, HashSet};
+
+/// The result of checking a model.
+#[derive(Debug, Clone, Default)]
+pub struct Checked {
+    pub diagnostics: Vec<Diagnostic>,
+    /// The generated conditions of every operation, in file order; `None` when the model
+    /// is too broken to say (a cycle, an unknown template or reference).
+    pub generated: Option<Vec<Conditions>>,
+    /// A topological order of the operations (ties by file order), when acyclic.
+    pub order: Option<Vec<usize>>,
+}
+
+impl Checked {
+    pub fn is_valid(&self) -> bool {
+        !crate::diag::has_errors(&self.diagnostics)
+    }
+}
+
+/// The conditions an operation is run with: the file's where overridden, else the generated ones.
+pub fn effective_conditions(task: &Task, generated: &[Conditions]) -> Vec<Conditions> {
+    task.operations
+        .iter()
+        .zip(generated)
+        .map(|(op, g)| {
+            let pick = |block: &Option<ConditionBlock>, generated: &Vec<Condition>| match block {
+                Some(b) if b.overridden => b.conditions.clone(),
+                _ => generated.clone(),
+            };
+            Conditions {
+                pre: pick(&op.pre, &g.pre),
+                post: pick(&op.post, &g.post),
+            }
+        })
+        .collect()
+}
+
+/// Checks a model against every rule of the format.
+pub fn check(task: &Task, registry: &Registry) -> Checked {
+    let mut c = Checker {
+        task,
+        registry,
+        diagnostics: Vec::new(),
+    };
+    c.duplicate_ids();
+    let refs_ok = c.references();
+    c.reach();
+    c.spacing();
+    let graph = Precedence::new(task);
+    c.edges();
+    let order = graph.topo_order();
+    let Some(order) = order else {
+        c.cycles(&graph);
+        return Checked {
+            diagnostics: c.diagnostics,
+            generated: None,
+            order: None,
+        };
+    };
+    let world = World::new(task, registry, &graph, &order, &refs_ok);
+    c.object_flow(&world, &refs_ok);
+    c.ambiguous_positions(&world, &refs_ok);
+    c.covered_picks_and_stamps(&world, &refs_ok);
+    let generated = if refs_ok.iter().all(|ok| *ok) {
+        let generated = world.generate();
+        c.conditions_match(&generated);
+        Some(generated)
+    } else {
+        None
+    };
+    Checked {
+        diagnostics: c.diagnostics,
+        generated,
+        order: Some(order),
+    }
+}
+
+struct Checker<'a> {
+    task: &'a Task,
+    registry: &'a Registry,
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl<'a> Checker<'a> {
+    fn push(&mut self, d: Diagnostic) {
+        self.diagnostics.push(d);
+    }
+
+    fn duplicate_ids(&mut self) {
+        let t = self.task;
+        type Ids<'t> = Vec<(&'t str, Span, String)>;
+        let kinds: [(&str, Ids); 5] = [
+            (
+                "robot",
+                t.robots
+                    .iter()
+                    .map(|r| (r.id.as_str(), r.loc.attr("id"), path::robot(&r.id)))
+                    .collect(),
+            ),
+            (
+                "position",
+                t.positions
+                    .iter()
+                    .map(|p| (p.id.as_str(), p.loc.attr("id"), path::position(&p.id)))
+                    .collect(),
+            ),
+            (
+                "object type",
+                t.object_types
+                    .iter()
+                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::object_type(&x.id)))
+                    .collect(),
+            ),
+            (
+                "object",
+                t.objects
+                    .iter()
+                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::object(&x.id)))
+                    .collect(),
+            ),
+            (
+                "operation",
+                t.operations
+                    .iter()
+                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::operation(&x.id)))
+                    .collect(),
+            ),
+        ];
+        for (kind, items) in kinds {
+            let mut first: HashMap<&str, Span> = HashMap::new();
+            for (id, span, p) in items {
+                if let Some(&earlier) = first.get(id) {
+                    self.push(
+                        Diagnostic::new(
+                            Code::DuplicateId,
+                            span,
+                            path::attr(&p, "id"),
+                            format!("there are two {kind}s with the id `{id}`"),
+                        )
+                        .with_related(earlier, "the first one is here")
+                        .with_help(format!("give each {kind} its own id")),
+                    );
+                } else {
+                    first.insert(id, span);
+                }
+            }
+        }
+    }
+
+    /// Reports unknown references; returns, per operation, whether its template and
+    /// parameters all resolve (only those take part in the flow analysis).
+    fn references(&mut self) -> Vec<bool> {
+        let t = self.task;
+        let positions: HashSet<&str> = t.positions.iter().map(|p| p.id.as_str()).collect();
+        let types: HashSet<&str> = t.object_types.iter().map(|p| p.id.as_str()).collect();
+        let objects: HashSet<&str> = t.objects.iter().map(|p| p.id.as_str()).collect();
+        for o in &t.objects {
+            if !types.contains(o.object_type.as_str()) {
+                self.unknown(
+                    Code::UnknownObjectType,
+                    "object type",
+                    &o.object_type,
+                    o.loc.attr("type"),
+                    path::attr(&path::object(&o.id), "type"),
+                    &types,
+                );
+            }
+            if !positions.contains(o.at.as_str()) {
+                self.unknown(
+                    Code::UnknownPosition,
+                    "position",
+                    &o.at,
+                    o.loc.attr("at"),
+                    path::attr(&path::object(&o.id), "at"),
+                    &positions,
+                );
+            }
+        }
+        let mut ok = Vec::with_capacity(t.operations.len());
+        for op in &t.operations {
+            let Some(template) = self.registry.get(&op.template) else {
+                ok.push(false);
+                continue;
+            };
+            let mut good = true;
+            for spec in template.params() {
+                let Some(value) = op.param(spec.name) else {
+                    good = false;
+                    continue;
+                };
+                let p = path::attr(&path::operation(&op.id), spec.name);
+                let span = op.loc.attr(spec.name);
+                let known = match spec.kind {
+                    ParamKind::Object => objects.contains(value),
+                    ParamKind::Position => positions.contains(value),
+                };
+                if !known {
+                    good = false;
+                    match spec.kind {
+                        ParamKind::Object => {
+                            self.unknown(Code::UnknownObject, "object", value, span, p, &objects)
+                        }
+                        ParamKind::Position => self.unknown(
+                            Code::UnknownPosition,
+                            "position",
+                            value,
+                            span,
+                            p,
+                            &positions,
+                        ),
+                    }
+                }
+            }
+            for (block, name) in [(&op.pre, "pre"), (&op.post, "post")] {
+                let Some(block) = block else { continue };
+                for (cond, &span) in block.conditions.iter().zip(&block.condition_spans) {
+                    let p = format!("{}/{name}/{}", path::operation(&op.id), cond.element());
+                    if !positions.contains(cond.position()) {
+                        self.unknown(
+                            Code::UnknownPosition,
+                            "position",
+                            cond.position(),
+                            span,
+                            path::attr(&p, "position"),
+                            &positions,
+                        );
+                    }
+                    if let Condition::ObjectAt { object_type, .. } = cond {
+                        if !types.contains(object_type.as_str()) {
+                            self.unknown(
+                                Code::UnknownObjectType,
+                                "object type",
+                                object_type,
+                                span,
+                                path::attr(&p, "type"),
+                                &types,
+                            );
+                        }
+                    }
+                }
+            }
+            ok.push(good);
+        }
+        ok
+    }
+
+    fn unknown(
+        &mut self,
+        code: Code,
+        kind: &str,
+        name: &str,
+        span: Span,
+        p: String,
+        known: &HashSet<&str>,
+    ) {
+        let mut d = Diagnostic::new(code, span, p, format!("there is no {kind} `{name}`"));
+        let mut close: Vec<&&str> = known.iter().filter(|k| near(k, name)).collect();
+        close.sort();
+        d = match close.first() {
+            Some(k) => d.with_help(format!("did you mean `{k}`?")),
+            None => d.with_help(format!(
+                "define the {kind} first, or use one of the existing ones"
+            )),
+        };
+        self.push(d);
+    }
+
+    fn edges(&mut self) {
+        let index = op_index(self.task);
+        let mut seen: HashSet<(&str, &str)> = HashSet::new();
+        let names: HashSet<&str> = index.keys().copied().collect();
+        for e in &self.task.edges {
+            let p = path::edge(&e.from, &e.to);
+            for (end, name) in [("from", &e.from), ("to", &e.to)] {
+                if !index.contains_key(name.as_str()) {
+                    self.unknown(
+                        Code::UnknownOperation,
+                        "operation",
+                        name,
+                        e.loc.attr(end),
+                        path::attr(&p, end),
+                        &names,
+                    );
+                }
+            }
+            if !seen.insert((e.from.as_str(), e.to.as_str())) {
+                self.push(
+                    Diagnostic::new(
+                        Code::DuplicateEdge,
+                        e.loc.span,
+                        p,
+                        format!("the edge from `{}` to `{}` is written twice", e.from, e.to),
+                    )
+                    .with_help("delete one of them"),
+                );
+            }
+        }
+    }
+
+    fn cycles(&mut self, graph: &Precedence) {
+        let t = self.task;
+        let mut reported: HashSet<Vec<usize>> = HashSet::new();
+        for cycle in graph.cycles(50) {
+            let mut key = cycle.clone();
+            key.sort_unstable();
+            if !reported.insert(key) {
+                continue;
+            }
+            let names: Vec<String> = cycle
+                .iter()
+                .map(|&i| format!("`{}`", t.operations[i].id))
+                .collect();
+            let first = &t.operations[cycle[0]];
+            let message = if cycle.len() == 1 {
+                format!("operation `{}` is its own predecessor", first.id)
+            } else {
+                format!(
+                    "the precedence graph has a cycle: {} -> {}",
+                    names.join(" -> "),
+                    names[0]
+                )
+            };
+            // Underline the edge that closes the cycle, so the fix is one click away.
+            let last = &t.operations[cycle[cycle.len() - 1]].id;
+            let closing = t.edges.iter().find(|e| &e.from == last && e.to == first.id);
+            let (span, p) = match closing {
+                Some(e) => (e.loc.span, path::edge(&e.from, &e.to)),
+                None => (first.loc.span, path::operation(&first.id)),
+            };
+            self.push(Diagnostic::new(Code::Cycle, span, p, message).with_help(
+                "an operation cannot wait for itself: remove one of the edges on the cycle",
+            ));
+        }
+    }
+
+    fn reach(&mut self) {
+        let t = self.task;
+        if t.robots.is_empty() {
+            return;
+        }
+        for p in &t.positions {
+            let reachable = t.robots.iter().any(|r| match r.reach {
+                None => true,
+                Some(reach) => ((p.x - r.x).powi(2) + (p.y - r.y).powi(2)).sqrt() <= reach,
+            });
+            if !reachable {
+                let (d, r) = t
+                    .robots
+                    .iter()
+                    .map(|r| (((p.x - r.x).powi(2) + (p.y - r.y).powi(2)).sqrt(), r))
+                    .fold(
+                        (f64::INFINITY, &t.robots[0]),
+                        |a, b| if b.0 < a.0 { b } else { a },
+                    );
+                let who = if t.robots.len() == 1 {
+                    "the robot".to_string()
+                } else {
+                    "any robot".to_string()
+                };
+                self.push(
+                    Diagnostic::new(
+                        Code::OutOfReach,
+                        p.loc.span,
+                        path::position(&p.id),
+                        format!(
+                            "position `{}` is out of reach of {who}: it is {d:.2} m from `{}`, which reaches {:.2} m",
+                            p.id,
+                            r.id,
+                            r.reach.unwrap_or_default()
+                        ),
+                    )
+                    .with_help("a human can still do operations there; move the position closer if the robot should help"),
+                );
+            }
+        }
+    }
+
+    fn spacing(&mut self) {
+        let t = self.task;
+        let type_size: HashMap<&str, f64> = t
+            .object_types
+            .iter()
+            .map(|x| (x.id.as_str(), x.size))
+            .collect();
+        let object_size: HashMap<&str, f64> = t
+            .objects
+            .iter()
+            .filter_map(|o| {
+                type_size
+                    .get(o.object_type.as_str())
+                    .map(|s| (o.id.as_str(), *s))
+            })
+            .collect();
+        let mut size_at: HashMap<&str, f64> = HashMap::new();
+        let mut note = |pos: &'a str, object: &str| {
+            if let Some(&s) = object_size.get(object) {
+                let e = size_at.entry(pos).or_insert(0.0);
+                *e = e.max(s);
+            }
+        };
+        for o in &t.objects {
+            note(o.at.as_str(), &o.id);
+        }
+        for op in &t.operations {
+            if let Some(template) = self.registry.get(&op.template) {
+                if template.params().iter().all(|p| op.param(p.name).is_some()) {
+                    for e in template.effects(op) {
+                        note(e.position(), e.object());
+                    }
+                }
+            }
+        }
+        let max = size_at.values().copied().fold(0.0, f64::max);
+        if max <= 0.0 {
+            return;
+        }
+        // A grid of cells as large as the largest object: only neighbouring cells can clash.
+        let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        let cell = |x: f64| (x / max).floor() as i64;
+        let mut first_of: HashMap<&str, usize> = HashMap::new();
+        for (i, p) in t.positions.iter().enumerate() {
+            first_of.entry(p.id.as_str()).or_insert(i);
+        }
+        for (i, p) in t.positions.iter().enumerate() {
+            if first_of.get(p.id.as_str()) == Some(&i) && size_at.contains_key(p.id.as_str()) {
+                grid.entry((cell(p.x), cell(p.y))).or_default().push(i);
+            }
+        }
+        let mut found = Vec::new();
+        for (i, p) in t.positions.iter().enumerate() {
+            let Some(&sp) = size_at.get(p.id.as_str()) else {
+                continue;
+            };
+            if first_of.get(p.id.as_str()) != Some(&i) {
+                continue;
+            }
+            let (cx, cy) = (cell(p.x), cell(p.y));
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for &j in grid
+                        .get(&(cx + dx, cy + dy))
+                        .map(Vec::as_slice)
+                        .unwrap_or_default()
+                    {
+                        if j <= i {
+                            continue;
+                        }
+                        let q = &t.positions[j];
+                        let sq = size_at.get(q.id.as_str()).copied().unwrap_or(0.0);
+                        let need = sp.max(sq);
+                        let d = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
+                        if d < need {
+                            found.push((i, j, d, need));
+                        }
+                    }
+                }
+            }
+        }
+        found.sort_by_key(|&(i, j, _, _)| (j, i));
+        for (i, j, d, need) in found {
+            let (p, q) = (&t.positions[i], &t.positions[j]);
+            self.push(
+                Diagnostic::new(
+                    Code::PositionsTooClose,
+                    q.loc.span,
+                    path::position(&q.id),
+                    format!("positions `{}` and `{}` are {:.3} m apart, closer than the {:.3} m object that lies there", p.id, q.id, d, need),
+                )
+                .with_related(p.loc.span, format!("`{}` is here", p.id))
+                .with_help("objects there would touch; move the positions apart"),
+            );
+        }
+    }
+
+    fn object_flow(&mut self, world: &World, refs_ok: &[bool]) {
+        let t = self.task;
+        let mut moves: HashMap<&str, Vec<usize>> = HashMap::new();
+        for (i, effects) in world.effects.iter().enumerate() {
+            if !refs_ok[i] {
+                continue;
+            }
+            for e in effects {
+                if let Effect::Take { object, from } = e {
+                    moves.entry(object).or_default().push(i);
+                    let to = effects.iter().find_map(|e| match e {
+                        Effect::Put { object: o, to } if o == object => Some(*to),
+                        _ => None,
+                    });
+                    if to == Some(*from) {
+                        let op = &t.operations[i];
+                        self.push(
+                            Diagnostic::new(Code::ObjectFlow, op.loc.attr("to"), path::attr(&path::operation(&op.id), "to"), format!("operation `{}` picks `{object}` at `{from}` and puts it back at the same position", op.id))
+                                .with_help("give the operation a different target position"),
+                        );
+                    }
+                }
+            }
+        }
+        let mut reach = world.reach.borrow_mut();
+        for obj in &t.objects {
+            let Some(ops) = moves.get_mut(obj.id.as_str()) else {
+                continue;
+            };
+            ops.sort_by_key(|&i| reach.rank(i));
+            let mut at = obj.at.as_str();
+            let mut at_from: Option<usize> = None;
+            for (k, &i) in ops.iter().enumerate() {
+                let op = &t.operations[i];
+                if k > 0 {
+                    let prev = ops[k - 1];
+                    if !reach.reaches(prev, i) {
+                        let other = &t.operations[prev];
+                        self.push(
+                            Diagnostic::new(
+                                Code::ObjectFlow,
+                                op.loc.span,
+                                path::operation(&op.id),
+                                format!("operations `{}` and `{}` both move `{}`, but neither is ordered before the other", other.id, op.id, obj.id),
+                            )
+                            .with_related(other.loc.span, format!("`{}` is here", other.id))
+                            .with_help(format!("add a precedence edge between `{}` and `{}` in the order they must happen", other.id, op.id)),
+                        );
+                    }
+                }
+                let from = world.effects[i].iter().find_map(|e| match e {
+                    Effect::Take { object, from } if *object == obj.id => Some(*from),
+                    _ => None,
+                });
+                if let Some(from) = from {
+                    if from != at {
+                        let why = match at_from {
+                            None => format!("`{}` initially lies at `{at}`", obj.id),
+                            Some(p) => format!("`{}` put it at `{at}`", t.operations[p].id),
+                        };
+                        self.push(
+                            Diagnostic::new(
+                                Code::ObjectFlow,
+                                op.loc.attr("from"),
+                                path::attr(&path::operation(&op.id), "from"),
+                                format!(
+                                    "operation `{}` picks `{}` at `{from}`, but {why}",
+                                    op.id, obj.id
+                                ),
+                            )
+                            .with_help(format!(
+                                "pick it at `{at}`, or fix the operation that moves it there"
+                            )),
+                        );
+                    }
+                }
+                if let Some(to) = world.effects[i].iter().find_map(|e| match e {
+                    Effect::Put { object, to } if *object == obj.id => Some(*to),
+                    _ => None,
+                }) {
+                    at = to;
+                    at_from = Some(i);
+                }
+            }
+        }
+    }
+
+    fn ambiguous_positions(&mut self, world: &World, refs_ok: &[bool]) {
+        let t = self.task;
+        let mut reach = world.reach.borrow_mut();
+        let mut reported: HashSet<(usize, usize)> = HashSet::new();
+        for (pos, users) in &world.at_position {
+            for (x, &(a, ka)) in users.iter().enumerate() {
+                for &(b, kb) in &users[x + 1..] {
+                    if a == b || !refs_ok[a] || !refs_ok[b] || !conflicting(ka, kb) {
+                        continue;
+                    }
+                    let (a, ka, b, kb) = if a < b {
+                        (a, ka, b, kb)
+                    } else {
+                        (b, kb, a, ka)
+                    };
+                    if reported.contains(&(a, b)) || reach.ordered(a, b) {
+                        continue;
+                    }
+                    reported.insert((a, b));
+                    let (oa, ob) = (&t.operations[a], &t.operations[b]);
+                    self.push(
+                        Diagnostic::new(
+                            Code::AmbiguousPosition,
+                            ob.loc.span,
+                            path::operation(&ob.id),
+                            format!(
+                                "`{}` {} `{pos}` and `{}` {} it, but neither is ordered before the other",
+                                ob.id,
+                                kb.verb(),
+                                oa.id,
+                                ka.verb()
+                            ),
+                        )
+                        .with_related(oa.loc.span, format!("`{}` is here", oa.id))
+                        .with_help(format!("add a precedence edge between `{}` and `{}` so everyone knows which comes first", oa.id, ob.id)),
+                    );
+                }
+            }
+        }
+    }
+
+    fn covered_picks_and_stamps(&mut self, world: &World, refs_ok: &[bool]) {
+        let t = self.task;
+        for (i, effects) in world.effects.iter().enumerate() {
+            if !refs_ok[i] {
+                continue;
+            }
+            let op = &t.operations[i];
+            for e in effects {
+                match e {
+                    Effect::Take { object, from } => {
+                        let stack = world.stack_before(i, from);
+                        if let Some(k) = stack.iter().position(|o| o == object) {
+                            if k + 1 != stack.len() {
+                                let top = stack[stack.len() - 1];
+                                self.push(
+                                    Diagnostic::new(
+                                        Code::CoveredPick,
+                                        op.loc.attr("object"),
+                                        path::attr(&path::operation(&op.id), "object"),
+                                        format!("operation `{}` picks `{object}` at `{from}`, but `{top}` will lie on top of it then", op.id),
+                                    )
+                                    .with_help(format!("first move `{top}` away, and order that operation before `{}`", op.id)),
+                                );
+                            }
+                        }
+                    }
+                    Effect::Process { object, at, .. } => {
+                        let stack = world.stack_before(i, at);
+                        let problem = match stack.last() {
+                            None => Some(format!(
+                                "no object is expected at `{at}` when `{}` runs",
+                                op.id
+                            )),
+                            Some(top) if top != object => Some(format!(
+                                "`{}` works on `{object}`, but `{top}` is expected on top at `{at}` then",
+                                op.id
+                            )),
+                            _ => None,
+                        };
+                        if let Some(message) = problem {
+                            self.push(
+                                Diagnostic::new(
+                                    Code::StampTarget,
+                                    op.loc.attr("at"),
+                                    path::attr(&path::operation(&op.id), "at"),
+                                    message,
+                                )
+                                .with_help(format!(
+                                    "order `{}` after the operation that puts `{object}` at `{at}`",
+                                    op.id
+                                )),
+                            );
+                        }
+                    }
+                    Effect::Put { .. } => {}
+                }
+            }
+        }
+    }
+
+    fn conditions_match(&mut self, generated: &[Conditions]) {
+        for (op, g) in self.task.operations.iter().zip(generated) {
+            for (block, expected, name) in [(&op.pre, &g.pre, "pre"), (&op.post, &g.post, "post")] {
+                let Some(block) = block else { continue };
+                if block.overridden || &block.conditions == expected {
+                    continue;
+                }
+                let show = |c: &[Condition]| {
+                    if c.is_empty() {
+                        "none".to_string()
+                    } else {
+                        c.iter()
+                            .map(|c| c.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                };
+                self.push(
+                    Diagnostic::new(
+                        Code::ConditionsDiffer,
+                        block.loc.span,
+                        format!("{}/{name}", path::operation(&op.id)),
+                        format!(
+                            "the <{name}> of `{}` differs from the generated one: it says {}, the model implies {}",
+                            op.id,
+                            show(&block.conditions),
+                            show(expected)
+                        ),
+                    )
+                    .with_help(format!("run `flexteam conditions` to regenerate it, or write <{name} override=\"true\"> to keep yours")),
+                );
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Use {
+    Take,
+    Put,
+    Process,
+}
+
+impl Use {
+    fn verb(self) -> &'static str {
+        match self {
+            Use::Take => "picks from",
+            Use::Put => "puts onto",
+            Use::Process => "works at",
+        }
+    }
+}
+
+/// Pairs of uses of one position whose order changes the outcome.
+fn conflicting(a: Use, b: Use) -> bool {
+    matches!(
+        (a, b),
+        (Use::Put, _) | (_, Use::Put) | (Use::Take, Use::Process) | (Use::Process, Use::Take)
+    )
+}
+
+fn near(a: &str, b: &str) -> bool {
+    let (a, b) = (a.to_lowercase(), b.to_lowercase());
+    if a == b {
+        return true;
+    }
+    let len = a.chars().count().max(b.chars().count());
+    len > 2 && strsim(&a, &b) <= (len / 4).max(1)
+}
+
+fn strsim(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The stacks the model expects, per operation, from the initial state and the
+/// operations ordered before it.
+struct World<'a> {
+    task: &'a Task,
+    registry: &'a Registry,
+    effects: Vec<Vec<Effect<'a>>>,
+    /// Per position, the operations using it, in topological order.
+    at_position: Vec<(&'a str, Vec<(usize, Use)>)>,
+    position_index: HashMap<&'a str, usize>,
+    initial: HashMap<&'a str, Vec<&'a str>>,
+    reach: RefCell<Reach<'a>>,
+    types: HashMap<&'a str, &'a str>,
+}
+
+impl<'a> World<'a> {
+    fn new(
+        task: &'a Task,
+        registry: &'a Registry,
+        graph: &'a Precedence,
+        order: &[usize],
+        refs_ok: &[bool],
+    ) -> Self {
+        let reach = Reach::new(graph, order);
+        let effects: Vec<Vec<Effect<'a>>> = task
+            .operations
+            .iter()
+            .zip(refs_ok)
+            .map(|(op, ok)| match (ok, registry.get(&op.template)) {
+                (true, Some(t)) => t.effects(op),
+                _ => Vec::new(),
+            })
+            .collect();
+        let mut position_index: HashMap<&str, usize> = HashMap::new();
+        let mut at_position: Vec<(&str, Vec<(usize, Use)>)> = Vec::new();
+        for &i in order {
+            for e in &effects[i] {
+                let pos = e.position();
+                let k = *position_index.entry(pos).or_insert_with(|| {
+                    at_position.push((pos, Vec::new()));
+                    at_position.len() - 1
+                });
+                let u = match e {
+                    Effect::Take { .. } => Use::Take,
+                    Effect::Put { .. } => Use::Put,
+                    Effect::Process { .. } => Use::Process,
+                };
+                at_position[k].1.push((i, u));
+            }
+        }
+        let mut initial: HashMap<&str, Vec<&str>> = HashMap::new();
+        for o in &task.objects {
+            initial
+                .entry(o.at.as_str())
+                .or_default()
+                .push(o.id.as_str());
+        }
+        let types = task
+            .objects
+            .iter()
+            .map(|o| (o.id.as_str(), o.object_type.as_str()))
+            .collect();
+        World {
+            task,
+            registry,
+            effects,
+            at_position,
+            position_index,
+            initial,
+            reach: RefCell::new(reach),
+            types,
+        }
+    }
+
+    /// The stack at a position right before operation `op` runs, bottom first.
+    fn stack_before(&self, op: usize, position: &str) -> Vec<&'a str> {
+        let mut stack: Vec<&str> = self.initial.get(position).cloned().unwrap_or_default();
+        let Some(&k) = self.position_index.get(position) else {
+            return stack;
+        };
+        let mut reach = self.reach.borrow_mut();
+        for &(x, _) in &self.at_position[k].1 {
+            if x == op || !reach.reaches(x, op) {
+                continue;
+            }
+            for e in &self.effects[x] {
+                match e {
+                    Effect::Take { object, from } if *from == position => {
+                        if let Some(i) = stack.iter().rposition(|o| o == object) {
+                            stack.remove(i);
+                        }
+                    }
+                    Effect::Put { object, to } if *to == position => stack.push(object),
+                    _ => {}
+                }
+            }
+        }
+        stack
+    }
+
+    fn generate(&self) -> Vec<Conditions> {
+        self.task
+            .operations
+            .iter()
+            .enumerate()
+            .map(|(i, op)| match self.registry.get(&op.template) {
+                Some(t) => t.conditions(op, &OpWorld { world: self, op: i }),
+                None => Conditions::default(),
+            })
+            .collect()
+    }
+}
+
+struct OpWorld<'w, 'a> {
+    world: &'w World<'a>,
+    op: usize,
+}
+
+impl ExpectedWorld for OpWorld<'_, '_> {
+    fn top(&self, position: &str) -> Expected<'_> {
+        match self.world.stack_before(self.op, position).last() {
+            None => Expected::Empty,
+            Some(id) => Expected::Object {
+                id,
+                object_type: self.world.types.get(id).copied().unwrap_or_default(),
+            },
+        }
+    }
+
+    fn type_of(&self, object: &str) -> Option<&str> {
+        self.world.types.get(object).copied()
+    }
+}
