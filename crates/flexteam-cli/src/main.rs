@@ -3,6 +3,7 @@
 mod export;
 mod files;
 mod render;
+mod simulate;
 
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
@@ -64,6 +65,8 @@ enum Command {
         #[arg(long, requires = "output")]
         force: bool,
     },
+    /// Run the task in the simulated cell with robots and humans, and report who did what.
+    Simulate(simulate::SimulateArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -123,6 +126,7 @@ fn run(cli: Cli) -> Result<u8> {
     let registry = Registry::default();
     match cli.command {
         Command::Check { files, format } => check(&files, format, &registry),
+        Command::Simulate(args) => simulate::run(args, &registry),
         Command::Conditions {
             file,
             output,

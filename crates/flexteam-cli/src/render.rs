@@ -8,12 +8,39 @@ use serde::Serialize;
 /// the code and the sentence, the source line underlined, and the help.
 pub fn human(file: &str, src: &str, diagnostics: &[Diagnostic], color: bool) -> String {
     let mut out = Vec::new();
+    // Indexed once: indexing per report made a 2,000-error model take minutes.
+    let source = Source::from(src);
     for d in diagnostics {
+        let span = clamp(src, d.span.range());
+        let longest = std::iter::once(span.clone())
+            .chain(d.related.iter().map(|r| clamp(src, r.span.range())))
+            .map(|s| line_len(src, s.start))
+            .max()
+            .unwrap_or(0);
+        if longest > MAX_SHOWN_LINE {
+            // A pasted blob would fill the terminal three times over (line and underlines);
+            // the place and the message are enough to find it. By hand, because ariadne
+            // prints neither help nor notes for a report without labels.
+            let kind = match d.severity {
+                Severity::Error => "Error",
+                Severity::Warning => "Warning",
+            };
+            out.extend_from_slice(
+                format!(
+                    "[{}] {kind}: {file}:{}:{}: {}\n    Note: line {} is {longest} characters long, too long to show\n",
+                    d.code, d.line, d.column, d.message, d.line
+                )
+                .as_bytes(),
+            );
+            if let Some(help) = &d.help {
+                out.extend_from_slice(format!("    Help: {help}\n").as_bytes());
+            }
+            continue;
+        }
         let kind = match d.severity {
             Severity::Error => ReportKind::Error,
             Severity::Warning => ReportKind::Warning,
         };
-        let span = clamp(src, d.span.range());
         let config = Config::default()
             .with_color(color)
             .with_index_type(IndexType::Byte);
@@ -31,14 +58,32 @@ pub fn human(file: &str, src: &str, diagnostics: &[Diagnostic], color: bool) -> 
             report = report.with_help(help);
         }
         // Writing into a Vec cannot fail; a failure would only lose this one report.
-        let _ = report.finish().write((file, Source::from(src)), &mut out);
+        let _ = report.finish().write((file, &source), &mut out);
     }
     String::from_utf8_lossy(&out).into_owned()
 }
 
+/// Lines longer than this (in characters) are not quoted in reports.
+const MAX_SHOWN_LINE: usize = 500;
+
+/// The length in characters of the line holding byte `at`.
+fn line_len(src: &str, at: usize) -> usize {
+    let start = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    let end = src[at..].find('\n').map_or(src.len(), |i| at + i);
+    src[start..end].chars().count()
+}
+
+/// The range inside the source and on character boundaries: ariadne slices the source
+/// with it and panics otherwise, and a report must never cost the user the whole output.
 fn clamp(src: &str, r: std::ops::Range<usize>) -> std::ops::Range<usize> {
-    let start = r.start.min(src.len());
-    let end = r.end.clamp(start, src.len());
+    let mut start = r.start.min(src.len());
+    while !src.is_char_boundary(start) {
+        start -= 1;
+    }
+    let mut end = r.end.clamp(start, src.len());
+    while !src.is_char_boundary(end) {
+        end += 1;
+    }
     start..end
 }
 
@@ -58,13 +103,12 @@ pub fn summary(file: &str, diagnostics: &[Diagnostic]) -> String {
         return format!("{file}: valid");
     }
     let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
-    let verdict = if errors == 0 {
-        "valid, with "
-    } else {
-        "invalid: "
-    };
+    if errors == 0 {
+        // "valid, with 0 errors, 2 warnings" read as if the errors were the news.
+        return format!("{file}: valid, with {}", plural(warnings, "warning"));
+    }
     format!(
-        "{file}: {verdict}{}, {}",
+        "{file}: invalid: {}, {}",
         plural(errors, "error"),
         plural(warnings, "warning")
     )

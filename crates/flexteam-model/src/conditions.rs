@@ -38,39 +38,28 @@ struct Edit {
 }
 
 fn splice(src: &str, task: &Task, generated: &[Conditions]) -> String {
-    let Ok(doc) = roxmltree::Document::parse(src) else {
-        return src.to_string();
-    };
+    // The spans come from the read that produced `task`, so the text is not parsed again.
     let newline = if src.contains("\r\n") { "\r\n" } else { "\n" };
-    let Some(operations) = doc
-        .root_element()
-        .children()
-        .find(|n| n.has_tag_name("operations"))
-    else {
-        return src.to_string();
-    };
-    let ops_indent = indent_before(src, operations.range().start);
+    let ops_indent = indent_before(src, task.operations_loc.span.start);
     let mut edits = Vec::new();
-    let nodes = operations
-        .children()
-        .filter(|n| n.has_tag_name("operation"));
-    for ((node, op), g) in nodes.zip(&task.operations).zip(generated) {
-        let indent = indent_before(src, node.range().start).unwrap_or_default();
-        let unit = match (
-            &ops_indent,
-            indent.strip_prefix(ops_indent.as_deref().unwrap_or("")),
-        ) {
-            (Some(_), Some(u)) if !u.is_empty() => u.to_string(),
-            _ => "  ".to_string(),
+    for (op, g) in task.operations.iter().zip(generated) {
+        let range = op.loc.full.range();
+        let Some(element) = src.get(range.clone()) else {
+            continue;
+        };
+        let indent = indent_before(src, range.start).unwrap_or_default();
+        let unit = match (&ops_indent, indent.strip_prefix(ops_indent.unwrap_or(""))) {
+            (Some(_), Some(u)) if !u.is_empty() => u,
+            _ => "  ",
         };
         let child = format!("{indent}{unit}");
         let block = |name: &str, conditions: &[Condition], indent: &str| {
-            condition_block(name, conditions, false, indent, &unit, newline)
+            condition_block(name, conditions, false, indent, unit, newline)
         };
-        let range = node.range();
-        let element = &src[range.clone()];
-        let find = |tag: &str| node.children().find(|c| c.has_tag_name(tag));
-        let (pre_node, post_node) = (find("pre"), find("post"));
+        let (pre_node, post_node) = (
+            op.pre.as_ref().map(|b| b.loc.full),
+            op.post.as_ref().map(|b| b.loc.full),
+        );
         let pre_keep = op
             .pre
             .as_ref()
@@ -98,11 +87,11 @@ fn splice(src: &str, task: &Task, generated: &[Conditions]) -> String {
             (post_node, post_keep, &g.post, "post"),
         ] {
             if let (Some(n), false) = (n, keep) {
-                let own = indent_before(src, n.range().start).unwrap_or_else(|| child.clone());
-                let text = block(name, conds, &own);
+                let own = indent_before(src, n.start).unwrap_or(&child);
+                let text = block(name, conds, own);
                 edits.push(Edit {
-                    start: n.range().start,
-                    end: n.range().end,
+                    start: n.start,
+                    end: n.end,
                     text: text[own.len()..].to_string(),
                 });
             }
@@ -110,10 +99,10 @@ fn splice(src: &str, task: &Task, generated: &[Conditions]) -> String {
         match (pre_node, post_node) {
             (Some(_), Some(_)) => {}
             (None, Some(post)) => {
-                let at = post.range().start;
+                let at = post.start;
                 let own = indent_before(src, at);
-                let i = own.clone().unwrap_or_else(|| child.clone());
-                let text = block("pre", &g.pre, &i);
+                let i = own.unwrap_or(&child);
+                let text = block("pre", &g.pre, i);
                 let (start, text) = match own {
                     Some(own) => (at - own.len(), format!("{text}{newline}")),
                     None => (at, format!("{}{newline}{i}", &text[i.len()..])),
@@ -125,16 +114,15 @@ fn splice(src: &str, task: &Task, generated: &[Conditions]) -> String {
                 });
             }
             (Some(pre), None) => {
-                let own = indent_before(src, pre.range().start).unwrap_or_else(|| child.clone());
+                let own = indent_before(src, pre.start).unwrap_or(&child);
                 edits.push(Edit {
-                    start: pre.range().end,
-                    end: pre.range().end,
-                    text: format!("{newline}{}", block("post", &g.post, &own)),
+                    start: pre.end,
+                    end: pre.end,
+                    text: format!("{newline}{}", block("post", &g.post, own)),
                 });
             }
             (None, None) => {
-                let close =
-                    range.end - element.len() + element.rfind("</").unwrap_or(element.len());
+                let close = range.start + element.rfind("</").unwrap_or(element.len());
                 let blocks = format!(
                     "{}{newline}{}",
                     block("pre", &g.pre, &child),
@@ -169,10 +157,11 @@ fn splice(src: &str, task: &Task, generated: &[Conditions]) -> String {
 }
 
 /// The whitespace between the start of the line and `at`, when only whitespace precedes `at` on its line.
-fn indent_before(src: &str, at: usize) -> Option<String> {
-    let line_start = src[..at].rfind('\n').map(|i| i + 1).unwrap_or(0);
-    let lead = &src[line_start..at];
-    lead.chars()
-        .all(|c| c == ' ' || c == '\t')
-        .then(|| lead.to_string())
+fn indent_before(src: &str, at: usize) -> Option<&str> {
+    let head = src.get(..at)?;
+    let line_start = head.rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let lead = &head[line_start..];
+    lead.bytes()
+        .all(|c| c == b' ' || c == b'\t')
+        .then_some(lead)
 }

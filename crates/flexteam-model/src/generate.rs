@@ -79,7 +79,7 @@ fn grid(n: usize, cols: usize, cx: f64, cy: f64) -> Vec<(f64, f64)> {
 /// with a lid after its bottle, and with `stamp` each lid stamped after it is placed.
 ///
 /// Bottles come from the robot's right (y < 0), lids from its left, the pallet lies in front.
-/// Up to about 25 bottles the cell fits the paper's 0.85 m arm; beyond that the generated
+/// Up to 9 bottles the cell fits the paper's 0.85 m arm; beyond that the generated
 /// robot's reach grows to cover the layout, as for a gantry.
 pub fn palletizing(bottles: usize, stamp: bool) -> Task {
     let mut task = Task::new(if stamp {

@@ -5,7 +5,7 @@
 //! 100,000-operation chain cannot overflow the stack.
 
 use crate::model::Task;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 #[derive(Debug, Clone)]
 pub struct Precedence {
@@ -113,7 +113,7 @@ impl Precedence {
 
 /// Operation id to index; the first of duplicate ids wins (duplicates are reported).
 pub fn op_index(task: &Task) -> HashMap<&str, usize> {
-    let mut index = HashMap::with_capacity(task.operations.len());
+    let mut index = HashMap::with_capacity_and_hasher(task.operations.len(), Default::default());
     for (i, op) in task.operations.iter().enumerate() {
         index.entry(op.id.as_str()).or_insert(i);
     }

@@ -12,6 +12,7 @@ pub mod read;
 pub mod span;
 pub mod template;
 pub mod validate;
+pub mod world;
 pub mod write;
 
 pub use diag::{Code, Diagnostic, Severity};

@@ -10,6 +10,8 @@ pub const FORMAT_VERSION: u32 = 1;
 pub struct Loc {
     /// The element's start tag (that is what a diagnostic underlines).
     pub span: Span,
+    /// The whole element, from its start tag to its end tag.
+    pub full: Span,
     /// Each attribute's value, by attribute name.
     pub attrs: Vec<(String, Span)>,
 }
@@ -43,6 +45,8 @@ pub struct Task {
     pub operations: Vec<Operation>,
     pub edges: Vec<Edge>,
     pub loc: Loc,
+    /// Where `<operations>` was written: `conditions` indents new blocks to match it.
+    pub operations_loc: Loc,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -212,6 +216,7 @@ impl Task {
             operations: Vec::new(),
             edges: Vec::new(),
             loc: Loc::default(),
+            operations_loc: Loc::default(),
         }
     }
 

@@ -31,14 +31,32 @@ pub fn read(src: &str, registry: &Registry) -> ReadOutcome {
     let doc = match roxmltree::Document::parse_with_options(src, options) {
         Ok(doc) => doc,
         Err(e) => {
-            let offset = offset_of(src, e.pos());
+            let offset = match e {
+                // These carry no position (roxmltree reports 1:1); the problem is at the end.
+                roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
+                    let text = src.trim_end();
+                    text.char_indices().last().map_or(0, |(i, _)| i)
+                }
+                roxmltree::Error::DtdDetected => src.find("<!DOCTYPE").unwrap_or(0),
+                _ => offset_of(src, e.pos()),
+            };
+            // One character, not one byte: a span ending inside a character breaks rendering.
+            let width = src[offset..].chars().next().map_or(0, char::len_utf8);
             let d = Diagnostic::new(
                 Code::XmlSyntax,
-                Span::new(offset, (offset + 1).min(src.len().max(offset))),
+                Span::new(offset, offset + width),
                 "/",
-                format!("the file is not well-formed XML: {}", xml_error_text(&e)),
+                format!(
+                    "the file is not well-formed XML: {}",
+                    xml_error_text(&e, src[offset..].chars().next())
+                ),
             )
-            .with_help("fix the XML at this place; every element must be closed and every attribute value quoted");
+            .with_help(match e {
+                roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
+                    "the end of the file is missing: copy it again from where it came from"
+                }
+                _ => "fix the XML at this place; every element must be closed and every attribute value quoted",
+            });
             return ReadOutcome {
                 task: None,
                 diagnostics: vec![d],
@@ -56,7 +74,41 @@ pub fn read(src: &str, registry: &Registry) -> ReadOutcome {
     }
 }
 
-fn xml_error_text(e: &roxmltree::Error) -> String {
+/// `found` is the character at the error's place, which roxmltree gives as a byte only.
+fn xml_error_text(e: &roxmltree::Error, found: Option<char>) -> String {
+    // roxmltree's words for the mistakes people make most, in words they use.
+    match e {
+        roxmltree::Error::UnclosedRootNode => {
+            return "the file ends before </task>; it may have been cut short".to_string();
+        }
+        roxmltree::Error::UnexpectedEndOfStream => {
+            return "the file ends in the middle of an element; it may have been cut short"
+                .to_string();
+        }
+        roxmltree::Error::NoRootNode => {
+            return "the file has no <task> element (is it empty?)".to_string();
+        }
+        roxmltree::Error::DtdDetected => {
+            return "the file has a <!DOCTYPE>, which task models do not use".to_string();
+        }
+        // roxmltree shows the byte as a Latin-1 character, garbling anything beyond ASCII.
+        roxmltree::Error::InvalidChar(expected, _, _) => {
+            if let Some(c) = found {
+                return format!("expected '{}' not '{c}'", *expected as char);
+            }
+        }
+        roxmltree::Error::InvalidChar2(expected, _, _) => {
+            if let Some(c) = found {
+                if *expected == "a quote" {
+                    return format!(
+                        "an attribute value must be in quotes (\"), not start with '{c}'"
+                    );
+                }
+                return format!("expected {expected} not '{c}'");
+            }
+        }
+        _ => {}
+    }
     let text = e.to_string();
     // roxmltree appends " at line:col"; the diagnostic shows the place itself.
     match text.rfind(" at ") {
@@ -130,6 +182,7 @@ impl<'r> Reader<'r> {
     ) -> (Attrs<'a, 'i>, Loc) {
         let mut loc = Loc {
             span: start_tag(node),
+            full: Span::new(node.range().start, node.range().end),
             attrs: Vec::new(),
         };
         for a in node.attributes() {
@@ -141,6 +194,10 @@ impl<'r> Reader<'r> {
                 } else {
                     format!("<{}> takes {}", node.tag_name().name(), list(allowed))
                 };
+                let guess = near_miss(allowed, name)
+                    .filter(|&i| a.namespace().is_none() && !node.has_attribute(allowed[i]))
+                    .map(|i| format!("did you mean `{}`? ", allowed[i]))
+                    .unwrap_or_default();
                 self.push(
                     Diagnostic::new(
                         Code::UnknownAttribute,
@@ -148,7 +205,7 @@ impl<'r> Reader<'r> {
                         path::attr(&path, name),
                         format!("unknown attribute `{name}` on <{}>", node.tag_name().name()),
                     )
-                    .with_help(format!("{expected}; check the spelling")),
+                    .with_help(format!("{guess}{expected}; check the spelling")),
                 );
             } else {
                 loc.attrs.push((a.name().to_string(), span));
@@ -163,9 +220,18 @@ impl<'r> Reader<'r> {
             if c.node_type() == NodeType::Text {
                 let text = c.text().unwrap_or_default();
                 if !text.trim().is_empty() && node.tag_name().name() != "description" {
+                    // The span comes from the text as written: `text` has its entities
+                    // replaced, so its lengths are not those of the source.
                     let r = c.range();
-                    let lead = text.len() - text.trim_start().len();
-                    let span = Span::new(r.start + lead, r.start + text.trim_end().len());
+                    let written = &node.document().input_text()[r.clone()];
+                    let lead = written.len() - written.trim_start().len();
+                    // roxmltree merges a CDATA section into the text before it but keeps
+                    // that text's range, which may then be blank: underline all of it.
+                    let span = if written.trim().is_empty() {
+                        Span::new(r.start, r.end)
+                    } else {
+                        Span::new(r.start + lead, r.start + written.trim_end().len())
+                    };
                     self.push(
                         Diagnostic::new(
                             Code::UnexpectedText,
@@ -241,7 +307,7 @@ impl<'r> Reader<'r> {
                             ellipsize(text, 30)
                         ),
                     )
-                    .with_help("write it with a decimal point, like 0.35"),
+                    .with_help("write a plain number of metres with a decimal point, like 0.35"),
                 );
                 None
             }
@@ -253,7 +319,16 @@ impl<'r> Reader<'r> {
         self.number(a, name, rule)
     }
 
-    fn unknown_element(&mut self, node: Node, parent_path: &str, allowed: &[&str]) {
+    /// Reports an element that does not belong here; returns the index in `allowed` of a
+    /// near miss (`<postion>` for `<position>`). Callers read a near miss as the element it
+    /// was meant to be: it is reported, so the model stays invalid, and reading it spares
+    /// the user a second error about its contents being missing (E005, E104, E105...).
+    fn unknown_element(
+        &mut self,
+        node: Node,
+        parent_path: &str,
+        allowed: &[&str],
+    ) -> Option<usize> {
         let name = if node.tag_name().namespace().is_some() {
             format!(
                 "{{{}}}{}",
@@ -267,11 +342,9 @@ impl<'r> Reader<'r> {
             .parent_element()
             .map(|p| p.tag_name().name())
             .unwrap_or("the document");
-        let suggestion = allowed
-            .iter()
-            .min_by_key(|a| edit_distance(a, &name))
-            .filter(|a| edit_distance(a, &name) <= 2)
-            .map(|a| format!("did you mean <{a}>? "))
+        let near = near_miss(allowed, &name);
+        let suggestion = near
+            .map(|i| format!("did you mean <{}>? ", allowed[i]))
             .unwrap_or_default();
         self.push(
             Diagnostic::new(
@@ -285,6 +358,7 @@ impl<'r> Reader<'r> {
                 list_elements(allowed)
             )),
         );
+        near
     }
 
     fn task(&mut self, root: Node) -> Option<Task> {
@@ -340,13 +414,16 @@ impl<'r> Reader<'r> {
         let mut seen: Vec<&str> = Vec::new();
         for child in elements(root) {
             let tag = child.tag_name().name();
-            let Some(&known) = CHILDREN
+            let known = match CHILDREN
                 .iter()
                 .find(|c| **c == tag)
                 .filter(|_| child.tag_name().namespace().is_none())
-            else {
-                self.unknown_element(child, "/task", CHILDREN);
-                continue;
+            {
+                Some(&known) => known,
+                None => match self.unknown_element(child, "/task", CHILDREN) {
+                    Some(i) => CHILDREN[i],
+                    None => continue,
+                },
             };
             if seen.contains(&known) {
                 self.push(
@@ -358,9 +435,14 @@ impl<'r> Reader<'r> {
                     )
                     .with_help(format!("merge the contents into the first <{known}>")),
                 );
-                continue;
+                // A second section's contents are still read: merging them is the likely
+                // fix, and leaving them out would report every reference to them.
+                if known == "description" {
+                    continue;
+                }
+            } else {
+                seen.push(known);
             }
-            seen.push(known);
             match known {
                 "description" => {
                     let (_, _) = self.open(child, "/task/description".into(), &[]);
@@ -403,8 +485,16 @@ impl<'r> Reader<'r> {
     fn workcell(&mut self, node: Node, task: &mut Task) {
         self.open(node, "/task/workcell".into(), &[]);
         for c in elements(node) {
-            match c.tag_name().name() {
-                "robot" if c.tag_name().namespace().is_none() => {
+            let tag = match c.tag_name().name() {
+                t @ ("robot" | "position") if c.tag_name().namespace().is_none() => t,
+                _ => match self.unknown_element(c, "/task/workcell", &["robot", "position"]) {
+                    Some(0) => "robot",
+                    Some(_) => "position",
+                    None => continue,
+                },
+            };
+            match tag {
+                "robot" => {
                     let (a, loc) = self.open(
                         c,
                         path::robot(c.attribute("id").unwrap_or_default()),
@@ -431,7 +521,7 @@ impl<'r> Reader<'r> {
                         });
                     }
                 }
-                "position" if c.tag_name().namespace().is_none() => {
+                _ => {
                     let (a, loc) = self.open(
                         c,
                         path::position(c.attribute("id").unwrap_or_default()),
@@ -440,19 +530,22 @@ impl<'r> Reader<'r> {
                     let id = self.required(&a, "id");
                     let x = self.required_number(&a, "x", NumberRule::Any);
                     let y = self.required_number(&a, "y", NumberRule::Any);
-                    let z = if c.has_attribute("z") {
-                        match self.number(&a, "z", NumberRule::Any) {
-                            Some(z) => Some(z),
-                            None => continue,
-                        }
-                    } else {
-                        None
-                    };
-                    if let (Some(id), Some(x), Some(y)) = (id, x, y) {
-                        task.positions.push(Position { id, x, y, z, loc });
+                    let z = c
+                        .has_attribute("z")
+                        .then(|| self.number(&a, "z", NumberRule::Any).unwrap_or(f64::NAN));
+                    // A bad or missing number is reported above; the position is kept (NaN
+                    // where unreadable) so that the operations naming it are not also told
+                    // that it does not exist. The model is invalid anyway.
+                    if let Some(id) = id {
+                        task.positions.push(Position {
+                            id,
+                            x: x.unwrap_or(f64::NAN),
+                            y: y.unwrap_or(f64::NAN),
+                            z,
+                            loc,
+                        });
                     }
                 }
-                _ => self.unknown_element(c, "/task/workcell", &["robot", "position"]),
             }
         }
     }
@@ -460,8 +553,11 @@ impl<'r> Reader<'r> {
     fn object_types(&mut self, node: Node, task: &mut Task) {
         self.open(node, "/task/object-types".into(), &[]);
         for c in elements(node) {
-            if c.tag_name().name() != "object-type" || c.tag_name().namespace().is_some() {
-                self.unknown_element(c, "/task/object-types", &["object-type"]);
+            if (c.tag_name().name() != "object-type" || c.tag_name().namespace().is_some())
+                && self
+                    .unknown_element(c, "/task/object-types", &["object-type"])
+                    .is_none()
+            {
                 continue;
             }
             let (a, loc) = self.open(
@@ -491,11 +587,13 @@ impl<'r> Reader<'r> {
                     }
                 });
             let size = self.required_number(&a, "size", NumberRule::Positive);
-            if let (Some(id), Some(color), Some(size)) = (id, color, size) {
+            // Kept despite a bad colour or size (reported above), like positions, so that
+            // the objects of this type are not also reported as of an unknown type.
+            if let Some(id) = id {
                 task.object_types.push(ObjectType {
                     id,
-                    color,
-                    size,
+                    color: color.unwrap_or(Rgb([0, 0, 0])),
+                    size: size.unwrap_or(f64::NAN),
                     loc,
                 });
             }
@@ -505,8 +603,11 @@ impl<'r> Reader<'r> {
     fn objects(&mut self, node: Node, task: &mut Task) {
         self.open(node, "/task/objects".into(), &[]);
         for c in elements(node) {
-            if c.tag_name().name() != "object" || c.tag_name().namespace().is_some() {
-                self.unknown_element(c, "/task/objects", &["object"]);
+            if (c.tag_name().name() != "object" || c.tag_name().namespace().is_some())
+                && self
+                    .unknown_element(c, "/task/objects", &["object"])
+                    .is_none()
+            {
                 continue;
             }
             let (a, loc) = self.open(
@@ -529,10 +630,14 @@ impl<'r> Reader<'r> {
     }
 
     fn operations(&mut self, node: Node, task: &mut Task) {
-        self.open(node, "/task/operations".into(), &[]);
+        let (_, loc) = self.open(node, "/task/operations".into(), &[]);
+        task.operations_loc = loc;
         for c in elements(node) {
-            if c.tag_name().name() != "operation" || c.tag_name().namespace().is_some() {
-                self.unknown_element(c, "/task/operations", &["operation"]);
+            if (c.tag_name().name() != "operation" || c.tag_name().namespace().is_some())
+                && self
+                    .unknown_element(c, "/task/operations", &["operation"])
+                    .is_none()
+            {
                 continue;
             }
             if let Some(op) = self.operation(c) {
@@ -583,6 +688,21 @@ impl<'r> Reader<'r> {
         if let Some(t) = template {
             for p in t.params() {
                 if node.attribute(p.name).is_none() {
+                    // `form="lid-in-1"` is reported above as an unknown attribute with
+                    // "did you mean `from`?"; read it as `from` rather than report that
+                    // `from` is missing too.
+                    let misspelt = node.attributes().find(|a| {
+                        a.namespace().is_none()
+                            && !allowed.contains(&a.name())
+                            && near_miss(&[p.name], a.name()).is_some()
+                    });
+                    if let Some(a) = misspelt {
+                        params.push(Param {
+                            name: p.name.to_string(),
+                            value: a.value().to_string(),
+                        });
+                        continue;
+                    }
                     self.push(
                         Diagnostic::new(
                             Code::MissingParameter,
@@ -607,10 +727,11 @@ impl<'r> Reader<'r> {
             let slot = match tag {
                 "pre" if c.tag_name().namespace().is_none() => &mut pre,
                 "post" if c.tag_name().namespace().is_none() => &mut post,
-                _ => {
-                    self.unknown_element(c, &op_path, &["pre", "post"]);
-                    continue;
-                }
+                _ => match self.unknown_element(c, &op_path, &["pre", "post"]) {
+                    Some(0) => &mut pre,
+                    Some(_) => &mut post,
+                    None => continue,
+                },
             };
             if slot.is_some() {
                 self.push(
@@ -629,7 +750,10 @@ impl<'r> Reader<'r> {
         }
         Some(Operation {
             id: id?,
-            template: template_text?,
+            // Kept without a template (E004 above) so that its edges still resolve; an
+            // empty template name is unknown to every registry, so it takes no part in
+            // the flow analysis.
+            template: template_text.unwrap_or_default(),
             params,
             pre: pre.flatten(),
             post: post.flatten(),
@@ -663,11 +787,15 @@ impl<'r> Reader<'r> {
         let mut ok = true;
         const KINDS: &[&str] = &["object-at", "empty", "stamped", "not-stamped"];
         for c in elements(node) {
-            let tag = c.tag_name().name();
+            let mut tag = c.tag_name().name();
             if !KINDS.contains(&tag) || c.tag_name().namespace().is_some() {
-                self.unknown_element(c, &block_path, KINDS);
-                ok = false;
-                continue;
+                match self.unknown_element(c, &block_path, KINDS) {
+                    Some(i) => tag = KINDS[i],
+                    None => {
+                        ok = false;
+                        continue;
+                    }
+                }
             }
             let cpath = format!("{block_path}/{tag}");
             let allowed: &[&str] = if tag == "object-at" {
@@ -713,8 +841,11 @@ impl<'r> Reader<'r> {
     fn precedence(&mut self, node: Node, task: &mut Task) {
         self.open(node, "/task/precedence".into(), &[]);
         for c in elements(node) {
-            if c.tag_name().name() != "edge" || c.tag_name().namespace().is_some() {
-                self.unknown_element(c, "/task/precedence", &["edge"]);
+            if (c.tag_name().name() != "edge" || c.tag_name().namespace().is_some())
+                && self
+                    .unknown_element(c, "/task/precedence", &["edge"])
+                    .is_none()
+            {
                 continue;
             }
             let (a, loc) = self.open(
@@ -778,6 +909,18 @@ pub(crate) fn ellipsize(s: &str, max: usize) -> String {
         let cut: String = s.chars().take(max).collect();
         format!("{cut}...")
     }
+}
+
+/// The index of the name in `allowed` that `name` is most likely a misspelling of.
+fn near_miss(allowed: &[&str], name: &str) -> Option<usize> {
+    (0..allowed.len())
+        .min_by_key(|&i| edit_distance(allowed[i], name))
+        .filter(|&i| {
+            // Two-letter names are all near each other (`to`, `at`): no guess there.
+            name.chars().count() >= 3
+                && allowed[i].len() >= 3
+                && edit_distance(allowed[i], name) <= 2
+        })
 }
 
 fn edit_distance(a: &str, b: &str) -> usize {

@@ -6,8 +6,8 @@ use crate::graph::{Precedence, Reach, op_index};
 use crate::model::{Condition, ConditionBlock, Task, path};
 use crate::span::Span;
 use crate::template::{Conditions, Effect, Expected, ExpectedWorld, ParamKind, Registry};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::cell::RefCell;
-use std::collections::{HashMap, HashSet};
 
 /// The result of checking a model.
 #[derive(Debug, Clone, Default)]
@@ -50,6 +50,8 @@ pub fn check(task: &Task, registry: &Registry) -> Checked {
         task,
         registry,
         diagnostics: Vec::new(),
+        explained: HashSet::default(),
+        misplaced: HashSet::default(),
     };
     c.duplicate_ids();
     let refs_ok = c.references();
@@ -67,9 +69,11 @@ pub fn check(task: &Task, registry: &Registry) -> Checked {
         };
     };
     let world = World::new(task, registry, &graph, &order, &refs_ok);
-    c.object_flow(&world, &refs_ok);
+    let uncertain = uncertain_names(task, &refs_ok);
+    c.object_flow(&world, &refs_ok, &uncertain);
+    c.covered_picks_and_stamps(&world, &refs_ok, &uncertain);
+    // Last, so that it can leave out what the two before already explain.
     c.ambiguous_positions(&world, &refs_ok);
-    c.covered_picks_and_stamps(&world, &refs_ok);
     let generated = if refs_ok.iter().all(|ok| *ok) {
         let generated = world.generate();
         c.conditions_match(&generated);
@@ -84,10 +88,30 @@ pub fn check(task: &Task, registry: &Registry) -> Checked {
     }
 }
 
+/// The objects and positions named by operations whose template or references do not
+/// resolve. Such an operation is left out of the expected world, so what the world says
+/// about these names is a guess: flow, covered-pick and stamp diagnostics about them would
+/// blame a correct operation for another one's typo, and are not reported.
+fn uncertain_names<'a>(task: &'a Task, refs_ok: &[bool]) -> HashSet<&'a str> {
+    task.operations
+        .iter()
+        .zip(refs_ok)
+        .filter(|(_, ok)| !**ok)
+        .flat_map(|(op, _)| op.params.iter().map(|p| p.value.as_str()))
+        .collect()
+}
+
 struct Checker<'a> {
     task: &'a Task,
     registry: &'a Registry,
     diagnostics: Vec<Diagnostic>,
+    /// Pairs of operations (lower index first) already reported as unordered moves of
+    /// one object (E202): an E203 for the same pair would ask for the same edge again.
+    explained: HashSet<(usize, usize)>,
+    /// An operation and a position it should not use, already reported (E202 picks
+    /// where the object is not, E205 works where the object is not): the E203s this
+    /// causes there would send the user to add edges instead of fixing the position.
+    misplaced: HashSet<(usize, &'a str)>,
 }
 
 impl<'a> Checker<'a> {
@@ -97,53 +121,56 @@ impl<'a> Checker<'a> {
 
     fn duplicate_ids(&mut self) {
         let t = self.task;
-        type Ids<'t> = Vec<(&'t str, Span, String)>;
-        let kinds: [(&str, Ids); 5] = [
+        // Paths are built only for the duplicates: this runs over every element.
+        type Ids<'t> = Vec<(&'t str, Span)>;
+        type Kind<'t> = (&'static str, fn(&str) -> String, Ids<'t>);
+        let ids = |it: &mut dyn Iterator<Item = (&'a str, Span)>| -> Ids<'a> { it.collect() };
+        let kinds: [Kind; 5] = [
             (
                 "robot",
-                t.robots
-                    .iter()
-                    .map(|r| (r.id.as_str(), r.loc.attr("id"), path::robot(&r.id)))
-                    .collect(),
+                path::robot,
+                ids(&mut t.robots.iter().map(|r| (r.id.as_str(), r.loc.attr("id")))),
             ),
             (
                 "position",
-                t.positions
+                path::position,
+                ids(&mut t
+                    .positions
                     .iter()
-                    .map(|p| (p.id.as_str(), p.loc.attr("id"), path::position(&p.id)))
-                    .collect(),
+                    .map(|r| (r.id.as_str(), r.loc.attr("id")))),
             ),
             (
                 "object type",
-                t.object_types
+                path::object_type,
+                ids(&mut t
+                    .object_types
                     .iter()
-                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::object_type(&x.id)))
-                    .collect(),
+                    .map(|r| (r.id.as_str(), r.loc.attr("id")))),
             ),
             (
                 "object",
-                t.objects
-                    .iter()
-                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::object(&x.id)))
-                    .collect(),
+                path::object,
+                ids(&mut t.objects.iter().map(|r| (r.id.as_str(), r.loc.attr("id")))),
             ),
             (
                 "operation",
-                t.operations
+                path::operation,
+                ids(&mut t
+                    .operations
                     .iter()
-                    .map(|x| (x.id.as_str(), x.loc.attr("id"), path::operation(&x.id)))
-                    .collect(),
+                    .map(|r| (r.id.as_str(), r.loc.attr("id")))),
             ),
         ];
-        for (kind, items) in kinds {
-            let mut first: HashMap<&str, Span> = HashMap::new();
-            for (id, span, p) in items {
+        for (kind, path_of, items) in kinds {
+            let mut first: HashMap<&str, Span> =
+                HashMap::with_capacity_and_hasher(items.len(), Default::default());
+            for (id, span) in items {
                 if let Some(&earlier) = first.get(id) {
                     self.push(
                         Diagnostic::new(
                             Code::DuplicateId,
                             span,
-                            path::attr(&p, "id"),
+                            path::attr(&path_of(id), "id"),
                             format!("there are two {kind}s with the id `{id}`"),
                         )
                         .with_related(earlier, "the first one is here")
@@ -197,13 +224,13 @@ impl<'a> Checker<'a> {
                     good = false;
                     continue;
                 };
-                let p = path::attr(&path::operation(&op.id), spec.name);
-                let span = op.loc.attr(spec.name);
                 let known = match spec.kind {
                     ParamKind::Object => objects.contains(value),
                     ParamKind::Position => positions.contains(value),
                 };
                 if !known {
+                    let p = path::attr(&path::operation(&op.id), spec.name);
+                    let span = op.loc.attr(spec.name);
                     good = false;
                     match spec.kind {
                         ParamKind::Object => {
@@ -223,14 +250,14 @@ impl<'a> Checker<'a> {
             for (block, name) in [(&op.pre, "pre"), (&op.post, "post")] {
                 let Some(block) = block else { continue };
                 for (cond, &span) in block.conditions.iter().zip(&block.condition_spans) {
-                    let p = format!("{}/{name}/{}", path::operation(&op.id), cond.element());
+                    let p = || format!("{}/{name}/{}", path::operation(&op.id), cond.element());
                     if !positions.contains(cond.position()) {
                         self.unknown(
                             Code::UnknownPosition,
                             "position",
                             cond.position(),
                             span,
-                            path::attr(&p, "position"),
+                            path::attr(&p(), "position"),
                             &positions,
                         );
                     }
@@ -241,7 +268,7 @@ impl<'a> Checker<'a> {
                                 "object type",
                                 object_type,
                                 span,
-                                path::attr(&p, "type"),
+                                path::attr(&p(), "type"),
                                 &types,
                             );
                         }
@@ -262,9 +289,15 @@ impl<'a> Checker<'a> {
         p: String,
         known: &HashSet<&str>,
     ) {
-        let mut d = Diagnostic::new(code, span, p, format!("there is no {kind} `{name}`"));
+        let mut d = Diagnostic::new(
+            code,
+            span,
+            p,
+            format!("there is no {kind} `{}`", crate::read::ellipsize(name, 60)),
+        );
         let mut close: Vec<&&str> = known.iter().filter(|k| near(k, name)).collect();
-        close.sort();
+        // The closest first; ties alphabetically, for stable output.
+        close.sort_by_key(|k| (strsim(&k.to_lowercase(), &name.to_lowercase()), **k));
         d = match close.first() {
             Some(k) => d.with_help(format!("did you mean `{k}`?")),
             None => d.with_help(format!(
@@ -276,19 +309,21 @@ impl<'a> Checker<'a> {
 
     fn edges(&mut self) {
         let index = op_index(self.task);
-        let mut seen: HashSet<(&str, &str)> = HashSet::new();
-        let names: HashSet<&str> = index.keys().copied().collect();
+        let mut seen: HashSet<(&str, &str)> =
+            HashSet::with_capacity_and_hasher(self.task.edges.len(), Default::default());
+        let mut names: Option<HashSet<&str>> = None;
         for e in &self.task.edges {
-            let p = path::edge(&e.from, &e.to);
             for (end, name) in [("from", &e.from), ("to", &e.to)] {
                 if !index.contains_key(name.as_str()) {
+                    let names = names.get_or_insert_with(|| index.keys().copied().collect());
+                    let p = path::edge(&e.from, &e.to);
                     self.unknown(
                         Code::UnknownOperation,
                         "operation",
                         name,
                         e.loc.attr(end),
                         path::attr(&p, end),
-                        &names,
+                        names,
                     );
                 }
             }
@@ -297,7 +332,7 @@ impl<'a> Checker<'a> {
                     Diagnostic::new(
                         Code::DuplicateEdge,
                         e.loc.span,
-                        p,
+                        path::edge(&e.from, &e.to),
                         format!("the edge from `{}` to `{}` is written twice", e.from, e.to),
                     )
                     .with_help("delete one of them"),
@@ -308,7 +343,7 @@ impl<'a> Checker<'a> {
 
     fn cycles(&mut self, graph: &Precedence) {
         let t = self.task;
-        let mut reported: HashSet<Vec<usize>> = HashSet::new();
+        let mut reported: HashSet<Vec<usize>> = HashSet::default();
         for cycle in graph.cycles(50) {
             let mut key = cycle.clone();
             key.sort_unstable();
@@ -348,6 +383,10 @@ impl<'a> Checker<'a> {
             return;
         }
         for p in &t.positions {
+            // Unreadable coordinates are already reported (E006); no distance to judge.
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                continue;
+            }
             let reachable = t.robots.iter().any(|r| match r.reach {
                 None => true,
                 Some(reach) => ((p.x - r.x).powi(2) + (p.y - r.y).powi(2)).sqrt() <= reach,
@@ -400,7 +439,7 @@ impl<'a> Checker<'a> {
                     .map(|s| (o.id.as_str(), *s))
             })
             .collect();
-        let mut size_at: HashMap<&str, f64> = HashMap::new();
+        let mut size_at: HashMap<&str, f64> = HashMap::default();
         let mut note = |pos: &'a str, object: &str| {
             if let Some(&s) = object_size.get(object) {
                 let e = size_at.entry(pos).or_insert(0.0);
@@ -424,9 +463,9 @@ impl<'a> Checker<'a> {
             return;
         }
         // A grid of cells as large as the largest object: only neighbouring cells can clash.
-        let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::default();
         let cell = |x: f64| (x / max).floor() as i64;
-        let mut first_of: HashMap<&str, usize> = HashMap::new();
+        let mut first_of: HashMap<&str, usize> = HashMap::default();
         for (i, p) in t.positions.iter().enumerate() {
             first_of.entry(p.id.as_str()).or_insert(i);
         }
@@ -473,7 +512,7 @@ impl<'a> Checker<'a> {
                     Code::PositionsTooClose,
                     q.loc.span,
                     path::position(&q.id),
-                    format!("positions `{}` and `{}` are {:.3} m apart, closer than the {:.3} m object that lies there", p.id, q.id, d, need),
+                    format!("positions `{}` and `{}` are only {:.3} m apart, but objects {:.3} m wide lie there", p.id, q.id, d, need),
                 )
                 .with_related(p.loc.span, format!("`{}` is here", p.id))
                 .with_help("objects there would touch; move the positions apart"),
@@ -481,9 +520,9 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn object_flow(&mut self, world: &World, refs_ok: &[bool]) {
+    fn object_flow(&mut self, world: &World<'a>, refs_ok: &[bool], uncertain: &HashSet<&str>) {
         let t = self.task;
-        let mut moves: HashMap<&str, Vec<usize>> = HashMap::new();
+        let mut moves: HashMap<&str, Vec<usize>> = HashMap::default();
         for (i, effects) in world.effects.iter().enumerate() {
             if !refs_ok[i] {
                 continue;
@@ -506,7 +545,13 @@ impl<'a> Checker<'a> {
             }
         }
         let mut reach = world.reach.borrow_mut();
+        let mut seen: HashSet<&str> = HashSet::default();
         for obj in &t.objects {
+            // A second object with the same id is reported as E101; judging the moves
+            // against where it lies too would blame the operations for the duplicate.
+            if !seen.insert(obj.id.as_str()) || uncertain.contains(obj.id.as_str()) {
+                continue;
+            }
             let Some(ops) = moves.get_mut(obj.id.as_str()) else {
                 continue;
             };
@@ -518,6 +563,7 @@ impl<'a> Checker<'a> {
                 if k > 0 {
                     let prev = ops[k - 1];
                     if !reach.reaches(prev, i) {
+                        self.explained.insert((prev.min(i), prev.max(i)));
                         let other = &t.operations[prev];
                         self.push(
                             Diagnostic::new(
@@ -537,6 +583,7 @@ impl<'a> Checker<'a> {
                 });
                 if let Some(from) = from {
                     if from != at {
+                        self.misplaced.insert((i, from));
                         let why = match at_from {
                             None => format!("`{}` initially lies at `{at}`", obj.id),
                             Some(p) => format!("`{}` put it at `{at}`", t.operations[p].id),
@@ -571,8 +618,9 @@ impl<'a> Checker<'a> {
     fn ambiguous_positions(&mut self, world: &World, refs_ok: &[bool]) {
         let t = self.task;
         let mut reach = world.reach.borrow_mut();
-        let mut reported: HashSet<(usize, usize)> = HashSet::new();
+        let mut reported: HashSet<(usize, usize)> = HashSet::default();
         for (pos, users) in &world.at_position {
+            let mut candidates: Vec<Pair> = Vec::new();
             for (x, &(a, ka)) in users.iter().enumerate() {
                 for &(b, kb) in &users[x + 1..] {
                     if a == b || !refs_ok[a] || !refs_ok[b] || !conflicting(ka, kb) {
@@ -583,33 +631,89 @@ impl<'a> Checker<'a> {
                     } else {
                         (b, kb, a, ka)
                     };
-                    if reported.contains(&(a, b)) || reach.ordered(a, b) {
+                    if self.explained.contains(&(a, b))
+                        || self.misplaced.contains(&(a, *pos))
+                        || self.misplaced.contains(&(b, *pos))
+                        || reach.ordered(a, b)
+                    {
                         continue;
                     }
-                    reported.insert((a, b));
-                    let (oa, ob) = (&t.operations[a], &t.operations[b]);
-                    self.push(
-                        Diagnostic::new(
-                            Code::AmbiguousPosition,
-                            ob.loc.span,
-                            path::operation(&ob.id),
-                            format!(
-                                "`{}` {} `{pos}` and `{}` {} it, but neither is ordered before the other",
-                                ob.id,
-                                kb.verb(),
-                                oa.id,
-                                ka.verb()
-                            ),
-                        )
-                        .with_related(oa.loc.span, format!("`{}` is here", oa.id))
-                        .with_help(format!("add a precedence edge between `{}` and `{}` so everyone knows which comes first", oa.id, ob.id)),
-                    );
+                    candidates.push((a, ka, b, kb));
                 }
+            }
+            // Two objects that both pass through the position (load, stamp and unload
+            // each) make up to nine unordered pairs, all fixed by one edge. Report one
+            // pair per two objects: the last operation of the object that comes first
+            // with the first operation of the other, which is where the edge goes.
+            let object = |i: usize| {
+                world.effects[i]
+                    .iter()
+                    .find(|e| e.position() == *pos)
+                    .map_or("", |e| e.object())
+            };
+            let mut groups: Vec<((&str, &str), Vec<Pair>)> = Vec::new();
+            for c in candidates {
+                let (oa, ob) = (object(c.0), object(c.2));
+                let key = if oa <= ob { (oa, ob) } else { (ob, oa) };
+                match groups.iter_mut().find(|(k, _)| *k == key) {
+                    Some((_, g)) => g.push(c),
+                    None => groups.push((key, vec![c])),
+                }
+            }
+            for ((o1, o2), group) in groups {
+                let ops_of = |o: &str| -> Vec<usize> {
+                    let mut v: Vec<usize> = group
+                        .iter()
+                        .flat_map(|c| [c.0, c.2])
+                        .filter(|&i| object(i) == o)
+                        .collect();
+                    v.sort_by_key(|&i| reach.rank(i));
+                    v
+                };
+                let (first, second) = (ops_of(o1), ops_of(o2));
+                let (earlier, later) = match (first.first(), second.first()) {
+                    (Some(&f), Some(&s)) if reach.rank(s) < reach.rank(f) => (second, first),
+                    _ => (first, second),
+                };
+                let best = earlier.last().zip(later.first()).and_then(|(&x, &y)| {
+                    group
+                        .iter()
+                        .find(|c| (c.0, c.2) == (x.min(y), x.max(y)))
+                        .copied()
+                });
+                let Some((a, ka, b, kb)) = best.or(group.first().copied()) else {
+                    continue;
+                };
+                if !reported.insert((a, b)) {
+                    continue;
+                }
+                let (oa, ob) = (&t.operations[a], &t.operations[b]);
+                self.push(
+                    Diagnostic::new(
+                        Code::AmbiguousPosition,
+                        ob.loc.span,
+                        path::operation(&ob.id),
+                        format!(
+                            "`{}` {} `{pos}` and `{}` {} it, but neither is ordered before the other",
+                            ob.id,
+                            kb.verb(),
+                            oa.id,
+                            ka.verb()
+                        ),
+                    )
+                    .with_related(oa.loc.span, format!("`{}` is here", oa.id))
+                    .with_help(format!("add a precedence edge between `{}` and `{}` so everyone knows which comes first", oa.id, ob.id)),
+                );
             }
         }
     }
 
-    fn covered_picks_and_stamps(&mut self, world: &World, refs_ok: &[bool]) {
+    fn covered_picks_and_stamps(
+        &mut self,
+        world: &World<'a>,
+        refs_ok: &[bool],
+        uncertain: &HashSet<&str>,
+    ) {
         let t = self.task;
         for (i, effects) in world.effects.iter().enumerate() {
             if !refs_ok[i] {
@@ -617,6 +721,9 @@ impl<'a> Checker<'a> {
             }
             let op = &t.operations[i];
             for e in effects {
+                if uncertain.contains(e.position()) || uncertain.contains(e.object()) {
+                    continue;
+                }
                 match e {
                     Effect::Take { object, from } => {
                         let stack = world.stack_before(i, from);
@@ -637,31 +744,60 @@ impl<'a> Checker<'a> {
                     }
                     Effect::Process { object, at, .. } => {
                         let stack = world.stack_before(i, at);
-                        let problem = match stack.last() {
-                            None => Some(format!(
-                                "no object is expected at `{at}` when `{}` runs",
+                        if stack.last() == Some(object) {
+                            continue;
+                        }
+                        // Where the object is then tells a wrong position from a missing edge.
+                        let place = world.place_before(i, object);
+                        // An operation that brings the object here but is not ordered
+                        // before this one: then the edge is what is missing.
+                        let brings = (0..world.effects.len()).find(|&x| {
+                            x != i
+                                && world.effects[x].iter().any(|e| {
+                                    matches!(e, Effect::Put { object: o, to } if o == object && to == at)
+                                })
+                                && !world.reach.borrow_mut().reaches(x, i)
+                        });
+                        let message = match (stack.last(), place, brings) {
+                            (_, Some(place), Some(x)) if place != *at => format!(
+                                "`{}` works on `{object}` at `{at}`, but `{}`, which brings it there, is not ordered before it",
+                                op.id, t.operations[x].id
+                            ),
+                            (_, Some(place), None) if place != *at => format!(
+                                "`{}` works on `{object}` at `{at}`, but `{object}` is expected at `{place}` then",
                                 op.id
-                            )),
-                            Some(top) if top != object => Some(format!(
+                            ),
+                            (None, _, _) => {
+                                format!("no object is expected at `{at}` when `{}` runs", op.id)
+                            }
+                            (Some(top), _, _) => format!(
                                 "`{}` works on `{object}`, but `{top}` is expected on top at `{at}` then",
                                 op.id
-                            )),
-                            _ => None,
+                            ),
                         };
-                        if let Some(message) = problem {
-                            self.push(
-                                Diagnostic::new(
-                                    Code::StampTarget,
-                                    op.loc.attr("at"),
-                                    path::attr(&path::operation(&op.id), "at"),
-                                    message,
-                                )
-                                .with_help(format!(
-                                    "order `{}` after the operation that puts `{object}` at `{at}`",
-                                    op.id
-                                )),
-                            );
-                        }
+                        let help = match (place, brings) {
+                            (Some(place), Some(x)) if place != *at => format!(
+                                "add a precedence edge from `{}` to `{}`",
+                                t.operations[x].id, op.id
+                            ),
+                            (Some(place), None) if place != *at => {
+                                format!("write at=\"{place}\", where `{object}` lies then")
+                            }
+                            _ => format!(
+                                "order `{}` after the operation that puts `{object}` at `{at}`",
+                                op.id
+                            ),
+                        };
+                        self.misplaced.insert((i, at));
+                        self.push(
+                            Diagnostic::new(
+                                Code::StampTarget,
+                                op.loc.attr("at"),
+                                path::attr(&path::operation(&op.id), "at"),
+                                message,
+                            )
+                            .with_help(help),
+                        );
                     }
                     Effect::Put { .. } => {}
                 }
@@ -692,7 +828,7 @@ impl<'a> Checker<'a> {
                         block.loc.span,
                         format!("{}/{name}", path::operation(&op.id)),
                         format!(
-                            "the <{name}> of `{}` differs from the generated one: it says {}, the model implies {}",
+                            "the <{name}> of `{}` differs from the generated one: the file says {}; the model implies {}",
                             op.id,
                             show(&block.conditions),
                             show(expected)
@@ -704,6 +840,9 @@ impl<'a> Checker<'a> {
         }
     }
 }
+
+/// Two operations (lower index first) and how each uses a position.
+type Pair = (usize, Use, usize, Use);
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Use {
@@ -736,7 +875,17 @@ fn near(a: &str, b: &str) -> bool {
         return true;
     }
     let len = a.chars().count().max(b.chars().count());
-    len > 2 && strsim(&a, &b) <= (len / 4).max(1)
+    len > 2 && (strsim(&a, &b) <= (len / 4).max(1) || same_parts(&a, &b))
+}
+
+/// The same hyphen-separated parts in another order: `lid-1-in` for `lid-in-1`.
+fn same_parts(a: &str, b: &str) -> bool {
+    fn parts(s: &str) -> Vec<&str> {
+        let mut p: Vec<&str> = s.split('-').collect();
+        p.sort_unstable();
+        p
+    }
+    a.contains('-') && parts(a) == parts(b)
 }
 
 fn strsim(a: &str, b: &str) -> usize {
@@ -786,7 +935,7 @@ impl<'a> World<'a> {
                 _ => Vec::new(),
             })
             .collect();
-        let mut position_index: HashMap<&str, usize> = HashMap::new();
+        let mut position_index: HashMap<&str, usize> = HashMap::default();
         let mut at_position: Vec<(&str, Vec<(usize, Use)>)> = Vec::new();
         for &i in order {
             for e in &effects[i] {
@@ -803,7 +952,7 @@ impl<'a> World<'a> {
                 at_position[k].1.push((i, u));
             }
         }
-        let mut initial: HashMap<&str, Vec<&str>> = HashMap::new();
+        let mut initial: HashMap<&str, Vec<&str>> = HashMap::default();
         for o in &task.objects {
             initial
                 .entry(o.at.as_str())
@@ -825,6 +974,33 @@ impl<'a> World<'a> {
             reach: RefCell::new(reach),
             types,
         }
+    }
+
+    /// Where `object` lies right before operation `op` runs: where the last move ordered
+    /// before `op` put it, else where it lies initially. Only called to explain an error.
+    fn place_before(&self, op: usize, object: &str) -> Option<&'a str> {
+        let mut reach = self.reach.borrow_mut();
+        let mut place = self
+            .task
+            .objects
+            .iter()
+            .find(|o| o.id == object)
+            .map(|o| o.at.as_str());
+        let mut last: Option<usize> = None;
+        for (x, effects) in self.effects.iter().enumerate() {
+            for e in effects {
+                if let Effect::Put { object: o, to } = e {
+                    if *o == object
+                        && reach.reaches(x, op)
+                        && last.is_none_or(|l| reach.rank(l) < reach.rank(x))
+                    {
+                        last = Some(x);
+                        place = Some(*to);
+                    }
+                }
+            }
+        }
+        place
     }
 
     /// The stack at a position right before operation `op` runs, bottom first.

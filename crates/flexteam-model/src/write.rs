@@ -35,21 +35,34 @@ pub fn number(v: f64) -> String {
 
 /// One condition element, e.g. `<object-at position="p" type="t"/>`.
 pub fn condition(c: &Condition) -> String {
-    match c {
-        Condition::ObjectAt {
-            position,
-            object_type,
-        } => format!(
-            "<object-at position=\"{}\" type=\"{}\"/>",
-            escape(position),
-            escape(object_type)
-        ),
-        Condition::Empty { position }
-        | Condition::Stamped { position }
-        | Condition::NotStamped { position } => {
-            format!("<{} position=\"{}\"/>", c.element(), escape(position))
-        }
+    let mut s = String::new();
+    push_condition(&mut s, c);
+    s
+}
+
+/// Appends text, escaped for an attribute value; the common case has nothing to escape.
+fn push_escaped(out: &mut String, s: &str) {
+    if s.bytes()
+        .any(|b| matches!(b, b'&' | b'<' | b'>' | b'"' | b'\'' | b'\n' | b'\r' | b'\t'))
+    {
+        out.push_str(&escape(s));
+    } else {
+        out.push_str(s);
     }
+}
+
+fn push_condition(out: &mut String, c: &Condition) {
+    out.push('<');
+    out.push_str(c.element());
+    out.push_str(" position=\"");
+    push_escaped(out, c.position());
+    out.push('"');
+    if let Condition::ObjectAt { object_type, .. } = c {
+        out.push_str(" type=\"");
+        push_escaped(out, object_type);
+        out.push('"');
+    }
+    out.push_str("/>");
 }
 
 /// A `<pre>` or `<post>` block, indented by `indent`, children by `indent + unit`.
@@ -62,14 +75,27 @@ pub fn condition_block(
     newline: &str,
 ) -> String {
     let attr = if overridden { " override=\"true\"" } else { "" };
+    let mut s = String::with_capacity(64 * (conditions.len() + 2));
+    s.push_str(indent);
+    s.push('<');
+    s.push_str(name);
+    s.push_str(attr);
     if conditions.is_empty() {
-        return format!("{indent}<{name}{attr}/>");
+        s.push_str("/>");
+        return s;
     }
-    let mut s = format!("{indent}<{name}{attr}>{newline}");
+    s.push('>');
+    s.push_str(newline);
     for c in conditions {
-        let _ = write!(s, "{indent}{unit}{}{newline}", condition(c));
+        s.push_str(indent);
+        s.push_str(unit);
+        push_condition(&mut s, c);
+        s.push_str(newline);
     }
-    let _ = write!(s, "{indent}</{name}>");
+    s.push_str(indent);
+    s.push_str("</");
+    s.push_str(name);
+    s.push('>');
     s
 }
 

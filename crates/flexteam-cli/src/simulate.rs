@@ -1,0 +1,354 @@
+//! `flexteam simulate`: run a task model in the simulated cell and report who did what, how long it took and what the robot spent its time on.
+//!
+//! Outputs are never silently replaced: an existing `--trace` file, or an `--images`
+//! folder that already holds files, is refused unless `--force` is given.
+
+use crate::{INVALID, UNREADABLE, files, render, stderr, stdout};
+use anyhow::{Context, Result, bail};
+use flexteam_model::Registry;
+use flexteam_sim::{Cell, RunOptions, RunResult, Scenario, Strategy, simulate};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// The task model (XML).
+    task: PathBuf,
+    /// Scenario file (TOML): robots, humans, joins, leaves, breaks, limits.
+    #[arg(long, conflicts_with_all = ["humans", "robots"])]
+    scenario: Option<PathBuf>,
+    /// Without --scenario: this many simulated humans (human-1, ...), present the whole time.
+    #[arg(long, default_value_t = 0)]
+    humans: usize,
+    /// Without --scenario: this many robots (robot-1, ...).
+    #[arg(long, default_value_t = 1)]
+    robots: usize,
+    /// How the robot coordinates: `paper` (the paper's algorithm) or `oracle` (reads the true state: a lower bound).
+    #[arg(long, value_enum, default_value_t = StrategyArg::Paper)]
+    strategy: StrategyArg,
+    /// Seed of the first run (default: the scenario's `seed`, else 1).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Run seeds seed .. seed+N-1, on all cores.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    runs: u64,
+    /// Print {"runs": [...], "summary": {...}} instead of the summary text.
+    #[arg(long)]
+    json: bool,
+    /// Write the run's events as JSON Lines (one run only).
+    #[arg(long, value_name = "FILE.jsonl")]
+    trace: Option<PathBuf>,
+    /// Write every camera image as PNG into this folder (one run only).
+    #[arg(long, value_name = "DIR")]
+    images: Option<PathBuf>,
+    /// Write a self-contained HTML page: a Gantt chart of every agent and the run's figures (one run only).
+    #[arg(long, value_name = "FILE.html")]
+    report: Option<PathBuf>,
+    /// Replace an existing trace file, and images in a folder that is not empty.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum StrategyArg {
+    Paper,
+    Oracle,
+}
+
+impl From<StrategyArg> for Strategy {
+    fn from(s: StrategyArg) -> Strategy {
+        match s {
+            StrategyArg::Paper => Strategy::Paper,
+            StrategyArg::Oracle => Strategy::Oracle,
+        }
+    }
+}
+
+pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
+    let src = files::read_model(&args.task)?;
+    let name = args.task.display().to_string();
+    let model = match flexteam_model::load(&src, registry) {
+        Ok(m) => m,
+        Err(flexteam_model::Error::Invalid(d)) => {
+            stderr(&render::human(
+                &name,
+                &src,
+                &d,
+                std::io::stderr().is_terminal(),
+            ));
+            stderr(&format!(
+                "{}\nnothing simulated: fix the model first (`flexteam check {name}`)\n",
+                render::summary(&name, &d)
+            ));
+            return Ok(INVALID);
+        }
+    };
+    let scenario = match &args.scenario {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read scenario {}", path.display()))?;
+            match Scenario::from_toml(&text) {
+                Ok(s) => s,
+                Err(e) => {
+                    stderr(&format!("error: {}: {e}\n", path.display()));
+                    return Ok(UNREADABLE);
+                }
+            }
+        }
+        None => Scenario::team(args.humans, args.robots),
+    };
+    if args.runs > 1 && (args.trace.is_some() || args.images.is_some() || args.report.is_some()) {
+        bail!(
+            "--trace, --images and --report record a single run; drop --runs, or give --runs 1 with the --seed to record"
+        );
+    }
+    for t in [&args.trace, &args.report].into_iter().flatten() {
+        if t.exists() && !args.force {
+            bail!(
+                "{} already exists; choose another name, or add --force to replace it",
+                t.display()
+            );
+        }
+    }
+    if let Some(dir) = &args.images {
+        prepare_image_dir(dir, args.force)?;
+    }
+    let cell = Cell::new(&model, registry).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let strategy: Strategy = args.strategy.into();
+    let first = args.seed.unwrap_or(scenario.seed);
+    let options = RunOptions {
+        trace: args.trace.is_some() || args.report.is_some(),
+        images: args.images.is_some(),
+        ..RunOptions::default()
+    };
+    let results = run_all(&cell, &scenario, strategy, first, args.runs, &options)?;
+
+    if let (Some(path), Some(r)) = (&args.trace, results.first()) {
+        let mut text = r.trace.join("\n");
+        text.push('\n');
+        files::write_new(path, text.as_bytes(), args.force)?;
+    }
+    if let (Some(dir), Some(r)) = (&args.images, results.first()) {
+        for c in &r.images {
+            let png = flexteam_render::encode_png(&c.image)
+                .map_err(|e| anyhow::anyhow!("image {}: {e}", c.index))?;
+            let file = dir.join(format!("{:05}-{}.png", c.index, c.agent));
+            files::write_atomic(&file, &png)?;
+        }
+    }
+    if let (Some(path), Some(r)) = (&args.report, results.first()) {
+        let mut text = r.trace.join("\n");
+        text.push('\n');
+        let run = serde_json::to_value(&r.report)?;
+        let html = flexteam_report::render_run(&model.task, &model.conditions, &text, &run)
+            .map_err(|e| anyhow::anyhow!("cannot draw the report: {e}"))?;
+        files::write_new(path, html.as_bytes(), args.force)?;
+    }
+    if args.json {
+        let runs: Vec<&flexteam_sim::RunReport> = results.iter().map(|r| &r.report).collect();
+        let reports: Vec<flexteam_sim::RunReport> = runs.iter().map(|r| (*r).clone()).collect();
+        let doc = serde_json::json!({
+            "runs": runs,
+            "summary": flexteam_sim::summary(&reports),
+        });
+        stdout(&format!("{}\n", serde_json::to_string_pretty(&doc)?))?;
+    } else {
+        stdout(&human_summary(&results, &args))?;
+    }
+    Ok(0)
+}
+
+/// An images folder is created if missing; an existing one must be empty unless `force`.
+fn prepare_image_dir(dir: &Path, force: bool) -> Result<()> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            bail!("{} exists and is not a folder", dir.display());
+        }
+        let occupied = std::fs::read_dir(dir)
+            .with_context(|| format!("cannot read {}", dir.display()))?
+            .next()
+            .is_some();
+        if occupied && !force {
+            bail!(
+                "{} is not empty; choose an empty or new folder, or add --force to write into it",
+                dir.display()
+            );
+        }
+    } else {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// Runs the seeds on every core, results in seed order; a progress bar on a terminal.
+fn run_all(
+    cell: &Cell,
+    scenario: &Scenario,
+    strategy: Strategy,
+    first: u64,
+    runs: u64,
+    options: &RunOptions,
+) -> Result<Vec<RunResult>> {
+    let n = runs as usize;
+    let workers = std::thread::available_parallelism()
+        .map(|p| p.get())
+        .unwrap_or(1)
+        .min(n);
+    let bar = (n > 1 && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(runs);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left")
+        {
+            bar.set_style(style);
+        }
+        bar
+    });
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<Result<RunResult, flexteam_sim::SimError>>>> =
+        Mutex::new((0..n).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= n {
+                        break;
+                    }
+                    let seed = first.wrapping_add(i as u64);
+                    let r = simulate(cell, scenario, strategy, seed, options);
+                    if let Ok(mut slots) = slots.lock() {
+                        slots[i] = Some(r);
+                    }
+                    if let Some(b) = &bar {
+                        b.inc(1);
+                    }
+                }
+            });
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let slots = slots
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("a simulation thread failed"))?;
+    let mut out = Vec::with_capacity(n);
+    for (i, r) in slots.into_iter().enumerate() {
+        match r {
+            Some(Ok(r)) => out.push(r),
+            Some(Err(e)) => bail!("seed {}: {e}", first.wrapping_add(i as u64)),
+            None => bail!(
+                "seed {}: the run did not finish",
+                first.wrapping_add(i as u64)
+            ),
+        }
+    }
+    Ok(out)
+}
+
+fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
+    let mut s = String::new();
+    let Some(first) = results.first() else {
+        return s;
+    };
+    let r = &first.report;
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    s.push_str(&format!(
+        "{}: strategy {}, {}, {}\n",
+        r.task,
+        r.strategy,
+        plural(r.robots, "robot"),
+        plural(r.humans, "human")
+    ));
+    if results.len() == 1 {
+        let outcome = if r.completed {
+            format!("completed in {:.1} s", r.makespan_s)
+        } else if r.stalled {
+            format!(
+                "STALLED: no operation completed for a while; stopped at {:.1} s",
+                r.makespan_s
+            )
+        } else {
+            format!("not completed within {:.1} s", r.makespan_s)
+        };
+        s.push_str(&format!("seed {}: {outcome}\n\n", r.seed));
+        s.push_str("who did what:\n");
+        for (agent, n) in &r.done_by.0 {
+            let ops: Vec<&str> = first
+                .done
+                .iter()
+                .filter(|d| &d.agent == agent)
+                .map(|d| d.op.as_str())
+                .collect();
+            s.push_str(&format!("  {agent:<12} {:>3}  {}\n", n, ops.join(", ")));
+        }
+        s.push_str(&format!(
+            "\nsensor operations: {} ({} images), camera travel {:.2} m\n",
+            r.sensor_ops, r.images, r.camera_travel_m
+        ));
+        let t = &r.robot_time_s;
+        s.push_str(&format!(
+            "robot time: executing {:.1} s, sensing {:.1} s, idle {:.1} s\n",
+            t.executing, t.sensing, t.idle
+        ));
+        s.push_str(&format!(
+            "failed dispatches: {}, invalid dispatches: {}\n",
+            r.failed_dispatches, r.invalid_dispatches
+        ));
+        if let Some(p) = &args.trace {
+            s.push_str(&format!("trace written to {}\n", p.display()));
+        }
+        if let Some(p) = &args.images {
+            s.push_str(&format!(
+                "{} images written to {}\n",
+                first.images.len(),
+                p.display()
+            ));
+        }
+        return s;
+    }
+    let reports: Vec<&flexteam_sim::RunReport> = results.iter().map(|r| &r.report).collect();
+    let n = reports.len();
+    let completed = reports.iter().filter(|r| r.completed).count();
+    let stalled = reports.iter().filter(|r| r.stalled).count();
+    s.push_str(&format!(
+        "{n} runs (seeds {}..{}): {completed} completed, {stalled} stalled\n",
+        reports[0].seed,
+        reports[n - 1].seed
+    ));
+    let stat = |f: &dyn Fn(&flexteam_sim::RunReport) -> f64| {
+        let mut xs: Vec<f64> = reports.iter().map(|r| f(r)).collect();
+        xs.sort_by(f64::total_cmp);
+        let median = if n % 2 == 1 {
+            xs[n / 2]
+        } else {
+            (xs[n / 2 - 1] + xs[n / 2]) / 2.0
+        };
+        format!("median {median:.1}, min {:.1}, max {:.1}", xs[0], xs[n - 1])
+    };
+    s.push_str(&format!("makespan s:        {}\n", stat(&|r| r.makespan_s)));
+    s.push_str(&format!(
+        "sensor operations: {}\n",
+        stat(&|r| r.sensor_ops as f64)
+    ));
+    s.push_str(&format!(
+        "robot executing s: {}\n",
+        stat(&|r| r.robot_time_s.executing)
+    ));
+    s.push_str(&format!(
+        "robot sensing s:   {}\n",
+        stat(&|r| r.robot_time_s.sensing)
+    ));
+    s.push_str(&format!(
+        "robot idle s:      {}\n",
+        stat(&|r| r.robot_time_s.idle)
+    ));
+    s.push_str(&format!(
+        "failed dispatches: {} in all, invalid dispatches: {} in all\n",
+        reports.iter().map(|r| r.failed_dispatches).sum::<u64>(),
+        reports.iter().map(|r| r.invalid_dispatches).sum::<u64>()
+    ));
+    s
+}

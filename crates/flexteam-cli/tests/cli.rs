@@ -1,0 +1,454 @@
+//! The `flexteam` binary end to end: conditions (stdout, -o, --in-place), export, new, and rendering regressions.
+//!
+//! Files are written into a fresh temporary folder per test, so that "no temporary file
+//! is left behind" can be checked by listing the folder.
+
+use flexteam_model::{Registry, check_source};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Runs the binary in `dir`; returns exit status, stdout and stderr.
+fn run_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexteam"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run flexteam");
+    (
+        out.status.code().expect("exit status"),
+        String::from_utf8(out.stdout).expect("UTF-8 stdout"),
+        String::from_utf8(out.stderr).expect("UTF-8 stderr"),
+    )
+}
+
+fn flexteam(args: &[&str]) -> (i32, String, String) {
+    run_in(&root(), args)
+}
+
+fn example(name: &str) -> String {
+    std::fs::read_to_string(root().join("examples").join(name)).expect("example")
+}
+
+/// The names in a folder, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn snapshot(name: &str, text: &str) {
+    insta::with_settings!({
+        snapshot_path => "snapshots/cli",
+        prepend_module_to_snapshot => false,
+    }, {
+        insta::assert_snapshot!(name, text);
+    });
+}
+
+const INVALID: &str = r##"<task name="broken" format="1">
+  <workcell><position id="a" x="0.3" y="0.0"/></workcell>
+  <object-types><object-type id="box" color="#ff0000" size="0.05"/></object-types>
+  <objects><object id="o" type="box" at="a"/></objects>
+  <operations>
+    <operation id="move" template="pick-and-place" object="o" from="a" to="b"/>
+  </operations>
+</task>
+"##;
+
+// ---- conditions ----
+
+#[test]
+fn conditions_prints_each_examples_twin() {
+    for name in ["assembly", "palletizing", "stamping"] {
+        let (code, stdout, stderr) = flexteam(&["conditions", &format!("examples/{name}.xml")]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(
+            stdout == example(&format!("{name}.conditions.xml")),
+            "{name}"
+        );
+        assert_eq!(stderr, "");
+    }
+}
+
+#[test]
+fn in_place_rewrites_atomically_and_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("model.xml");
+    std::fs::write(&file, example("palletizing.xml")).expect("write");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o640)).expect("chmod");
+    }
+    let (code, stdout, stderr) = run_in(dir.path(), &["conditions", "model.xml", "--in-place"]);
+    assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
+    assert!(std::fs::read_to_string(&file).expect("read") == example("palletizing.conditions.xml"));
+    assert_eq!(listing(dir.path()), ["model.xml"]);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(&file).expect("meta").permissions().mode();
+        assert_eq!(mode & 0o777, 0o640, "the file's permissions were not kept");
+    }
+    // A second run has nothing to change.
+    let (code, _, _) = run_in(dir.path(), &["conditions", "model.xml", "--in-place"]);
+    assert_eq!(code, 0);
+    assert!(std::fs::read_to_string(&file).expect("read") == example("palletizing.conditions.xml"));
+    assert_eq!(listing(dir.path()), ["model.xml"]);
+}
+
+#[test]
+fn in_place_writes_nothing_for_an_invalid_model() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("broken.xml");
+    std::fs::write(&file, INVALID).expect("write");
+    let (code, stdout, stderr) = run_in(dir.path(), &["conditions", "broken.xml", "--in-place"]);
+    assert_eq!(code, 1);
+    assert_eq!(stdout, "");
+    assert!(stderr.contains("[E105]"), "{stderr}");
+    assert!(stderr.contains("no file written"), "{stderr}");
+    assert_eq!(std::fs::read(&file).expect("read"), INVALID.as_bytes());
+    assert_eq!(listing(dir.path()), ["broken.xml"]);
+}
+
+#[test]
+fn output_refuses_to_replace_an_existing_file_without_force() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("model.xml"), example("stamping.xml")).expect("write");
+    std::fs::write(dir.path().join("out.xml"), "keep me").expect("write");
+    let (code, _, stderr) = run_in(dir.path(), &["conditions", "model.xml", "-o", "out.xml"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("out.xml already exists"), "{stderr}");
+    assert!(stderr.contains("--force"), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("out.xml")).expect("read"),
+        "keep me"
+    );
+    assert_eq!(listing(dir.path()), ["model.xml", "out.xml"]);
+
+    let (code, _, stderr) = run_in(
+        dir.path(),
+        &["conditions", "model.xml", "-o", "out.xml", "--force"],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        std::fs::read_to_string(dir.path().join("out.xml")).expect("read")
+            == example("stamping.conditions.xml")
+    );
+    assert_eq!(listing(dir.path()), ["model.xml", "out.xml"]);
+}
+
+#[test]
+fn output_to_a_new_file_works_and_the_input_is_untouched() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("model.xml"), example("assembly.xml")).expect("write");
+    let (code, stdout, _) = run_in(dir.path(), &["conditions", "model.xml", "-o", "new.xml"]);
+    assert_eq!((code, stdout.as_str()), (0, ""));
+    assert!(
+        std::fs::read_to_string(dir.path().join("new.xml")).expect("read")
+            == example("assembly.conditions.xml")
+    );
+    assert!(
+        std::fs::read_to_string(dir.path().join("model.xml")).expect("read")
+            == example("assembly.xml")
+    );
+    assert_eq!(listing(dir.path()), ["model.xml", "new.xml"]);
+}
+
+#[test]
+fn output_writes_nothing_for_an_invalid_model() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("broken.xml"), INVALID).expect("write");
+    std::fs::write(dir.path().join("old.xml"), "old").expect("write");
+    for out in ["new.xml", "old.xml"] {
+        let (code, _, stderr) = run_in(
+            dir.path(),
+            &["conditions", "broken.xml", "-o", out, "--force"],
+        );
+        assert_eq!(code, 1, "{stderr}");
+    }
+    assert_eq!(listing(dir.path()), ["broken.xml", "old.xml"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("old.xml")).expect("read"),
+        "old"
+    );
+}
+
+#[test]
+fn conditions_options_that_contradict_are_refused() {
+    for args in [
+        &[
+            "conditions",
+            "examples/palletizing.xml",
+            "--in-place",
+            "-o",
+            "x.xml",
+        ][..],
+        &["conditions", "examples/palletizing.xml", "--force"],
+        &["conditions", "examples/no-such-file.xml"],
+    ] {
+        let (code, stdout, _) = flexteam(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert_eq!(stdout, "");
+    }
+}
+
+// ---- export ----
+
+#[test]
+fn export_snapshots() {
+    for to in ["dot", "graphml", "mermaid"] {
+        let (code, stdout, stderr) = flexteam(&["export", "--to", to, "examples/palletizing.xml"]);
+        assert_eq!((code, stderr.as_str()), (0, ""), "{to}");
+        snapshot(&format!("export-palletizing.{to}"), &stdout);
+    }
+}
+
+#[test]
+fn export_graphml_has_operations_plus_start_and_goal() {
+    for name in ["assembly", "palletizing", "stamping"] {
+        let src = example(&format!("{name}.xml"));
+        let task = check_source(&src, &Registry::default())
+            .task
+            .expect("example reads");
+        let ops = task.operations.len();
+        let has_pred = |id: &str| task.edges.iter().any(|e| e.to == id);
+        let has_succ = |id: &str| task.edges.iter().any(|e| e.from == id);
+        let sources = task.operations.iter().filter(|o| !has_pred(&o.id)).count();
+        let sinks = task.operations.iter().filter(|o| !has_succ(&o.id)).count();
+
+        let (code, xml, _) =
+            flexteam(&["export", "--to", "graphml", &format!("examples/{name}.xml")]);
+        assert_eq!(code, 0);
+        let doc = roxmltree::Document::parse(&xml).expect("GraphML is XML");
+        let ns = "http://graphml.graphdrawing.org/xmlns";
+        let nodes: Vec<roxmltree::Node> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((ns, "node")))
+            .collect();
+        let edges: Vec<roxmltree::Node> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((ns, "edge")))
+            .collect();
+        assert_eq!(nodes.len(), ops + 2, "{name}");
+        assert_eq!(edges.len(), task.edges.len() + sources + sinks, "{name}");
+        // Every edge joins declared nodes; start only leaves, goal is only reached.
+        let ids: Vec<&str> = nodes.iter().filter_map(|n| n.attribute("id")).collect();
+        for e in &edges {
+            let (s, t) = (
+                e.attribute("source").expect("source"),
+                e.attribute("target").expect("target"),
+            );
+            assert!(ids.contains(&s) && ids.contains(&t), "{name}: {s} -> {t}");
+            assert_ne!(t, "start");
+            assert_ne!(s, "goal");
+        }
+        assert_eq!(
+            edges
+                .iter()
+                .filter(|e| e.attribute("source") == Some("start"))
+                .count(),
+            sources
+        );
+        assert_eq!(
+            edges
+                .iter()
+                .filter(|e| e.attribute("target") == Some("goal"))
+                .count(),
+            sinks
+        );
+        for op in &task.operations {
+            assert!(ids.contains(&op.id.as_str()), "{name}: {} missing", op.id);
+        }
+    }
+}
+
+#[test]
+fn export_dot_and_mermaid_have_every_edge() {
+    let (_, dot, _) = flexteam(&["export", "--to", "dot", "examples/palletizing.xml"]);
+    // 4 precedence edges, 4 from start, 4 to goal.
+    assert_eq!(dot.matches(" -> ").count(), 12);
+    let (_, mermaid, _) = flexteam(&["export", "--to", "mermaid", "examples/palletizing.xml"]);
+    assert_eq!(mermaid.matches(" --> ").count(), 12);
+    assert!(mermaid.starts_with("flowchart LR\n"));
+}
+
+// ---- new ----
+
+#[test]
+fn new_palletizing_models_check_clean() {
+    for n in [1usize, 4, 30, 200] {
+        for stamp in [false, true] {
+            let bottles = n.to_string();
+            let mut args = vec!["new", "palletizing", "--bottles", &bottles];
+            if stamp {
+                args.push("--stamp");
+            }
+            let (code, xml, stderr) = flexteam(&args);
+            assert_eq!(code, 0, "{stderr}");
+            let report = check_source(&xml, &Registry::default());
+            // No warnings either: the generator lays the cell out 0.10 m apart and, past
+            // the paper's 0.85 m arm (from 10 bottles on), gives the robot the reach the
+            // layout needs, so W301 and W302 never fire.
+            let d: Vec<String> = report
+                .diagnostics
+                .iter()
+                .map(|d| format!("{} {}", d.code, d.message))
+                .collect();
+            assert!(d.is_empty(), "n={n} stamp={stamp}: {d:#?}");
+            let task = report.task.expect("task");
+            assert_eq!(task.operations.len(), if stamp { 3 * n } else { 2 * n });
+            assert_eq!(task.objects.len(), 2 * n);
+            let reach = task.robots[0].reach.expect("reach");
+            if n <= 9 {
+                assert_eq!(reach, 0.85, "n={n}: the paper's arm fits");
+            } else {
+                assert!(reach > 0.85, "n={n}");
+            }
+            // And its conditions can be generated.
+            flexteam_model::conditions::supplement(&xml, &Registry::default()).expect("supplement");
+        }
+    }
+}
+
+#[test]
+fn new_output_file_refuses_to_replace_without_force() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("p.xml"), "mine").expect("write");
+    let (code, _, stderr) = run_in(
+        dir.path(),
+        &["new", "palletizing", "--bottles", "2", "-o", "p.xml"],
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("p.xml")).expect("read"),
+        "mine"
+    );
+    let (code, _, _) = run_in(
+        dir.path(),
+        &[
+            "new",
+            "palletizing",
+            "--bottles",
+            "2",
+            "-o",
+            "p.xml",
+            "--force",
+        ],
+    );
+    assert_eq!(code, 0);
+    let (code, stdout, _) = run_in(dir.path(), &["check", "p.xml"]);
+    assert_eq!((code, stdout.as_str()), (0, "p.xml: valid\n"));
+    assert_eq!(listing(dir.path()), ["p.xml"]);
+}
+
+#[test]
+fn new_without_a_generator_lists_them() {
+    let (code, stdout, _) = flexteam(&["new"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("palletizing"), "{stdout}");
+    assert!(stdout.contains("flexteam new palletizing --bottles N [--stamp]"));
+}
+
+// ---- rendering regressions ----
+
+/// Regression: the E010 span was measured on the text with its entities replaced, so
+/// it could end inside a multi-byte character, and ariadne panicked (exit 101).
+#[test]
+fn text_with_entities_and_accents_is_reported_not_a_crash() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let src = "<task name=\"t\" format=\"1\"><workcell>ab&lt;ééé</workcell><object-types/><objects/><operations/></task>";
+    std::fs::write(dir.path().join("t.xml"), src).expect("write");
+    let (code, stdout, stderr) = run_in(dir.path(), &["check", "t.xml"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stdout.contains("unexpected text `ab<ééé` inside <workcell>"),
+        "{stdout}"
+    );
+    // The underline covers the text as written: 14 characters, `ab&lt;ééé`.
+    assert!(
+        stdout.contains(&format!("│{}{}", " ".repeat(37), "─".repeat(4))),
+        "{stdout}"
+    );
+}
+
+/// Regression: an XML error at a multi-byte character got a one-byte span (a crash in
+/// rendering), and its message showed the byte as Latin-1 (`Ã` for `é`).
+#[test]
+fn xml_error_at_an_accented_character_is_reported_not_a_crash() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let src = "<task name=\"t\" format=\"1\"><workcell><position id=\"a\" x=é/></workcell></task>";
+    std::fs::write(dir.path().join("t.xml"), src).expect("write");
+    let (code, stdout, stderr) = run_in(dir.path(), &["check", "t.xml"]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stdout.contains("not start with 'é'"), "{stdout}");
+    assert!(!stdout.contains('Ã'), "{stdout}");
+}
+
+/// Regression: the human renderer indexed the whole source once per diagnostic, so a
+/// large model with many errors took minutes (2,000 errors in a 1 MB file: 5.5 min).
+#[test]
+fn thousands_of_errors_render_quickly() {
+    let (_, xml, _) = flexteam(&["new", "palletizing", "--bottles", "2000"]);
+    // Without its edges every lid is unordered with its bottle: one E203 per pallet place.
+    let xml: String = xml
+        .lines()
+        .filter(|l| !l.contains("<edge "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("big.xml"), xml).expect("write");
+    let start = std::time::Instant::now();
+    let (code, stdout, _) = run_in(dir.path(), &["check", "big.xml"]);
+    let took = start.elapsed();
+    assert_eq!(code, 1);
+    assert!(stdout.ends_with("big.xml: invalid: 2000 errors, 0 warnings\n"));
+    assert!(took.as_secs() < 60, "took {took:?}");
+}
+
+/// Regression: a 20,000-character line was quoted in full, with two underline rows as
+/// long; a line that long is now named, not shown.
+#[test]
+fn huge_lines_are_not_quoted() {
+    let (_, stdout, _) = flexteam(&["check", "tests/bad-models/huge-attribute-value.xml"]);
+    assert!(stdout.len() < 2_000, "{} bytes", stdout.len());
+    assert!(stdout.contains("too long to show"));
+}
+
+#[test]
+fn byte_order_mark_does_not_shift_columns() {
+    let (_, stdout, _) = flexteam(&["check", "--format", "json", "tests/bad-models/utf8-bom.xml"]);
+    let items: Vec<serde_json::Value> = serde_json::from_str(&stdout).expect("json");
+    assert_eq!(
+        (items[0]["line"].as_u64(), items[0]["column"].as_u64()),
+        (Some(16), Some(3))
+    );
+}
+
+#[test]
+fn crlf_does_not_shift_columns() {
+    let (_, stdout, _) = flexteam(&[
+        "check",
+        "--format",
+        "json",
+        "tests/bad-models/crlf-line-endings.xml",
+    ]);
+    let items: Vec<serde_json::Value> = serde_json::from_str(&stdout).expect("json");
+    let src = std::fs::read_to_string(root().join("tests/bad-models/crlf-line-endings.xml"))
+        .expect("read");
+    let line = src.lines().nth(31).expect("line 32");
+    let col = line.find("lid-in-3").expect("lid-in-3") + 1;
+    assert_eq!(items[1]["code"], "E105");
+    assert_eq!(
+        (items[1]["line"].as_u64(), items[1]["column"].as_u64()),
+        (Some(32), Some(col as u64))
+    );
+}

@@ -1,0 +1,907 @@
+//! Strategy `memory`: the paper's coordination with a world model that remembers and forgets, view planning, verified dispatches, chain inference, failure handling and smarter selection (execution.md's six points).
+//!
+//! Every decision starts from the beliefs ([`crate::world_model`]) and ends in one command:
+//!
+//! 1. **Absorb.** New observations update the beliefs of every position an image showed
+//!    (the robot asks perception for every task position in the field of view, not only
+//!    the ones it needs). An operation whose postconditions are seen fulfilled, where that
+//!    proves it done ([`crate::evidence`]), is completed, and so are all its ancestors:
+//!    the precedence graph says they were done first. This is also how a chain a human
+//!    ran behind the robot's back (bottle, then lid on it) is caught up: the lid on top
+//!    proves both.
+//! 2. **Classify** the frontier (I1, then I2) from fresh beliefs: *active* (preconditions
+//!    believed fulfilled), *blocked* (one believed false: in progress by someone else, so
+//!    in I2, and its places count as human activity), or *unknown* (something to look at).
+//!    An operation blocked for a while also has its descendants' postconditions looked at.
+//! 3. **Act.** The best active operation ([`Memory::score`]: believed ready, on the critical
+//!    path, far from where humans were last seen working, of a kind the humans leave to the
+//!    robot, the model's capability weight, the paper's branch bias, no extra image
+//!    needed) is dispatched if verified ([`Memory::verified`]), else the images verifying
+//!    it are taken. Without an active one, the planner ([`crate::views`]) covers what is
+//!    unknown or due for another look with few images; with nothing due, the robot waits
+//!    until the first belief goes stale (or the world changes) instead of burning images.
+//!
+//! **Safety.** The conditions at the position the operation starts at (the grasp, or the
+//! stamp) must be seen fulfilled in an image at most [`MemoryConfig::verify_max_age_s`]
+//! old, 0 by default: the dispatch is issued at the instant of that image, and since a
+//! human's reach shows as a hand there and a grasp removes the object, nobody can have
+//! started the operation unseen. Its other preconditions are at positions only this
+//! operation touches from the moment its predecessors are done (the model checker
+//! refuses two unordered operations at one position), and the operation's first step is
+//! at the grasp position, so they cannot change before anyone starts it: they must have
+//! been seen fulfilled after the predecessors were known done, and still be fresh. With
+//! [`MemoryConfig::verify_all_in_sweep`] every precondition is instead seen in the run of
+//! images taken right before the dispatch (the grasp image last).
+//!
+//! **Failures.** A failed dispatch forgets what was believed at the operation's places,
+//! so S and R are looked at again before any retry; after
+//! [`MemoryConfig::max_failures`] failures on one operation it is reported
+//! ([`Note::GaveUp`]) and left to the humans in I2.
+
+use crate::EngineError;
+use crate::plan::{Plan, Point, RobotSpec};
+use crate::port::{Command, Feedback, How, Note, Observation, Outcome, SensorOp};
+use crate::progress::Progress;
+use crate::strategy::{Coordinator, Strategy};
+use crate::views::{self, Fov};
+use crate::world_model::{AgeingPolicy, Source, Tri, WorldModel};
+use flexteam_model::Condition;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+#[cfg(test)]
+mod tests;
+
+/// The knobs of `memory`; the defaults are the product's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemoryConfig {
+    pub ageing: AgeingPolicy,
+    /// The usable part of one camera image.
+    pub fov: Fov,
+    /// The oldest the image showing the grasp position may be at the dispatch, seconds.
+    /// 0: the dispatch is issued at the instant of that image.
+    pub verify_max_age_s: f64,
+    /// Every precondition (not only the grasp position's) must be seen in the images
+    /// taken back to back right before the dispatch.
+    pub verify_all_in_sweep: bool,
+    /// Start with the model's initial state as beliefs (seen at time 0, ageing like any
+    /// other), so that the first dispatch needs only its grasp image: the cell is set up
+    /// as the model says, the paper's assumption too. The grasp position is still always
+    /// verified by an image.
+    pub trust_initial_state: bool,
+    /// Failed dispatches of one operation before it is left to the humans.
+    pub max_failures: u32,
+    /// How long an operation must look stuck (preconditions and postconditions false)
+    /// before its descendants' postconditions are looked for, seconds.
+    pub probe_after_s: f64,
+    /// How many levels of descendants are looked for.
+    pub probe_depth: usize,
+    /// After a hand was seen at a position, do not look there again for this long (it
+    /// would show the hand again), seconds.
+    pub hand_backoff_s: f64,
+    /// Bounds of a wait when nothing is due, seconds.
+    pub min_wait_s: f64,
+    pub max_wait_s: f64,
+    /// Arm speed assumed for travel costs in selection, m/s.
+    pub speed_hint: f64,
+    /// Frontier operations considered per decision (from I1, then from I2).
+    pub max_candidates: usize,
+    /// Selection weights (see [`Memory::score`]), in seconds of robot time.
+    pub weights: Weights,
+}
+
+/// What each preference is worth in [`Memory::score`], seconds of travel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Weights {
+    /// Per operation on the longest path from this one to the goal.
+    pub critical: f64,
+    /// At a position a human works at (falling to 0 at twice the "near" distance).
+    pub near_human: f64,
+    /// Times the share of operations of this kind the humans were seen doing.
+    pub human_kind: f64,
+    /// A successor of the operation completed last (the paper's branch bias).
+    pub branch: f64,
+    /// Verified already: no image needed before the dispatch.
+    pub verified: f64,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights {
+            critical: 0.5,
+            near_human: 3.0,
+            human_kind: 2.0,
+            branch: 0.5,
+            verified: 2.0,
+        }
+    }
+}
+
+impl Default for MemoryConfig {
+    fn default() -> Self {
+        MemoryConfig {
+            ageing: AgeingPolicy::default(),
+            fov: Fov::default(),
+            verify_max_age_s: 0.0,
+            verify_all_in_sweep: false,
+            trust_initial_state: true,
+            max_failures: 3,
+            probe_after_s: 3.0,
+            probe_depth: 3,
+            hand_backoff_s: 1.0,
+            min_wait_s: 0.25,
+            max_wait_s: 5.0,
+            speed_hint: 0.5,
+            max_candidates: 64,
+            weights: Weights::default(),
+        }
+    }
+}
+
+#[derive(Debug)]
+enum State {
+    Ready,
+    /// An image is being taken at this pose.
+    Sensing {
+        pose: Point,
+    },
+    Executing {
+        op: usize,
+    },
+    Waiting,
+    Finished,
+}
+
+/// What a decision found about one frontier operation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Status {
+    Active,
+    Blocked,
+    Unknown,
+}
+
+/// The `memory` coordination agent for one robot.
+#[derive(Debug)]
+pub struct Memory {
+    plan: Arc<Plan>,
+    robot: RobotSpec,
+    cfg: MemoryConfig,
+    progress: Progress,
+    world: WorldModel,
+    /// Per position: the operations whose conditions or places mention it.
+    ops_at: Vec<Vec<usize>>,
+    /// Per operation: the position its first effect works at (grasp or stamp).
+    grasp: Vec<Option<usize>>,
+    /// Per operation: the positions of its places, and whether the robot reaches them all.
+    places: Vec<Vec<usize>>,
+    reachable: Vec<bool>,
+    /// Per operation: operations on the longest path from it to the goal, itself included.
+    critical: Vec<u32>,
+    /// Per operation: its index in a topological order.
+    rank: Vec<usize>,
+    /// Per operation: when all its predecessors were known completed.
+    ready_at: Vec<f64>,
+    /// Per operation: since when it looks in progress by someone else.
+    blocked_since: Vec<Option<f64>>,
+    failures: Vec<u32>,
+    given_up: Vec<bool>,
+    /// Per position: the last time a hand (`unknown`) was seen there.
+    hand_at: Vec<Option<f64>>,
+    /// Start of the current run of back-to-back images (reset by any other command).
+    sweep_start: Option<f64>,
+    /// The rest of the current monitoring tour (camera poses), dropped when the robot acts.
+    tour: Vec<Point>,
+    arm: Point,
+    last_completed: Option<usize>,
+    /// Per kind of operation (template and object type): (done by others, by this robot).
+    kinds: HashMap<String, (u32, u32)>,
+    state: State,
+    t: f64,
+    notes: Vec<Note>,
+}
+
+impl Memory {
+    pub fn new(plan: Arc<Plan>, robot: RobotSpec) -> Memory {
+        Memory::with_config(plan, robot, MemoryConfig::default())
+    }
+
+    pub fn with_config(plan: Arc<Plan>, robot: RobotSpec, cfg: MemoryConfig) -> Memory {
+        let n = plan.len();
+        // The positions the task mentions, in first-mention order (deterministic).
+        let mut ids: Vec<String> = Vec::new();
+        let mut seen: HashMap<String, usize> = HashMap::new();
+        let mut mention = |id: &str, ids: &mut Vec<String>| -> Option<usize> {
+            if let Some(&i) = seen.get(id) {
+                return Some(i);
+            }
+            plan.position(id)?;
+            seen.insert(id.to_string(), ids.len());
+            ids.push(id.to_string());
+            Some(ids.len() - 1)
+        };
+        let mut places = Vec::with_capacity(n);
+        let mut per_op: Vec<Vec<usize>> = Vec::with_capacity(n);
+        for op in &plan.ops {
+            let own: Vec<usize> = op
+                .places
+                .iter()
+                .filter_map(|p| mention(p, &mut ids))
+                .collect();
+            let mut all = own.clone();
+            for c in op.pre.iter().chain(&op.post) {
+                if let Some(p) = mention(c.position(), &mut ids)
+                    && !all.contains(&p)
+                {
+                    all.push(p);
+                }
+            }
+            places.push(own);
+            per_op.push(all);
+        }
+        let positions: Vec<(String, Point)> = ids
+            .into_iter()
+            .map(|id| {
+                let at = plan.position(&id).unwrap_or_default();
+                (id, at)
+            })
+            .collect();
+        let world = WorldModel::new(positions, cfg.ageing.clone());
+        let mut ops_at = vec![Vec::new(); world.len()];
+        for (o, ps) in per_op.iter().enumerate() {
+            for &p in ps {
+                ops_at[p].push(o);
+            }
+        }
+        let grasp = places.iter().map(|ps| ps.first().copied()).collect();
+        let reachable = places
+            .iter()
+            .map(|ps| ps.iter().all(|&p| robot.reaches(world.point(p))))
+            .collect();
+        let (rank, critical) = order_and_critical(&plan);
+        let mut world = world;
+        if cfg.trust_initial_state {
+            // Before anything ran, an operation without predecessors finds its positions
+            // in the initial state, which its preconditions describe (nothing is stamped).
+            for op in plan.ops.iter().filter(|o| o.pred.is_empty()) {
+                for c in &op.pre {
+                    let seen = match c {
+                        Condition::ObjectAt { object_type, .. } => Observation::Object {
+                            object_type: object_type.clone(),
+                            stamped: false,
+                        },
+                        Condition::Empty { .. } => Observation::Empty,
+                        _ => continue,
+                    };
+                    if let Some(p) = world.index(c.position()) {
+                        world.assume(p, seen, 0.0);
+                    }
+                }
+            }
+        }
+        Memory {
+            progress: Progress::new(&plan),
+            ops_at,
+            grasp,
+            places,
+            reachable,
+            critical,
+            rank,
+            ready_at: vec![0.0; n],
+            blocked_since: vec![None; n],
+            failures: vec![0; n],
+            given_up: vec![false; n],
+            hand_at: vec![None; world.len()],
+            sweep_start: None,
+            tour: Vec::new(),
+            arm: robot.base,
+            last_completed: None,
+            kinds: HashMap::new(),
+            state: State::Ready,
+            t: 0.0,
+            notes: Vec::new(),
+            world,
+            plan,
+            robot,
+            cfg,
+        }
+    }
+
+    pub fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    pub fn world(&self) -> &WorldModel {
+        &self.world
+    }
+
+    pub fn config(&self) -> &MemoryConfig {
+        &self.cfg
+    }
+
+    fn kind(&self, op: usize) -> String {
+        let o = &self.plan.ops[op];
+        format!("{}/{}", o.template, o.object_type.as_deref().unwrap_or(""))
+    }
+
+    /// Completes `op` and, first, every ancestor not completed yet (in topological order).
+    fn complete_with_ancestors(&mut self, op: usize, how: How, t: f64, work: &mut Vec<usize>) {
+        let mut todo = vec![op];
+        let mut found: Vec<usize> = Vec::new();
+        while let Some(o) = todo.pop() {
+            if self.progress.is_completed(o) || found.contains(&o) {
+                continue;
+            }
+            found.push(o);
+            todo.extend(self.plan.ops[o].pred.iter().copied());
+        }
+        found.sort_by_key(|&o| self.rank[o]);
+        for o in found {
+            let how = if o == op { how } else { How::Observed };
+            self.complete(o, how, t, work);
+        }
+    }
+
+    fn complete(&mut self, op: usize, how: How, t: f64, work: &mut Vec<usize>) {
+        if self.progress.is_completed(op) {
+            return;
+        }
+        let added = self.progress.complete(&self.plan, op, how, t);
+        self.blocked_since[op] = None;
+        self.last_completed = Some(op);
+        let key = self.kind(op);
+        let entry = self.kinds.entry(key).or_insert((0, 0));
+        match how {
+            How::Observed => entry.0 += 1,
+            How::Executed => entry.1 += 1,
+        }
+        for s in added {
+            self.ready_at[s] = t;
+            work.push(s);
+        }
+    }
+
+    /// Whether the beliefs prove `op` done (see [`crate::evidence`]).
+    fn seen_done(&self, op: usize) -> bool {
+        let info = &self.plan.ops[op];
+        if info.post.is_empty() {
+            return false;
+        }
+        let mut oldest = f64::INFINITY;
+        for c in &info.post {
+            match self.world.last_seen(c) {
+                Some((true, b)) => oldest = oldest.min(b.t),
+                _ => return false,
+            }
+        }
+        let ready = self.progress.in_i1(op) || self.progress.in_i2(op);
+        info.evidence.always || (info.evidence.when_ready && ready && oldest >= self.ready_at[op])
+    }
+
+    /// Completes whatever the beliefs at `changed` positions prove done, and catches up
+    /// on the successors this makes ready.
+    fn absorb(&mut self, changed: &[usize], t: f64) {
+        let mut work: Vec<usize> = Vec::new();
+        for &p in changed {
+            work.extend(self.ops_at[p].iter().copied());
+        }
+        // Every op enters `work` a bounded number of times (once per change at one of its
+        // positions, once when it becomes ready), so this ends.
+        while let Some(o) = work.pop() {
+            if self.progress.is_completed(o) || !self.seen_done(o) {
+                continue;
+            }
+            self.complete_with_ancestors(o, How::Observed, t, &mut work);
+        }
+    }
+
+    fn observe(&mut self, seen: Vec<(String, Observation)>, t: f64) {
+        let mut changed = Vec::with_capacity(seen.len());
+        for (id, obs) in seen {
+            let Some(p) = self.world.index(&id) else {
+                continue;
+            };
+            if obs == Observation::Unknown {
+                self.hand_at[p] = Some(t);
+            }
+            self.world.observe(p, obs, t);
+            changed.push(p);
+        }
+        self.absorb(&changed, t);
+    }
+
+    /// What the robot knows after executing `op` itself: its postconditions hold, and what
+    /// it took away from elsewhere is unknown until seen.
+    fn executed(&mut self, op: usize, t: f64) {
+        let info = self.plan.ops[op].clone();
+        let moved_stamped = self.grasp[op]
+            .and_then(|g| self.world.belief(g))
+            .map(|b| matches!(b.seen, Observation::Object { stamped: true, .. }))
+            .unwrap_or(false);
+        let mut set: Vec<usize> = Vec::new();
+        for c in &info.post {
+            let Some(p) = self.world.index(c.position()) else {
+                continue;
+            };
+            let before = self.world.belief(p).map(|b| b.seen.clone());
+            let now = match c {
+                Condition::ObjectAt { object_type, .. } => Some(Observation::Object {
+                    object_type: object_type.clone(),
+                    stamped: moved_stamped
+                        && info.places.first().map(String::as_str) != Some(c.position()),
+                }),
+                Condition::Empty { .. } => Some(Observation::Empty),
+                Condition::Stamped { .. } => match before {
+                    Some(Observation::Object { object_type, .. }) => Some(Observation::Object {
+                        object_type,
+                        stamped: true,
+                    }),
+                    _ => None,
+                },
+                Condition::NotStamped { .. } => None,
+            };
+            match now {
+                Some(obs) => {
+                    self.world.assume(p, obs, t);
+                    set.push(p);
+                }
+                None => self.world.forget(p),
+            }
+        }
+        for &p in &self.places[op].clone() {
+            if !set.contains(&p) {
+                self.world.forget(p);
+            }
+        }
+        let mut work = Vec::new();
+        self.complete(op, How::Executed, t, &mut work);
+        self.absorb(&set, t);
+        let mut more = Vec::new();
+        for s in work {
+            if !self.progress.is_completed(s) && self.seen_done(s) {
+                self.complete_with_ancestors(s, How::Observed, t, &mut more);
+            }
+        }
+    }
+
+    fn failed(&mut self, op: usize, reason: String, t: f64) {
+        self.failures[op] += 1;
+        // What was believed there was wrong: look again before anything else is decided.
+        for &p in &self.places[op].clone() {
+            self.world.forget(p);
+        }
+        if self.failures[op] >= self.cfg.max_failures && !self.given_up[op] {
+            self.given_up[op] = true;
+            self.notes.push(Note::GaveUp {
+                t,
+                op,
+                failures: self.failures[op],
+                reason,
+            });
+            if !self.progress.in_i2(op) {
+                self.progress.defer(op, t);
+            }
+        }
+    }
+
+    fn dispatchable(&self, op: usize) -> bool {
+        self.reachable[op] && !self.given_up[op]
+    }
+
+    /// Whether a position is worth an image now: its belief is stale and no hand was seen
+    /// there just now (it would show the hand again).
+    fn due(&self, p: usize, now: f64) -> bool {
+        !self.world.is_fresh(p, now)
+            && self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
+    }
+
+    /// When a position becomes due (for the wait).
+    fn due_at(&self, p: usize, now: f64) -> f64 {
+        let stale = self.world.stale_at(p, now);
+        let hand = self.hand_at[p].map_or(now, |h| h + self.cfg.hand_backoff_s);
+        stale.max(hand)
+    }
+
+    /// When a descendant's postcondition position is worth another look for a stuck
+    /// operation: once per probe interval, whatever the belief's freshness (a chain done
+    /// behind the robot's back changes places the robot has no reason to think busy).
+    fn probe_due_at(&self, p: usize, now: f64) -> f64 {
+        let seen = self
+            .world
+            .belief(p)
+            .map_or(f64::NEG_INFINITY, |b| b.t + self.cfg.probe_after_s);
+        let hand = self.hand_at[p].map_or(now, |h| h + self.cfg.hand_backoff_s);
+        seen.max(hand)
+    }
+
+    fn status(&self, op: usize, now: f64) -> Status {
+        match self.world.all(&self.plan.ops[op].pre, now) {
+            Tri::True => Status::Active,
+            Tri::False => Status::Blocked,
+            Tri::Unknown => Status::Unknown,
+        }
+    }
+
+    /// Whether `op` may be dispatched now; see the module documentation ("Safety").
+    pub fn verified(&self, op: usize, now: f64) -> bool {
+        let info = &self.plan.ops[op];
+        let grasp = self.grasp[op];
+        if grasp.is_none() {
+            return false;
+        }
+        info.pre.iter().all(|c| {
+            let Some(p) = self.world.index(c.position()) else {
+                return false;
+            };
+            let Some(b) = self.world.belief(p) else {
+                return false;
+            };
+            if !b.seen.fulfils(c) || self.hand_at[p].is_some_and(|h| h >= b.t) {
+                return false;
+            }
+            let in_sweep = b.source == Source::Image
+                && self.sweep_start.is_some_and(|s| b.t >= s)
+                && self.world.is_fresh(p, now);
+            if Some(p) == grasp {
+                b.source == Source::Image && now - b.t <= self.cfg.verify_max_age_s
+            } else if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
+                in_sweep
+            } else {
+                b.t >= self.ready_at[op] && self.world.is_fresh(p, now)
+            }
+        })
+    }
+
+    /// Positions whose beliefs do not yet satisfy [`Memory::verified`] for `op`, grasp last.
+    fn to_verify(&self, op: usize, now: f64) -> Vec<usize> {
+        let grasp = self.grasp[op];
+        let mut out: Vec<usize> = Vec::new();
+        for c in &self.plan.ops[op].pre {
+            let Some(p) = self.world.index(c.position()) else {
+                continue;
+            };
+            if Some(p) == grasp || out.contains(&p) {
+                continue;
+            }
+            let ok = self.world.belief(p).is_some_and(|b| {
+                let in_sweep = b.source == Source::Image
+                    && self.sweep_start.is_some_and(|s| b.t >= s)
+                    && self.world.is_fresh(p, now);
+                if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
+                    in_sweep
+                } else {
+                    b.t >= self.ready_at[op] && self.world.is_fresh(p, now)
+                }
+            });
+            if !ok {
+                out.push(p);
+            }
+        }
+        out.extend(grasp);
+        out
+    }
+
+    /// How much the robot wants to do `op` now, in seconds of robot time (higher is better):
+    /// the critical path (times the model's capability weight) minus the travel to it,
+    /// minus being where humans work, minus being of a kind the humans were seen doing,
+    /// plus the branch bias, plus being verified already.
+    pub fn score(&self, op: usize, now: f64) -> f64 {
+        let w = &self.cfg.weights;
+        let info = &self.plan.ops[op];
+        let at = self.grasp[op].map_or(self.arm, |g| self.world.point(g));
+        let travel = self.arm.distance(at) / self.cfg.speed_hint.max(1e-3);
+        let near = self.places[op]
+            .iter()
+            .filter_map(|&p| self.world.nearest_recent_activity(self.world.point(p), now))
+            .fold(f64::INFINITY, f64::min);
+        let reach = 2.0 * self.cfg.ageing.near_m;
+        let near_pen = if near < reach {
+            w.near_human * (1.0 - near / reach)
+        } else {
+            0.0
+        };
+        let (others, mine) = self.kinds.get(&self.kind(op)).copied().unwrap_or((0, 0));
+        let human_share = f64::from(others) / f64::from(others + mine + 1);
+        let branch = self
+            .last_completed
+            .is_some_and(|l| self.plan.ops[l].succ.contains(&op));
+        info.capability * w.critical * f64::from(self.critical[op])
+            - travel
+            - near_pen
+            - w.human_kind * human_share
+            + if branch { w.branch } else { 0.0 }
+            + if self.verified(op, now) {
+                w.verified
+            } else {
+                0.0
+            }
+    }
+
+    /// The next image of a plan covering `targets`; `last` (if given) is covered by the
+    /// final image of the plan (the verification image must be the one right before the
+    /// dispatch).
+    fn view(&self, targets: &[usize], last: Option<usize>) -> Option<SensorOp> {
+        if targets.is_empty() {
+            return None;
+        }
+        let points: Vec<Point> = targets.iter().map(|&p| self.world.point(p)).collect();
+        let mut plan = views::plan(&points, self.arm, &self.cfg.fov, &self.robot);
+        if let Some(g) = last.and_then(|g| targets.iter().position(|&p| p == g)) {
+            if plan.len() == 1 && plan[0].covers == [g] {
+                // Alone: centred on the grasp position, where the arm goes next anyway.
+                plan[0].pose = self.robot.camera_over(points[g]);
+            }
+            if let Some(i) = plan.iter().position(|v| v.covers.contains(&g)) {
+                let v = plan.remove(i);
+                plan.push(v);
+            }
+        }
+        let first = plan.first()?;
+        Some(self.sensor_op(first.pose))
+    }
+
+    /// The poses of a tour covering `targets`, nearest first; `None` if none shows any.
+    fn tour_for(&self, targets: &[usize]) -> Option<Vec<Point>> {
+        let points: Vec<Point> = targets.iter().map(|&p| self.world.point(p)).collect();
+        let plan = views::plan(&points, self.arm, &self.cfg.fov, &self.robot);
+        (!plan.is_empty()).then(|| plan.into_iter().map(|v| v.pose).collect())
+    }
+
+    /// An image at `pose`, asking perception for every task position it shows.
+    fn sensor_op(&self, pose: Point) -> SensorOp {
+        let positions = (0..self.world.len())
+            .filter(|&p| self.cfg.fov.covers(pose, self.world.point(p)))
+            .map(|p| self.world.id(p).to_string())
+            .collect();
+        SensorOp {
+            camera: pose,
+            positions,
+        }
+    }
+
+    /// Descendants of `op` (up to the probe depth) whose postconditions would prove it done.
+    fn probes(&self, op: usize) -> Vec<usize> {
+        let mut level = self.plan.ops[op].succ.clone();
+        let mut found: Vec<usize> = Vec::new();
+        for _ in 0..self.cfg.probe_depth {
+            let mut next = Vec::new();
+            for d in level {
+                if found.contains(&d) || self.progress.is_completed(d) {
+                    continue;
+                }
+                found.push(d);
+                next.extend(self.plan.ops[d].succ.iter().copied());
+            }
+            level = next;
+        }
+        found.retain(|&d| self.plan.ops[d].evidence.always);
+        found
+    }
+
+    fn decide(&mut self) -> Command {
+        let now = self.t;
+        self.world.prune(now);
+        if self.progress.all_completed() {
+            self.state = State::Finished;
+            return Command::Finished;
+        }
+        let cap = self.cfg.max_candidates.max(1);
+        let mut frontier: Vec<usize> = self.progress.i1().take(cap).collect();
+        frontier.extend(self.progress.i2().take(cap));
+        let mut active: Vec<usize> = Vec::new();
+        // Positions to look at, most wanted first (by the best score of an op needing it).
+        let mut look: Vec<(usize, f64)> = Vec::new();
+        let want = |p: usize, value: f64, look: &mut Vec<(usize, f64)>| match look
+            .iter_mut()
+            .find(|(q, _)| *q == p)
+        {
+            Some(e) => e.1 = e.1.max(value),
+            None => look.push((p, value)),
+        };
+        let mut next_due = f64::INFINITY;
+        for &o in &frontier {
+            let status = self.status(o, now);
+            let value = f64::from(self.critical[o]);
+            match status {
+                Status::Active => {
+                    self.blocked_since[o] = None;
+                    if self.progress.in_i2(o) && !self.given_up[o] {
+                        self.progress.retry(o, now);
+                    }
+                    if self.dispatchable(o) {
+                        active.push(o);
+                        continue;
+                    }
+                }
+                Status::Blocked => {
+                    if self.progress.in_i1(o) {
+                        self.progress.defer(o, now);
+                    }
+                    let since = *self.blocked_since[o].get_or_insert(now);
+                    // Someone is at it: its places age as a human's work place.
+                    for &p in &self.places[o] {
+                        self.world.mark_activity(p, now);
+                    }
+                    if now - since >= self.cfg.probe_after_s {
+                        for d in self.probes(o) {
+                            for c in &self.plan.ops[d].post {
+                                if let Some(p) = self.world.index(c.position()) {
+                                    let due = self.probe_due_at(p, now);
+                                    if due <= now {
+                                        want(p, value * 0.5, &mut look);
+                                    } else {
+                                        next_due = next_due.min(due);
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+                Status::Unknown => {}
+            }
+            // Unknown, blocked, or not the robot's to do: watch its conditions.
+            let info = &self.plan.ops[o];
+            for c in info.pre.iter().chain(&info.post) {
+                let Some(p) = self.world.index(c.position()) else {
+                    continue;
+                };
+                if self.due(p, now) {
+                    want(p, value, &mut look);
+                } else if !self.world.is_fresh(p, now) || status == Status::Blocked {
+                    next_due = next_due.min(self.due_at(p, now));
+                }
+            }
+        }
+        let best = active
+            .iter()
+            .copied()
+            .map(|o| (o, self.score(o, now)))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+        if let Some((o, _)) = best {
+            if self.verified(o, now) {
+                self.state = State::Executing { op: o };
+                self.sweep_start = None;
+                self.tour.clear();
+                return Command::Execute { op: o };
+            }
+            let targets = self.to_verify(o, now);
+            if let Some(sense) = self.view(&targets, self.grasp[o]) {
+                return self.sense(sense);
+            }
+        }
+        look.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let targets: Vec<usize> = look.iter().map(|&(p, _)| p).collect();
+        // Finish the tour planned before (so that every target of it is seen before the
+        // first ones, soon due again, are looked at again), skipping images that would
+        // show nothing wanted any more; then plan a new tour.
+        while !self.tour.is_empty() {
+            let pose = self.tour.remove(0);
+            let useful = targets
+                .iter()
+                .any(|&p| self.cfg.fov.covers(pose, self.world.point(p)));
+            if useful {
+                let sense = self.sensor_op(pose);
+                return self.sense(sense);
+            }
+        }
+        if let Some(mut tour) = self.tour_for(&targets) {
+            let first = tour.remove(0);
+            self.tour = tour;
+            let sense = self.sensor_op(first);
+            return self.sense(sense);
+        }
+        let wait = (next_due - now).clamp(self.cfg.min_wait_s, self.cfg.max_wait_s);
+        self.state = State::Waiting;
+        self.sweep_start = None;
+        Command::Wait { max_s: wait }
+    }
+
+    fn sense(&mut self, op: SensorOp) -> Command {
+        if self.sweep_start.is_none() {
+            self.sweep_start = Some(self.t);
+        }
+        self.state = State::Sensing { pose: op.camera };
+        Command::Sense(op)
+    }
+}
+
+/// A topological rank per operation and the longest path (in operations) to the goal.
+fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<u32>) {
+    let n = plan.len();
+    let mut indeg: Vec<usize> = plan.ops.iter().map(|o| o.pred.len()).collect();
+    let mut order: Vec<usize> = (0..n).filter(|&i| indeg[i] == 0).collect();
+    let mut at = 0;
+    while at < order.len() {
+        let o = order[at];
+        at += 1;
+        for &s in &plan.ops[o].succ {
+            indeg[s] -= 1;
+            if indeg[s] == 0 {
+                order.push(s);
+            }
+        }
+    }
+    let mut rank = vec![usize::MAX; n];
+    for (i, &o) in order.iter().enumerate() {
+        rank[o] = i;
+    }
+    let mut critical = vec![1u32; n];
+    for &o in order.iter().rev() {
+        let longest = plan.ops[o]
+            .succ
+            .iter()
+            .map(|&s| critical[s])
+            .max()
+            .unwrap_or(0);
+        critical[o] = 1 + longest;
+    }
+    (rank, critical)
+}
+
+impl Coordinator for Memory {
+    fn strategy(&self) -> Strategy {
+        Strategy::Memory
+    }
+
+    fn next(&mut self, feedback: Option<Feedback>) -> Result<Command, EngineError> {
+        let Some(fb) = feedback else {
+            return match self.state {
+                State::Ready => Ok(self.decide()),
+                State::Finished => Ok(Command::Finished),
+                _ => Err(EngineError::Protocol(
+                    "the last command was not answered".into(),
+                )),
+            };
+        };
+        self.t = fb.t();
+        let state = std::mem::replace(&mut self.state, State::Ready);
+        match (state, fb) {
+            (State::Sensing { pose }, Feedback::Seen { t, seen }) => {
+                self.arm = pose;
+                self.observe(seen, t);
+            }
+            (
+                State::Executing { op },
+                Feedback::Executed {
+                    op: done,
+                    outcome,
+                    t,
+                },
+            ) => {
+                if done != op {
+                    self.state = State::Executing { op };
+                    return Err(EngineError::Protocol(format!(
+                        "feedback for operation {done} while {op} is executing"
+                    )));
+                }
+                if let Some(&last) = self.places[op].last() {
+                    self.arm = self.world.point(last);
+                }
+                match outcome {
+                    Outcome::Done => self.executed(op, t),
+                    Outcome::Failed(reason) => self.failed(op, reason, t),
+                }
+            }
+            (State::Waiting, Feedback::Woke { .. }) => {}
+            (State::Finished, _) => {
+                self.state = State::Finished;
+                return Ok(Command::Finished);
+            }
+            (state, fb) => {
+                let msg = format!("unexpected feedback {fb:?} in state {state:?}");
+                self.state = state;
+                return Err(EngineError::Protocol(msg));
+            }
+        }
+        Ok(self.decide())
+    }
+
+    fn take_notes(&mut self) -> Vec<Note> {
+        let mut notes = self.progress.take_notes();
+        notes.append(&mut self.notes);
+        notes
+    }
+
+    fn is_finished(&self) -> bool {
+        matches!(self.state, State::Finished)
+    }
+}

@@ -1,0 +1,231 @@
+//! Strategy `oracle`: the robot reads the true world state at no cost; the lower bound every sensing strategy is measured against.
+//!
+//! It keeps I1 as `paper` does (operations whose predecessors are completed), reads the
+//! truth of their conditions with [`Command::Peek`], completes whatever is done, and
+//! executes an active operation chosen with the same branch bias. When a human has run a
+//! chain ahead of it (the first operation is neither done nor ready), the postconditions
+//! of a few levels of descendants tell it that the chain was done: an oracle must not
+//! stall where `paper` does.
+
+use crate::EngineError;
+use crate::plan::{Plan, RobotSpec};
+use crate::port::{Command, Feedback, How, Note, Outcome};
+use crate::progress::Progress;
+use crate::strategy::{Coordinator, Strategy};
+use flexteam_model::Condition;
+use std::sync::Arc;
+
+/// How deep below a stuck operation the oracle looks for evidence that it was done.
+const PROBE_DEPTH: usize = 3;
+/// How long to wait when nothing is active; a simulator wakes the robot earlier on change.
+const WAIT_S: f64 = 1.0;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    Post(usize),
+    Pre(usize),
+    /// A descendant's postconditions, evidence for the stuck operation `of`.
+    Probe {
+        of: usize,
+        descendant: usize,
+    },
+}
+
+#[derive(Debug)]
+enum State {
+    Ready,
+    Peeking { roles: Vec<(Role, usize)> },
+    Executing { op: usize },
+    Waiting,
+    Finished,
+}
+
+#[derive(Debug)]
+pub struct Oracle {
+    plan: Arc<Plan>,
+    robot: RobotSpec,
+    progress: Progress,
+    state: State,
+    t: f64,
+}
+
+impl Oracle {
+    pub fn new(plan: Arc<Plan>, robot: RobotSpec) -> Oracle {
+        Oracle {
+            progress: Progress::new(&plan),
+            plan,
+            robot,
+            state: State::Ready,
+            t: 0.0,
+        }
+    }
+
+    fn reachable(&self, op: usize) -> bool {
+        self.plan.ops[op]
+            .places
+            .iter()
+            .filter_map(|p| self.plan.position(p))
+            .all(|p| self.robot.reaches(p))
+    }
+
+    fn peek(&mut self) -> Command {
+        let mut roles = Vec::new();
+        let mut conditions: Vec<Condition> = Vec::new();
+        let frontier: Vec<usize> = self.progress.i1().collect();
+        for &o in &frontier {
+            let op = &self.plan.ops[o];
+            roles.push((Role::Post(o), op.post.len()));
+            conditions.extend(op.post.iter().cloned());
+            roles.push((Role::Pre(o), op.pre.len()));
+            conditions.extend(op.pre.iter().cloned());
+            let mut level = op.succ.clone();
+            let mut seen: Vec<usize> = Vec::new();
+            for _ in 0..PROBE_DEPTH {
+                let mut next = Vec::new();
+                for d in level {
+                    if seen.contains(&d) || self.progress.is_completed(d) {
+                        continue;
+                    }
+                    seen.push(d);
+                    let post = &self.plan.ops[d].post;
+                    roles.push((
+                        Role::Probe {
+                            of: o,
+                            descendant: d,
+                        },
+                        post.len(),
+                    ));
+                    conditions.extend(post.iter().cloned());
+                    next.extend(self.plan.ops[d].succ.iter().copied());
+                }
+                level = next;
+            }
+        }
+        self.state = State::Peeking { roles };
+        Command::Peek { conditions }
+    }
+
+    fn decide(
+        &mut self,
+        roles: Vec<(Role, usize)>,
+        holds: &[bool],
+    ) -> Result<Option<Command>, EngineError> {
+        if holds.len() != roles.iter().map(|r| r.1).sum::<usize>() {
+            return Err(EngineError::Protocol(
+                "the truth does not answer every condition peeked".into(),
+            ));
+        }
+        let n = self.plan.len();
+        let (mut s, mut r) = (vec![None; n], vec![None; n]);
+        let mut probes: Vec<(usize, bool)> = Vec::new();
+        let mut at = 0;
+        for (role, len) in roles {
+            let all = holds[at..at + len].iter().all(|&h| h);
+            at += len;
+            match role {
+                Role::Post(o) => s[o] = Some(all),
+                Role::Pre(o) => r[o] = Some(all),
+                // A descendant with no postconditions proves nothing.
+                Role::Probe { of, .. } => probes.push((of, all && len > 0)),
+            }
+        }
+        let t = self.t;
+        let frontier: Vec<usize> = self.progress.i1().collect();
+        let mut done: Vec<usize> = frontier
+            .iter()
+            .copied()
+            .filter(|&o| s[o] == Some(true))
+            .collect();
+        done.sort_unstable();
+        if !done.is_empty() {
+            for o in done {
+                self.progress.complete(&self.plan, o, How::Observed, t);
+            }
+            return Ok(None);
+        }
+        let active = |o: usize| r[o] == Some(true) && s[o] == Some(false);
+        if let Some(o) = self
+            .progress
+            .select_among(&self.plan, |o| active(o) && self.reachable(o))
+        {
+            self.state = State::Executing { op: o };
+            return Ok(Some(Command::Execute { op: o }));
+        }
+        let mut stuck: Vec<usize> = probes
+            .iter()
+            .filter(|&&(of, evidence)| evidence && r[of] == Some(false))
+            .map(|&(of, _)| of)
+            .collect();
+        stuck.sort_unstable();
+        stuck.dedup();
+        if !stuck.is_empty() {
+            for o in stuck {
+                self.progress.complete(&self.plan, o, How::Observed, t);
+            }
+            return Ok(None);
+        }
+        self.state = State::Waiting;
+        Ok(Some(Command::Wait { max_s: WAIT_S }))
+    }
+}
+
+impl Coordinator for Oracle {
+    fn strategy(&self) -> Strategy {
+        Strategy::Oracle
+    }
+
+    fn next(&mut self, feedback: Option<Feedback>) -> Result<Command, EngineError> {
+        if let Some(fb) = feedback {
+            self.t = fb.t();
+            let state = std::mem::replace(&mut self.state, State::Ready);
+            match (state, fb) {
+                (State::Peeking { roles }, Feedback::Truth { holds, .. }) => {
+                    if let Some(cmd) = self.decide(roles, &holds)? {
+                        return Ok(cmd);
+                    }
+                }
+                (
+                    State::Executing { op },
+                    Feedback::Executed {
+                        op: done,
+                        outcome,
+                        t,
+                    },
+                ) => {
+                    if done != op {
+                        return Err(EngineError::Protocol(format!(
+                            "feedback for operation {done} while {op} is executing"
+                        )));
+                    }
+                    if outcome == Outcome::Done {
+                        self.progress.complete(&self.plan, op, How::Executed, t);
+                    }
+                }
+                (State::Waiting, Feedback::Woke { .. }) => {}
+                (State::Finished, _) => self.state = State::Finished,
+                (state, fb) => {
+                    return Err(EngineError::Protocol(format!(
+                        "unexpected feedback {fb:?} in state {state:?}"
+                    )));
+                }
+            }
+        } else if !matches!(self.state, State::Ready | State::Finished) {
+            return Err(EngineError::Protocol(
+                "the last command was not answered".into(),
+            ));
+        }
+        if matches!(self.state, State::Finished) || self.progress.all_completed() {
+            self.state = State::Finished;
+            return Ok(Command::Finished);
+        }
+        Ok(self.peek())
+    }
+
+    fn take_notes(&mut self) -> Vec<Note> {
+        self.progress.take_notes()
+    }
+
+    fn is_finished(&self) -> bool {
+        matches!(self.state, State::Finished)
+    }
+}

@@ -1,0 +1,87 @@
+//! The strategies a robot can coordinate by, behind one trait, so that a new one (issue 5's `memory`) is one more variant and one more implementation (as `memory` was).
+
+use crate::EngineError;
+use crate::memory::Memory;
+use crate::oracle::Oracle;
+use crate::paper::Paper;
+use crate::plan::{Plan, RobotSpec};
+use crate::port::{Command, Feedback, Note};
+use std::sync::Arc;
+
+/// A coordination agent for one robot: a sans-IO state machine.
+///
+/// The driver calls [`Coordinator::next`] with `None` first, then always with the feedback
+/// to the command it got, until [`Command::Finished`].
+pub trait Coordinator: std::fmt::Debug + Send {
+    fn strategy(&self) -> Strategy;
+    /// The next command, given the answer to the previous one.
+    fn next(&mut self, feedback: Option<Feedback>) -> Result<Command, EngineError>;
+    /// What the agent decided since the last call (completions, deferrals), in order.
+    fn take_notes(&mut self) -> Vec<Note>;
+    fn is_finished(&self) -> bool;
+}
+
+/// The strategies by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Strategy {
+    /// The paper's algorithm, faithfully: the baseline.
+    Paper,
+    /// The paper's algorithm with a world model that remembers and forgets, view planning,
+    /// verified dispatches, chain inference and failure handling: the default.
+    Memory,
+    /// Reads the true world state at no cost: the lower bound. Simulator only.
+    Oracle,
+}
+
+impl Strategy {
+    pub const ALL: &'static [Strategy] = &[Strategy::Paper, Strategy::Memory, Strategy::Oracle];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Paper => "paper",
+            Strategy::Memory => "memory",
+            Strategy::Oracle => "oracle",
+        }
+    }
+
+    /// Whether the strategy needs [`Command::Peek`], which only a simulator answers.
+    pub fn needs_truth(self) -> bool {
+        matches!(self, Strategy::Oracle)
+    }
+
+    /// A coordination agent of this strategy for one robot.
+    pub fn coordinator(self, plan: Arc<Plan>, robot: RobotSpec) -> Box<dyn Coordinator> {
+        match self {
+            Strategy::Paper => Box::new(Paper::new(plan, robot)),
+            Strategy::Memory => Box::new(Memory::new(plan, robot)),
+            Strategy::Oracle => Box::new(Oracle::new(plan, robot)),
+        }
+    }
+}
+
+impl std::fmt::Display for Strategy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Strategy {
+    type Err = EngineError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Strategy::ALL
+            .iter()
+            .copied()
+            .find(|x| x.name() == s)
+            .ok_or_else(|| {
+                EngineError::Model(format!(
+                    "unknown strategy `{s}`; the strategies are {}",
+                    Strategy::ALL
+                        .iter()
+                        .map(|x| x.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })
+    }
+}

@@ -1,0 +1,238 @@
+//! View planning for `memory`: camera poses that cover the positions to look at with few images and little travel.
+//!
+//! One image covers a rectangle of the table ([`Fov`]), so several positions can be
+//! judged from one pose. The planner is the classic pair the issue allows:
+//!
+//! 1. **Candidates.** Every pose whose usable window has a target on its left edge and a
+//!    target on its bottom edge (any better window can be slid until that holds, so no
+//!    coverage is lost), each then moved to the centre of what it covers, so the covered
+//!    positions sit as far from the image border as possible; a pose the arm cannot reach
+//!    is replaced by the nearest one it can, and its coverage recomputed.
+//! 2. **Greedy set cover.** Repeatedly take the candidate covering the most targets not
+//!    covered yet (ties: the one nearest the camera's current point), until all are
+//!    covered or nothing covers what is left (a position no reachable pose shows).
+//! 3. **Nearest-neighbour order** from where the camera is.
+//!
+//! Greedy set cover is within a factor ln(n) of the fewest images; with the handful of
+//! targets a decision has (at most [`MAX_TARGETS`]) it is exact on the bundled tasks.
+
+use crate::plan::{Point, RobotSpec};
+
+/// Targets considered per plan: bounds the cubic candidate search (a 10,000-operation
+/// model has thousands of positions, a decision needs a few of them).
+pub const MAX_TARGETS: usize = 40;
+
+/// The part of a camera image in which a position can be classified: half the image's
+/// extent on the table minus a margin for the object's face and the perception patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fov {
+    /// Half-width along the table's x, metres.
+    pub half_x: f64,
+    /// Half-height along the table's y, metres.
+    pub half_y: f64,
+}
+
+impl Default for Fov {
+    /// The simulated camera (simulation.md): 0.32 m x 0.24 m, image x along table x,
+    /// less 0.04 m on every side, more than half the largest face the bundled palettes use.
+    fn default() -> Self {
+        Fov {
+            half_x: 0.16 - 0.04,
+            half_y: 0.12 - 0.04,
+        }
+    }
+}
+
+impl Fov {
+    /// Whether a position at `p` can be judged in an image taken from `pose`.
+    pub fn covers(&self, pose: Point, p: Point) -> bool {
+        (p.x - pose.x).abs() <= self.half_x + 1e-9 && (p.y - pose.y).abs() <= self.half_y + 1e-9
+    }
+}
+
+/// One planned image: where the camera goes and which targets it judges.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View {
+    pub pose: Point,
+    /// Indices into the targets given to [`plan`].
+    pub covers: Vec<usize>,
+}
+
+fn coverage(fov: &Fov, pose: Point, targets: &[Point]) -> Vec<usize> {
+    (0..targets.len())
+        .filter(|&i| fov.covers(pose, targets[i]))
+        .collect()
+}
+
+/// The pose centred on the bounding box of `covered`, if it still covers them all.
+fn centred(fov: &Fov, pose: Point, covered: &[usize], targets: &[Point]) -> Point {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &i in covered {
+        let p = targets[i];
+        x0 = x0.min(p.x);
+        x1 = x1.max(p.x);
+        y0 = y0.min(p.y);
+        y1 = y1.max(p.y);
+    }
+    if covered.is_empty() {
+        return pose;
+    }
+    let c = Point::new((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    if covered.iter().all(|&i| fov.covers(c, targets[i])) {
+        c
+    } else {
+        pose
+    }
+}
+
+/// Candidate views for the targets, reachable by the robot, each with what it covers.
+pub fn candidates(targets: &[Point], fov: &Fov, robot: &RobotSpec) -> Vec<View> {
+    let mut out: Vec<View> = Vec::new();
+    let n = targets.len();
+    for a in 0..n {
+        for b in 0..n {
+            // `a` on the window's left edge, `b` on its bottom edge.
+            let window = Point::new(targets[a].x + fov.half_x, targets[b].y + fov.half_y);
+            let covered = coverage(fov, window, targets);
+            if !covered.contains(&a) {
+                continue;
+            }
+            let pose = robot.camera_over(centred(fov, window, &covered, targets));
+            let covers = coverage(fov, pose, targets);
+            if covers.is_empty() || out.iter().any(|v| v.covers == covers) {
+                continue;
+            }
+            out.push(View { pose, covers });
+        }
+        // A window centred on the target itself: the best pose when it is alone.
+        let pose = robot.camera_over(targets[a]);
+        let covers = coverage(fov, pose, targets);
+        if !covers.is_empty() && !out.iter().any(|v| v.covers == covers && v.pose == pose) {
+            out.push(View { pose, covers });
+        }
+    }
+    out
+}
+
+/// Views covering the targets (all that any reachable pose can show), in the order the
+/// camera should visit them from `from`.
+pub fn plan(targets: &[Point], from: Point, fov: &Fov, robot: &RobotSpec) -> Vec<View> {
+    let targets = &targets[..targets.len().min(MAX_TARGETS)];
+    let pool = candidates(targets, fov, robot);
+    let mut covered = vec![false; targets.len()];
+    let mut chosen: Vec<View> = Vec::new();
+    loop {
+        let best = pool
+            .iter()
+            .map(|v| {
+                let gain = v.covers.iter().filter(|&&i| !covered[i]).count();
+                (v, gain)
+            })
+            .filter(|(_, gain)| *gain > 0)
+            .min_by(|(va, ga), (vb, gb)| {
+                gb.cmp(ga)
+                    .then(va.pose.distance(from).total_cmp(&vb.pose.distance(from)))
+            });
+        let Some((view, _)) = best else { break };
+        for &i in &view.covers {
+            covered[i] = true;
+        }
+        chosen.push(view.clone());
+    }
+    nearest_neighbour(chosen, from)
+}
+
+/// Orders views by repeatedly going to the nearest one not visited yet.
+pub fn nearest_neighbour(mut views: Vec<View>, from: Point) -> Vec<View> {
+    let mut out = Vec::with_capacity(views.len());
+    let mut at = from;
+    while !views.is_empty() {
+        let mut best = 0;
+        for i in 1..views.len() {
+            if views[i].pose.distance(at) < views[best].pose.distance(at) {
+                best = i;
+            }
+        }
+        let v = views.swap_remove(best);
+        at = v.pose;
+        out.push(v);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn free() -> RobotSpec {
+        RobotSpec {
+            id: "r".into(),
+            base: Point::default(),
+            reach: None,
+        }
+    }
+
+    #[test]
+    fn one_image_for_positions_that_fit_in_one() {
+        let fov = Fov::default();
+        // The bundled palletizing pallet: 2 x 2 places 0.10 m apart.
+        let pallet = [
+            Point::new(0.55, -0.05),
+            Point::new(0.55, 0.05),
+            Point::new(0.65, -0.05),
+            Point::new(0.65, 0.05),
+        ];
+        let views = plan(&pallet, Point::default(), &fov, &free());
+        assert_eq!(views.len(), 1);
+        assert_eq!(views[0].covers.len(), 4);
+        let c = views[0].pose;
+        assert!((c.x - 0.60).abs() < 1e-9 && c.y.abs() < 1e-9, "{c:?}");
+    }
+
+    #[test]
+    fn a_row_wider_than_the_image_takes_two_and_far_groups_are_visited_nearest_first() {
+        let fov = Fov::default();
+        let mut targets: Vec<Point> = (0..4)
+            .map(|i| Point::new(0.30 + 0.1 * i as f64, -0.40))
+            .collect();
+        targets.push(Point::new(0.55, 0.40));
+        let views = plan(&targets, Point::new(0.3, -0.3), &fov, &free());
+        assert_eq!(views.len(), 3, "{views:?}");
+        let all: usize = views.iter().map(|v| v.covers.len()).sum();
+        assert!(all >= 5);
+        // The lone far target comes last: the row is nearer the start.
+        assert_eq!(views[2].covers, vec![4]);
+        for v in &views {
+            for &i in &v.covers {
+                assert!(fov.covers(v.pose, targets[i]));
+            }
+        }
+    }
+
+    #[test]
+    fn poses_stay_within_reach() {
+        let fov = Fov::default();
+        let robot = RobotSpec {
+            id: "r".into(),
+            base: Point::default(),
+            reach: Some(0.5),
+        };
+        // Just beyond reach, but within the image from the nearest reachable pose.
+        let targets = [Point::new(0.55, 0.0), Point::new(2.0, 0.0)];
+        let views = plan(&targets, Point::default(), &fov, &robot);
+        assert_eq!(views.len(), 1, "the far one cannot be shown at all");
+        assert!(views[0].pose.distance(Point::default()) <= 0.5 + 1e-9);
+        assert_eq!(views[0].covers, vec![0]);
+    }
+
+    #[test]
+    fn nearest_neighbour_visits_in_a_short_order() {
+        let v = |x: f64| View {
+            pose: Point::new(x, 0.0),
+            covers: vec![],
+        };
+        let order = nearest_neighbour(vec![v(3.0), v(1.0), v(2.0)], Point::default());
+        let xs: Vec<f64> = order.iter().map(|v| v.pose.x).collect();
+        assert_eq!(xs, [1.0, 2.0, 3.0]);
+    }
+}

@@ -1,0 +1,458 @@
+//! The robot's world model for `memory`: what it last saw at every position, when, and how far to trust it now (remembering and forgetting).
+//!
+//! Every image updates a [`Belief`] for every position it shows. A belief is answered
+//! from memory while it is *fresh*; freshness falls linearly from 1 (just seen) to 0 at
+//! the belief's lifetime, and the lifetime is the [`AgeingPolicy`]'s: long where nobody
+//! works, short at and near places where a human was seen working. "Seen working" is a
+//! hand in an image (perception answers `unknown` for an occluded position) or an
+//! operation the robot assumes in progress by someone else; either marks the place with
+//! an *activity* for a while. Activity after a belief was taken, close to its position,
+//! also shortens its life: a hand next to a place may have changed it.
+//!
+//! The policy is a pure function of ages and distances so that it can be tested alone.
+
+use crate::plan::Point;
+use crate::port::Observation;
+use flexteam_model::Condition;
+use std::collections::HashMap;
+
+/// How fast beliefs go stale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgeingPolicy {
+    /// Lifetime of a belief with no human activity around it, seconds.
+    pub ttl_s: f64,
+    /// Lifetime at or within [`AgeingPolicy::near_m`] of human activity: about the time a
+    /// human needs for one step of an operation, so that the robot looks again soon after
+    /// the step may have ended.
+    pub ttl_near_s: f64,
+    /// Distance within which activity counts as "near", metres (a hand and forearm).
+    pub near_m: f64,
+    /// Beyond `near_m` the lifetime grows linearly back to `ttl_s` over this distance.
+    pub fade_m: f64,
+    /// How long one sighting of activity marks its place as a human's work place, seconds.
+    pub activity_s: f64,
+}
+
+impl Default for AgeingPolicy {
+    fn default() -> Self {
+        AgeingPolicy {
+            ttl_s: 30.0,
+            ttl_near_s: 2.0,
+            near_m: 0.15,
+            fade_m: 0.15,
+            activity_s: 6.0,
+        }
+    }
+}
+
+impl AgeingPolicy {
+    /// The lifetime of a belief whose position is `distance_m` from the nearest relevant
+    /// human activity (`None`: none).
+    pub fn ttl(&self, distance_m: Option<f64>) -> f64 {
+        match distance_m {
+            None => self.ttl_s,
+            Some(d) if d <= self.near_m => self.ttl_near_s,
+            Some(d) if self.fade_m > 0.0 && d < self.near_m + self.fade_m => {
+                let k = (d - self.near_m) / self.fade_m;
+                self.ttl_near_s + k * (self.ttl_s - self.ttl_near_s)
+            }
+            Some(_) => self.ttl_s,
+        }
+    }
+
+    /// Freshness in [0, 1] of a belief `age_s` old with lifetime `ttl_s`: 1 just seen,
+    /// falling linearly, 0 (stale) from the end of its life on.
+    pub fn freshness(&self, age_s: f64, ttl_s: f64) -> f64 {
+        if ttl_s <= 0.0 || !age_s.is_finite() {
+            return 0.0;
+        }
+        (1.0 - age_s.max(0.0) / ttl_s).clamp(0.0, 1.0)
+    }
+
+    /// Whether an activity seen at `activity_t` still matters for a belief seen at
+    /// `belief_t`, now: it is recent, or it happened after the belief was taken.
+    pub fn activity_counts(&self, activity_t: f64, belief_t: f64, now: f64) -> bool {
+        now - activity_t <= self.activity_s || activity_t >= belief_t
+    }
+}
+
+/// How a belief came about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// Perception classified the position in a camera image.
+    Image,
+    /// The robot's own operation put the world so (it placed or stamped it itself).
+    Own,
+}
+
+/// What the robot believes lies at one position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Belief {
+    /// Never [`Observation::Unknown`]: an occluded position keeps its last belief, and the
+    /// hand is recorded as activity instead.
+    pub seen: Observation,
+    pub t: f64,
+    pub source: Source,
+}
+
+/// A three-valued answer: memory may not know.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tri {
+    True,
+    False,
+    Unknown,
+}
+
+/// Beliefs about every task position, with the activity marks that age them.
+#[derive(Debug, Clone)]
+pub struct WorldModel {
+    pub policy: AgeingPolicy,
+    ids: Vec<String>,
+    index: HashMap<String, usize>,
+    points: Vec<Point>,
+    beliefs: Vec<Option<Belief>>,
+    /// Per position, the last time activity was marked there.
+    activity: Vec<Option<f64>>,
+    /// Positions with an activity mark, for nearest-activity queries (few at a time).
+    active: Vec<usize>,
+}
+
+impl WorldModel {
+    /// A model of these positions (id, point), in the order given; nothing believed yet.
+    pub fn new(positions: Vec<(String, Point)>, policy: AgeingPolicy) -> WorldModel {
+        let index = positions
+            .iter()
+            .enumerate()
+            .map(|(i, (id, _))| (id.clone(), i))
+            .collect();
+        let n = positions.len();
+        let (ids, points) = positions.into_iter().unzip();
+        WorldModel {
+            policy,
+            ids,
+            index,
+            points,
+            beliefs: vec![None; n],
+            activity: vec![None; n],
+            active: Vec::new(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    pub fn index(&self, id: &str) -> Option<usize> {
+        self.index.get(id).copied()
+    }
+
+    pub fn id(&self, p: usize) -> &str {
+        &self.ids[p]
+    }
+
+    pub fn point(&self, p: usize) -> Point {
+        self.points[p]
+    }
+
+    pub fn points(&self) -> &[Point] {
+        &self.points
+    }
+
+    pub fn belief(&self, p: usize) -> Option<&Belief> {
+        self.beliefs.get(p).and_then(Option::as_ref)
+    }
+
+    /// Records what an image showed at a position at time `t`. `unknown` keeps the old
+    /// belief (it may still be right) and marks activity: most likely a hand.
+    pub fn observe(&mut self, p: usize, seen: Observation, t: f64) {
+        if p >= self.len() {
+            return;
+        }
+        if seen == Observation::Unknown {
+            self.mark_activity(p, t);
+        } else {
+            self.beliefs[p] = Some(Belief {
+                seen,
+                t,
+                source: Source::Image,
+            });
+        }
+    }
+
+    /// Sets a belief the robot knows without looking (its own operation's result).
+    pub fn assume(&mut self, p: usize, seen: Observation, t: f64) {
+        if p < self.len() && seen != Observation::Unknown {
+            self.beliefs[p] = Some(Belief {
+                seen,
+                t,
+                source: Source::Own,
+            });
+        }
+    }
+
+    /// Forgets what was believed at a position (a grasp there just failed).
+    pub fn forget(&mut self, p: usize) {
+        if let Some(b) = self.beliefs.get_mut(p) {
+            *b = None;
+        }
+    }
+
+    /// Marks a position as a place a human works at, at time `t`.
+    pub fn mark_activity(&mut self, p: usize, t: f64) {
+        if p >= self.len() {
+            return;
+        }
+        if self.activity[p].is_none() {
+            self.active.push(p);
+        }
+        self.activity[p] = Some(self.activity[p].map_or(t, |a: f64| a.max(t)));
+    }
+
+    /// The last activity at a position.
+    pub fn activity_at(&self, p: usize) -> Option<f64> {
+        self.activity.get(p).copied().flatten()
+    }
+
+    /// Drops activity marks that can no longer matter (older than every lifetime).
+    pub fn prune(&mut self, now: f64) {
+        let horizon = self.policy.ttl_s.max(self.policy.activity_s);
+        let activity = &mut self.activity;
+        self.active.retain(|&p| match activity[p] {
+            Some(a) if now - a <= horizon => true,
+            _ => {
+                activity[p] = None;
+                false
+            }
+        });
+    }
+
+    /// Distance from `p` to the nearest activity that matters for a belief seen at
+    /// `belief_t` (see [`AgeingPolicy::activity_counts`]).
+    pub fn nearest_activity(&self, p: usize, belief_t: f64, now: f64) -> Option<f64> {
+        let at = self.points[p];
+        self.active
+            .iter()
+            .filter(|&&q| {
+                self.activity[q].is_some_and(|a| self.policy.activity_counts(a, belief_t, now))
+            })
+            .map(|&q| self.points[q].distance(at))
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
+    }
+
+    /// Distance from a point to the nearest recent activity (for selection: stay away).
+    pub fn nearest_recent_activity(&self, at: Point, now: f64) -> Option<f64> {
+        self.active
+            .iter()
+            .filter(|&&q| self.activity[q].is_some_and(|a| now - a <= self.policy.activity_s))
+            .map(|&q| self.points[q].distance(at))
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
+    }
+
+    /// The lifetime of the belief at `p` as things stand now.
+    pub fn ttl(&self, p: usize, now: f64) -> f64 {
+        let Some(b) = self.belief(p) else { return 0.0 };
+        self.policy.ttl(self.nearest_activity(p, b.t, now))
+    }
+
+    /// Freshness in [0, 1] of the belief at `p` now; 0 without a belief, and 0 when a hand
+    /// was seen right at the position since.
+    pub fn freshness(&self, p: usize, now: f64) -> f64 {
+        let Some(b) = self.belief(p) else { return 0.0 };
+        if self.activity_at(p).is_some_and(|a| a > b.t) {
+            return 0.0;
+        }
+        self.policy.freshness(now - b.t, self.ttl(p, now))
+    }
+
+    pub fn is_fresh(&self, p: usize, now: f64) -> bool {
+        self.freshness(p, now) > 0.0
+    }
+
+    /// When the belief at `p` goes stale (now or earlier if it already is).
+    pub fn stale_at(&self, p: usize, now: f64) -> f64 {
+        match self.belief(p) {
+            Some(b) if self.is_fresh(p, now) => b.t + self.ttl(p, now),
+            _ => now,
+        }
+    }
+
+    /// A condition as the belief at its position answers it, whatever its age: the
+    /// value and the time it was seen.
+    pub fn last_seen(&self, c: &Condition) -> Option<(bool, &Belief)> {
+        let p = self.index(c.position())?;
+        let b = self.belief(p)?;
+        Some((b.seen.fulfils(c), b))
+    }
+
+    /// A condition as memory answers it now: from a fresh belief, else unknown.
+    pub fn condition(&self, c: &Condition, now: f64) -> Tri {
+        let Some(p) = self.index(c.position()) else {
+            return Tri::Unknown;
+        };
+        match self.belief(p) {
+            Some(b) if self.is_fresh(p, now) => {
+                if b.seen.fulfils(c) {
+                    Tri::True
+                } else {
+                    Tri::False
+                }
+            }
+            _ => Tri::Unknown,
+        }
+    }
+
+    /// A set of conditions: false if one is believed false, true if all are believed
+    /// true, else unknown.
+    pub fn all(&self, conditions: &[Condition], now: f64) -> Tri {
+        let mut out = Tri::True;
+        for c in conditions {
+            match self.condition(c, now) {
+                Tri::False => return Tri::False,
+                Tri::Unknown => out = Tri::Unknown,
+                Tri::True => {}
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn policy() -> AgeingPolicy {
+        AgeingPolicy {
+            ttl_s: 20.0,
+            ttl_near_s: 2.0,
+            near_m: 0.15,
+            fade_m: 0.15,
+            activity_s: 5.0,
+        }
+    }
+
+    fn part() -> Observation {
+        Observation::Object {
+            object_type: "part".into(),
+            stamped: false,
+        }
+    }
+
+    fn model() -> WorldModel {
+        WorldModel::new(
+            vec![
+                ("a".into(), Point::new(0.0, 0.0)),
+                ("b".into(), Point::new(0.1, 0.0)),
+                ("c".into(), Point::new(0.25, 0.0)),
+                ("far".into(), Point::new(1.0, 0.0)),
+            ],
+            policy(),
+        )
+    }
+
+    #[test]
+    fn lifetime_is_short_near_activity_and_grows_back_with_distance() {
+        let p = policy();
+        assert_eq!(p.ttl(None), 20.0);
+        assert_eq!(p.ttl(Some(0.0)), 2.0);
+        assert_eq!(p.ttl(Some(0.15)), 2.0);
+        let mid = p.ttl(Some(0.225));
+        assert!((mid - 11.0).abs() < 1e-9, "{mid}");
+        assert_eq!(p.ttl(Some(0.30)), 20.0);
+        assert_eq!(p.ttl(Some(5.0)), 20.0);
+        // Monotone in distance.
+        let mut last = 0.0;
+        for i in 0..40 {
+            let t = p.ttl(Some(i as f64 * 0.01));
+            assert!(t >= last);
+            last = t;
+        }
+    }
+
+    #[test]
+    fn freshness_falls_linearly_to_zero() {
+        let p = policy();
+        assert_eq!(p.freshness(0.0, 10.0), 1.0);
+        assert!((p.freshness(5.0, 10.0) - 0.5).abs() < 1e-12);
+        assert_eq!(p.freshness(10.0, 10.0), 0.0);
+        assert_eq!(p.freshness(30.0, 10.0), 0.0);
+        assert_eq!(p.freshness(1.0, 0.0), 0.0);
+        assert_eq!(p.freshness(f64::NAN, 10.0), 0.0);
+    }
+
+    #[test]
+    fn activity_counts_while_recent_or_when_after_the_belief() {
+        let p = policy();
+        assert!(p.activity_counts(9.0, 0.0, 10.0));
+        assert!(p.activity_counts(3.0, 1.0, 100.0), "after the belief");
+        assert!(!p.activity_counts(1.0, 3.0, 10.0), "old, before the belief");
+    }
+
+    #[test]
+    fn beliefs_near_a_hand_age_faster_than_far_ones() {
+        let mut w = model();
+        for p in 0..w.len() {
+            w.observe(p, part(), 0.0);
+        }
+        assert!(w.is_fresh(0, 1.9) && w.is_fresh(3, 1.9));
+        // A hand is seen at `a` at t = 1 (the image answers unknown there).
+        w.observe(0, Observation::Unknown, 1.0);
+        assert_eq!(w.freshness(0, 1.0), 0.0, "a hand right there: stale");
+        assert!(w.freshness(1, 1.5) > 0.0, "b, 0.1 m away: still fresh");
+        assert!(!w.is_fresh(1, 2.5), "b ages at the near rate");
+        assert!(w.is_fresh(2, 2.5), "c, 0.25 m away, ages slower");
+        assert!(!w.is_fresh(2, 15.0));
+        assert!(w.is_fresh(3, 19.0), "far away: the long lifetime");
+        assert!(!w.is_fresh(3, 20.0));
+        // Seen again after the hand left: fresh, but still short-lived near the recent hand.
+        w.observe(0, part(), 3.0);
+        assert!(w.is_fresh(0, 4.0));
+        assert!(!w.is_fresh(0, 5.5));
+        // Once the activity is old and before the belief, the long lifetime is back.
+        w.observe(1, part(), 10.0);
+        assert!(w.is_fresh(1, 25.0));
+    }
+
+    #[test]
+    fn answers_are_three_valued_and_unknown_when_stale() {
+        let mut w = model();
+        let at_a = Condition::ObjectAt {
+            position: "a".into(),
+            object_type: "part".into(),
+        };
+        let empty_b = Condition::Empty {
+            position: "b".into(),
+        };
+        assert_eq!(w.condition(&at_a, 0.0), Tri::Unknown);
+        w.observe(0, part(), 0.0);
+        w.observe(1, Observation::Empty, 0.0);
+        assert_eq!(w.all(&[at_a.clone(), empty_b.clone()], 1.0), Tri::True);
+        w.observe(1, part(), 2.0);
+        assert_eq!(w.all(&[at_a.clone(), empty_b.clone()], 3.0), Tri::False);
+        assert_eq!(w.condition(&at_a, 25.0), Tri::Unknown);
+        // The last sighting stays available, with its time, for completions.
+        let (holds, b) = w.last_seen(&at_a).expect("seen once");
+        assert!(holds);
+        assert_eq!(b.t, 0.0);
+        w.forget(0);
+        assert!(w.last_seen(&at_a).is_none());
+    }
+
+    #[test]
+    fn pruning_keeps_activity_that_can_still_matter() {
+        let mut w = model();
+        w.mark_activity(0, 0.0);
+        w.mark_activity(3, 15.0);
+        w.prune(21.0);
+        assert_eq!(w.activity_at(0), None);
+        assert_eq!(w.activity_at(3), Some(15.0));
+        assert_eq!(
+            w.nearest_recent_activity(Point::new(1.0, 0.1), 16.0),
+            Some(0.1)
+        );
+        assert_eq!(w.nearest_recent_activity(Point::new(1.0, 0.1), 30.0), None);
+    }
+}

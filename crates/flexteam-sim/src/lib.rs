@@ -1,0 +1,26 @@
+//! flexteam-sim: the simulated workcell, a deterministic discrete-event simulation of robots and humans that drives the real coordination and perception agents.
+//!
+//! The robots are driven by `flexteam-engine` coordinators (the same code as on a real
+//! cell); every sensor operation renders an image with `flexteam-render` and has it
+//! classified by `flexteam-perception`, which is given only the image and the camera
+//! pose. Humans are cooperative equal partners who act on the true state. The library
+//! does no file IO: it returns the report, the trace lines and the images.
+//!
+//! ```text
+//! let cell = Cell::new(&model, &registry)?;            // once per task
+//! let run = simulate(&cell, &scenario, Strategy::Paper, seed, &RunOptions::default())?;
+//! ```
+
+pub mod cell;
+mod error;
+pub mod report;
+mod run;
+pub mod scenario;
+pub mod trace;
+
+pub use cell::Cell;
+pub use error::SimError;
+pub use flexteam_engine::Strategy;
+pub use report::{RunReport, summary};
+pub use run::{Captured, Done, GaveUp, RunOptions, RunResult, simulate};
+pub use scenario::{Break, HumanConfig, RobotConfig, Scenario};

@@ -1,0 +1,1207 @@
+//! One simulated run: a deterministic discrete-event loop over robots (driven by their coordination agents) and cooperative humans.
+//!
+//! Time is whole milliseconds; events at the same millisecond run in the order they were
+//! scheduled, and every random draw comes from one seeded ChaCha stream in that order, so
+//! a run is a pure function of (task, scenario, strategy, seed).
+
+use crate::SimError;
+use crate::cell::{Cell, EffectKind};
+use crate::report::{DoneBy, RobotTime, RunReport};
+use crate::scenario::{HumanConfig, RobotConfig, Scenario};
+use crate::trace::{Camera, Event, SeenAt, Trace, seconds};
+use flexteam_engine::{
+    Command, Coordinator, Feedback, How, Note, Observation, Outcome, Point, RobotSpec, SensorOp,
+    Strategy,
+};
+use flexteam_model::world::{Holder, World};
+use flexteam_perception as perception;
+use flexteam_render::{self as render, RgbImage};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::LogNormal;
+use std::cmp::Ordering;
+use std::collections::{BTreeSet, BinaryHeap, VecDeque};
+
+/// Default human durations (simulation.md), seconds, before pace and spread.
+const HUMAN_REACH_S: f64 = 0.8;
+const HUMAN_PLACE_S: f64 = 2.0;
+const HUMAN_STAMP_S: f64 = 2.0;
+/// Relative spread (standard deviation) of the log-normal factor on human durations.
+const HUMAN_SPREAD: f64 = 0.2;
+/// Of a place's duration, the share at the end during which the hand is over the target
+/// (before that the hand carries the object at no position).
+const PLACE_HAND_SHARE: f64 = 0.4;
+/// Commands a coordination agent may answer without simulated time passing (peeks)
+/// before the run is declared broken instead of hanging.
+const MAX_INSTANT_COMMANDS: usize = 1_000_000;
+
+/// What to collect besides the metrics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Collect the JSON Lines trace.
+    pub trace: bool,
+    /// Keep every camera image (`--images`).
+    pub images: bool,
+    /// Sensor noise and lighting; each image gets its own noise seed from the run's seed.
+    pub render: render::RenderOptions,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            trace: true,
+            images: false,
+            render: render::RenderOptions::default(),
+        }
+    }
+}
+
+/// One camera image, as perception got it.
+#[derive(Debug, Clone)]
+pub struct Captured {
+    /// 1-based, in capture order over the run.
+    pub index: u64,
+    pub agent: String,
+    pub t: f64,
+    pub camera: Point,
+    pub image: RgbImage,
+}
+
+/// An operation a robot stopped trying after repeated failed dispatches (`memory`): left
+/// to the humans, for the user to look at. Each failure is also a `fail` trace event.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaveUp {
+    pub t: f64,
+    pub agent: String,
+    pub op: String,
+    pub failures: u32,
+    /// The last failure's reason.
+    pub reason: String,
+}
+
+/// Who physically did an operation, when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Done {
+    pub t: f64,
+    pub op: String,
+    pub agent: String,
+}
+
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub report: RunReport,
+    /// JSON Lines, one event each, without newlines (empty unless asked for).
+    pub trace: Vec<String>,
+    pub images: Vec<Captured>,
+    /// Operations in the order they were physically done.
+    pub done: Vec<Done>,
+    /// Operations robots gave up on, in order.
+    pub gave_up: Vec<GaveUp>,
+}
+
+/// Runs the task once.
+pub fn simulate(
+    cell: &Cell,
+    scenario: &Scenario,
+    strategy: Strategy,
+    seed: u64,
+    options: &RunOptions,
+) -> Result<RunResult, SimError> {
+    scenario.validate()?;
+    check_prefers(cell, scenario)?;
+    options
+        .render
+        .validate()
+        .map_err(|e| SimError::Perception(e.to_string()))?;
+    let mut sim = Sim::new(cell, scenario, strategy, seed, options);
+    sim.run()?;
+    Ok(sim.finish())
+}
+
+fn check_prefers(cell: &Cell, scenario: &Scenario) -> Result<(), SimError> {
+    for h in &scenario.humans {
+        for p in &h.prefers {
+            let known = cell.task.object_types.iter().any(|t| &t.id == p)
+                || cell.plan.ops.iter().any(|o| &o.template == p);
+            if !known {
+                return Err(SimError::Scenario(format!(
+                    "human `{}` prefers `{p}`, which is neither an object type nor a template of task `{}`",
+                    h.id, cell.task.name
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn ms(seconds: f64) -> u64 {
+    if seconds.is_finite() && seconds > 0.0 {
+        (seconds * 1000.0).round() as u64
+    } else {
+        0
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Ev {
+    RobotStart(usize),
+    RobotDone { robot: usize, token: u64 },
+    HumanJoin(usize),
+    HumanLeave(usize),
+    HumanBreak { human: usize, for_ms: u64 },
+    HumanBreakEnd(usize),
+    HumanStep { human: usize, token: u64 },
+}
+
+#[derive(Debug)]
+struct Scheduled {
+    t: u64,
+    seq: u64,
+    ev: Ev,
+}
+
+impl PartialEq for Scheduled {
+    fn eq(&self, other: &Self) -> bool {
+        (self.t, self.seq) == (other.t, other.seq)
+    }
+}
+impl Eq for Scheduled {}
+impl PartialOrd for Scheduled {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Scheduled {
+    /// Reversed: the heap's top is the earliest, first scheduled event.
+    fn cmp(&self, other: &Self) -> Ordering {
+        (other.t, other.seq).cmp(&(self.t, self.seq))
+    }
+}
+
+#[derive(Debug)]
+enum Activity {
+    Idle,
+    Sensing(SensorOp),
+    Executing {
+        op: usize,
+        step: usize,
+        /// Where the held object came from, to put it back if a later step fails.
+        taken_from: Option<usize>,
+    },
+    Waiting,
+}
+
+#[derive(Debug)]
+struct Robot {
+    cfg: RobotConfig,
+    agent: Box<dyn Coordinator>,
+    arm: Point,
+    token: u64,
+    activity: Activity,
+    since: u64,
+    finished: bool,
+    executing_ms: u64,
+    sensing_ms: u64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Status {
+    Absent,
+    Idle,
+    Busy {
+        op: usize,
+        step: usize,
+        taken_from: Option<usize>,
+    },
+    OnBreak,
+    Gone,
+}
+
+#[derive(Debug)]
+struct Human {
+    cfg: HumanConfig,
+    status: Status,
+    token: u64,
+    /// The position the hand is over, from when (a hand on its way is not there yet).
+    hand: Option<(usize, u64)>,
+    leave_pending: bool,
+    breaks_pending: VecDeque<u64>,
+}
+
+struct Sim<'c> {
+    cell: &'c Cell,
+    scenario: &'c Scenario,
+    strategy: Strategy,
+    seed: u64,
+    options: RunOptions,
+    world: World,
+    now: u64,
+    queue: BinaryHeap<Scheduled>,
+    seq: u64,
+    robots: Vec<Robot>,
+    humans: Vec<Human>,
+    /// Per operation: done, and by which agent (None: seen done by a robot, doer unknown).
+    done: Vec<Option<Option<usize>>>,
+    n_done: usize,
+    preds_left: Vec<usize>,
+    /// Operations active in the true state whose predecessors are all done: what humans choose from.
+    candidates: BTreeSet<usize>,
+    /// Per operation, the agent doing it now.
+    claims: Vec<Option<usize>>,
+    last_progress: u64,
+    dirty: bool,
+    rng: ChaCha8Rng,
+    /// `None` only if the constants were invalid; durations are then exactly nominal.
+    spread: Option<LogNormal<f64>>,
+    trace: Trace,
+    images: Vec<Captured>,
+    buffer: RgbImage,
+    done_log: Vec<Done>,
+    gave_up: Vec<GaveUp>,
+    sensor_ops: u64,
+    image_count: u64,
+    camera_travel: f64,
+    failed: u64,
+    invalid: u64,
+    done_by: Vec<u64>,
+    end: Option<(bool, bool)>,
+}
+
+impl<'c> Sim<'c> {
+    fn new(
+        cell: &'c Cell,
+        scenario: &'c Scenario,
+        strategy: Strategy,
+        seed: u64,
+        options: &RunOptions,
+    ) -> Sim<'c> {
+        let robots: Vec<Robot> = scenario
+            .robots
+            .iter()
+            .map(|cfg| {
+                let spec = RobotSpec::from_task(&cell.task, &cfg.id);
+                Robot {
+                    agent: strategy.coordinator(cell.plan.clone(), spec.clone()),
+                    arm: spec.base,
+                    cfg: cfg.clone(),
+                    token: 0,
+                    activity: Activity::Idle,
+                    since: 0,
+                    finished: false,
+                    executing_ms: 0,
+                    sensing_ms: 0,
+                }
+            })
+            .collect();
+        let humans: Vec<Human> = scenario
+            .humans
+            .iter()
+            .map(|cfg| Human {
+                cfg: cfg.clone(),
+                status: Status::Absent,
+                token: 0,
+                hand: None,
+                leave_pending: false,
+                breaks_pending: VecDeque::new(),
+            })
+            .collect();
+        let n = cell.plan.len();
+        // sigma of ln(factor) for a 20 % standard deviation of the factor, mu for a mean of 1.
+        let sigma = (1.0 + HUMAN_SPREAD * HUMAN_SPREAD).ln().sqrt();
+        let spread = LogNormal::new(-sigma * sigma / 2.0, sigma).ok();
+        let agents = robots.len() + humans.len();
+        let mut sim = Sim {
+            cell,
+            scenario,
+            strategy,
+            seed,
+            options: *options,
+            world: World::initial(&cell.task),
+            now: 0,
+            queue: BinaryHeap::new(),
+            seq: 0,
+            robots,
+            humans,
+            done: vec![None; n],
+            n_done: 0,
+            preds_left: cell.plan.ops.iter().map(|o| o.pred.len()).collect(),
+            candidates: BTreeSet::new(),
+            claims: vec![None; n],
+            last_progress: 0,
+            dirty: false,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            spread,
+            trace: Trace::new(options.trace),
+            images: Vec::new(),
+            buffer: RgbImage::new(cell.camera.width(), cell.camera.height()),
+            done_log: Vec::new(),
+            gave_up: Vec::new(),
+            sensor_ops: 0,
+            image_count: 0,
+            camera_travel: 0.0,
+            failed: 0,
+            invalid: 0,
+            done_by: vec![0; agents],
+            end: None,
+        };
+        for op in 0..n {
+            sim.refresh(op);
+        }
+        sim
+    }
+
+    fn schedule(&mut self, t: u64, ev: Ev) {
+        self.seq += 1;
+        self.queue.push(Scheduled {
+            t,
+            seq: self.seq,
+            ev,
+        });
+    }
+
+    fn robot_holder(r: usize) -> Holder {
+        r
+    }
+
+    fn human_holder(&self, h: usize) -> Holder {
+        self.robots.len() + h
+    }
+
+    fn agent_name(&self, agent: usize) -> &'c str {
+        if agent < self.robots.len() {
+            &self.scenario.robots[agent].id
+        } else {
+            &self.scenario.humans[agent - self.robots.len()].id
+        }
+    }
+
+    fn op_id(&self, op: usize) -> &'c str {
+        &self.cell.plan.ops[op].id
+    }
+
+    // ---- the true state, as the humans see it ----------------------------------------
+
+    fn holds_all(&self, conditions: &[flexteam_model::Condition]) -> bool {
+        conditions.iter().all(|c| self.world.holds(c))
+    }
+
+    /// Re-derives whether a human could start `op` now.
+    fn refresh(&mut self, op: usize) {
+        let info = &self.cell.plan.ops[op];
+        let active = self.done[op].is_none()
+            && self.preds_left[op] == 0
+            && self.holds_all(&info.pre)
+            && (info.post.is_empty() || !self.holds_all(&info.post));
+        if active {
+            self.candidates.insert(op);
+        } else {
+            self.candidates.remove(&op);
+        }
+    }
+
+    fn world_changed_at(&mut self, position: usize) {
+        let cell = self.cell;
+        for &op in &cell.ops_at[position] {
+            self.refresh(op);
+        }
+        self.dirty = true;
+    }
+
+    fn mark_done(&mut self, op: usize, by: Option<usize>) {
+        if self.done[op].is_some() {
+            return;
+        }
+        self.done[op] = Some(by);
+        self.n_done += 1;
+        if let Some(agent) = by {
+            self.done_by[agent] += 1;
+            self.done_log.push(Done {
+                t: seconds(self.now),
+                op: self.op_id(op).to_string(),
+                agent: self.agent_name(agent).to_string(),
+            });
+        }
+        self.refresh(op);
+        let cell = self.cell;
+        for &s in &cell.plan.ops[op].succ {
+            self.preds_left[s] -= 1;
+            self.refresh(s);
+        }
+        self.last_progress = self.now;
+        self.dirty = true;
+    }
+
+    // ---- the loop -------------------------------------------------------------------
+
+    fn run(&mut self) -> Result<(), SimError> {
+        let cell = self.cell;
+        let scenario = self.scenario;
+        self.trace.push(
+            0,
+            Event::Start {
+                task: &cell.plan.task,
+                strategy: self.strategy.name(),
+                seed: self.seed,
+            },
+        );
+        for (h, cfg) in scenario.humans.iter().enumerate() {
+            self.schedule(ms(cfg.join_s), Ev::HumanJoin(h));
+            for b in &cfg.breaks {
+                self.schedule(
+                    ms(b.at_s),
+                    Ev::HumanBreak {
+                        human: h,
+                        for_ms: ms(b.for_s),
+                    },
+                );
+            }
+            if let Some(l) = cfg.leave_s {
+                self.schedule(ms(l), Ev::HumanLeave(h));
+            }
+        }
+        for r in 0..self.robots.len() {
+            self.schedule(0, Ev::RobotStart(r));
+        }
+        let stall = ms(scenario.stall_after_s);
+        let max = ms(scenario.max_time_s);
+        loop {
+            if self.is_complete() {
+                self.end = Some((true, false));
+                break;
+            }
+            let stall_at = self.last_progress.saturating_add(stall);
+            let limit = stall_at.min(max);
+            match self.queue.peek() {
+                Some(next) if next.t <= limit => {}
+                _ => {
+                    // Nothing more happens before the limit (or ever).
+                    self.now = self.now.max(limit);
+                    self.end = Some((false, stall_at <= max));
+                    break;
+                }
+            }
+            let Some(next) = self.queue.pop() else {
+                continue;
+            };
+            self.now = next.t;
+            self.handle(next.ev)?;
+            self.settle()?;
+        }
+        let (completed, stalled) = self.end.unwrap_or((false, false));
+        self.trace.push(self.now, Event::End { completed, stalled });
+        Ok(())
+    }
+
+    fn is_complete(&self) -> bool {
+        self.n_done == self.done.len()
+            && self.robots.iter().all(|r| r.finished)
+            && !self
+                .humans
+                .iter()
+                .any(|h| matches!(h.status, Status::Busy { .. }))
+    }
+
+    /// After an event: idle humans look for work and waiting robots look again, until
+    /// nobody reacts any more at this instant.
+    fn settle(&mut self) -> Result<(), SimError> {
+        while self.dirty {
+            self.dirty = false;
+            for h in 0..self.humans.len() {
+                if self.humans[h].status == Status::Idle {
+                    self.human_choose(h);
+                }
+            }
+            for r in 0..self.robots.len() {
+                if matches!(self.robots[r].activity, Activity::Waiting) {
+                    self.robots[r].token += 1;
+                    let token = self.robots[r].token;
+                    self.schedule(self.now, Ev::RobotDone { robot: r, token });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn handle(&mut self, ev: Ev) -> Result<(), SimError> {
+        match ev {
+            Ev::RobotStart(r) => self.robot_feedback(r, None),
+            Ev::RobotDone { robot, token } => {
+                if self.robots[robot].token == token {
+                    self.robot_done(robot)?;
+                }
+                Ok(())
+            }
+            Ev::HumanJoin(h) => {
+                if self.humans[h].status == Status::Absent {
+                    self.humans[h].status = Status::Idle;
+                    let agent = &self.scenario.humans[h].id;
+                    self.trace.push(self.now, Event::Join { agent });
+                    self.human_choose(h);
+                }
+                Ok(())
+            }
+            Ev::HumanLeave(h) => {
+                match self.humans[h].status {
+                    Status::Busy { .. } => self.humans[h].leave_pending = true,
+                    Status::Gone => {}
+                    _ => self.human_leave(h),
+                }
+                Ok(())
+            }
+            Ev::HumanBreak { human, for_ms } => {
+                match self.humans[human].status {
+                    Status::Idle => self.human_break(human, for_ms),
+                    Status::Busy { .. } | Status::OnBreak | Status::Absent => {
+                        self.humans[human].breaks_pending.push_back(for_ms)
+                    }
+                    Status::Gone => {}
+                }
+                Ok(())
+            }
+            Ev::HumanBreakEnd(h) => {
+                if self.humans[h].status == Status::OnBreak {
+                    self.humans[h].status = Status::Idle;
+                    let agent = &self.scenario.humans[h].id;
+                    self.trace.push(self.now, Event::BreakEnd { agent });
+                    self.human_choose(h);
+                }
+                Ok(())
+            }
+            Ev::HumanStep { human, token } => {
+                if self.humans[human].token == token {
+                    self.human_step(human);
+                }
+                Ok(())
+            }
+        }
+    }
+
+    // ---- robots ----------------------------------------------------------------------
+
+    /// Gives a robot's agent its feedback and carries out commands until one takes time.
+    fn robot_feedback(&mut self, r: usize, mut feedback: Option<Feedback>) -> Result<(), SimError> {
+        for _ in 0..MAX_INSTANT_COMMANDS {
+            let cmd = self.robots[r].agent.next(feedback.take())?;
+            self.robot_notes(r);
+            match cmd {
+                Command::Peek { conditions } => {
+                    feedback = Some(Feedback::Truth {
+                        t: seconds(self.now),
+                        holds: conditions.iter().map(|c| self.world.holds(c)).collect(),
+                    });
+                }
+                other => {
+                    self.robot_command(r, other);
+                    return Ok(());
+                }
+            }
+        }
+        Err(SimError::Engine(format!(
+            "robot `{}` issued {MAX_INSTANT_COMMANDS} commands without time passing",
+            self.robots[r].cfg.id
+        )))
+    }
+
+    fn robot_notes(&mut self, r: usize) {
+        let agent = self.agent_name(r);
+        for note in self.robots[r].agent.take_notes() {
+            if let Note::GaveUp {
+                t,
+                op,
+                failures,
+                reason,
+            } = &note
+            {
+                self.gave_up.push(GaveUp {
+                    t: *t,
+                    agent: agent.to_string(),
+                    op: self.op_id(*op).to_string(),
+                    failures: *failures,
+                    reason: reason.clone(),
+                });
+            }
+            if let Note::Completed { op, how, .. } = note {
+                self.trace.push(
+                    self.now,
+                    Event::Complete {
+                        agent,
+                        op: self.op_id(op),
+                        how: how.as_str(),
+                    },
+                );
+                if how == How::Observed {
+                    // Seen done: nobody needs to do it any more, whoever did it.
+                    self.mark_done(op, None);
+                }
+                self.last_progress = self.now;
+            }
+        }
+    }
+
+    fn move_arm(&mut self, r: usize, to: Point) -> u64 {
+        let robot = &mut self.robots[r];
+        let d = robot.arm.distance(to);
+        robot.arm = to;
+        self.camera_travel += d;
+        ms(d / robot.cfg.speed)
+    }
+
+    fn robot_command(&mut self, r: usize, cmd: Command) {
+        self.robots[r].token += 1;
+        let token = self.robots[r].token;
+        self.robots[r].since = self.now;
+        match cmd {
+            Command::Sense(op) => {
+                let travel = self.move_arm(r, op.camera);
+                let d = travel + ms(self.robots[r].cfg.capture_s);
+                self.robots[r].activity = Activity::Sensing(op);
+                self.schedule(self.now + d, Ev::RobotDone { robot: r, token });
+            }
+            Command::Execute { op } => {
+                let agent = self.agent_name(r);
+                self.trace.push(
+                    self.now,
+                    Event::Dispatch {
+                        agent,
+                        op: self.op_id(op),
+                    },
+                );
+                if !self.holds_all(&self.cell.plan.ops[op].pre) {
+                    self.invalid += 1;
+                }
+                self.claims[op] = Some(r);
+                self.dirty = true;
+                self.robots[r].activity = Activity::Executing {
+                    op,
+                    step: 0,
+                    taken_from: None,
+                };
+                self.robot_next_step(r, op, 0);
+            }
+            Command::Wait { max_s } => {
+                self.robots[r].activity = Activity::Waiting;
+                self.schedule(
+                    self.now + ms(max_s).max(1),
+                    Ev::RobotDone { robot: r, token },
+                );
+            }
+            Command::Finished => {
+                self.robots[r].activity = Activity::Idle;
+                self.robots[r].finished = true;
+            }
+            Command::Peek { .. } => {}
+        }
+    }
+
+    fn robot_next_step(&mut self, r: usize, op: usize, step: usize) {
+        let cell = self.cell;
+        let Some(e) = cell.effects[op].get(step) else {
+            return;
+        };
+        let travel = self.move_arm(r, cell.points[e.at]);
+        let cfg = &self.robots[r].cfg;
+        let act = match e.kind {
+            EffectKind::Take => cfg.grasp_s,
+            EffectKind::Put => cfg.release_s,
+            EffectKind::Process(_) => cfg.stamp_s,
+        };
+        let token = self.robots[r].token;
+        self.schedule(
+            self.now + travel + ms(act),
+            Ev::RobotDone { robot: r, token },
+        );
+    }
+
+    fn robot_done(&mut self, r: usize) -> Result<(), SimError> {
+        let activity = std::mem::replace(&mut self.robots[r].activity, Activity::Idle);
+        let span = self.now - self.robots[r].since;
+        match activity {
+            Activity::Sensing(op) => {
+                self.robots[r].sensing_ms += span;
+                let seen = self.sense(r, &op);
+                self.robot_feedback(
+                    r,
+                    Some(Feedback::Seen {
+                        t: seconds(self.now),
+                        seen,
+                    }),
+                )
+            }
+            Activity::Executing {
+                op,
+                step,
+                taken_from,
+            } => {
+                let holder = Self::robot_holder(r);
+                match self.act(r, holder, op, step) {
+                    Ok(took) => {
+                        let taken_from = took.or(taken_from);
+                        if step + 1 < self.cell.effects[op].len() {
+                            self.robots[r].activity = Activity::Executing {
+                                op,
+                                step: step + 1,
+                                taken_from,
+                            };
+                            self.robot_next_step(r, op, step + 1);
+                            return Ok(());
+                        }
+                        self.robots[r].executing_ms += span;
+                        self.claims[op] = None;
+                        self.mark_done(op, Some(r));
+                        self.robot_feedback(
+                            r,
+                            Some(Feedback::Executed {
+                                t: seconds(self.now),
+                                op,
+                                outcome: Outcome::Done,
+                            }),
+                        )
+                    }
+                    Err(reason) => {
+                        self.robots[r].executing_ms += span;
+                        self.failed += 1;
+                        self.give_up(r, holder, op, taken_from, &reason);
+                        self.robot_feedback(
+                            r,
+                            Some(Feedback::Executed {
+                                t: seconds(self.now),
+                                op,
+                                outcome: Outcome::Failed(reason),
+                            }),
+                        )
+                    }
+                }
+            }
+            Activity::Waiting => self.robot_feedback(
+                r,
+                Some(Feedback::Woke {
+                    t: seconds(self.now),
+                }),
+            ),
+            Activity::Idle => Ok(()),
+        }
+    }
+
+    /// Carries out one effect for an agent; on success returns the position taken from, if a take.
+    fn act(
+        &mut self,
+        agent: usize,
+        holder: Holder,
+        op: usize,
+        step: usize,
+    ) -> Result<Option<usize>, String> {
+        let cell = self.cell;
+        let Some(e) = cell.effects[op].get(step) else {
+            return Ok(None);
+        };
+        let applied = self
+            .world
+            .apply(&e.effect(), holder)
+            .map_err(|why| why.to_string())?;
+        let name = self.agent_name(agent);
+        let op_id = self.op_id(op);
+        let event = match e.kind {
+            EffectKind::Take => Event::Pick {
+                agent: name,
+                op: op_id,
+                object: &applied.object,
+                position: &e.position,
+            },
+            EffectKind::Put => Event::Place {
+                agent: name,
+                op: op_id,
+                object: &applied.object,
+                position: &e.position,
+            },
+            EffectKind::Process(_) => Event::Stamp {
+                agent: name,
+                op: op_id,
+                position: &e.position,
+            },
+        };
+        self.trace.push(self.now, event);
+        self.world_changed_at(e.at);
+        Ok(matches!(e.kind, EffectKind::Take).then_some(e.at))
+    }
+
+    /// An agent's operation failed: say so, and put back what it holds where it came from.
+    fn give_up(
+        &mut self,
+        agent: usize,
+        holder: Holder,
+        op: usize,
+        taken_from: Option<usize>,
+        reason: &str,
+    ) {
+        let name = self.agent_name(agent);
+        let op_id = self.op_id(op);
+        self.trace.push(
+            self.now,
+            Event::Fail {
+                agent: name,
+                op: op_id,
+                reason,
+            },
+        );
+        if let Some(p) = taken_from {
+            let position = &self.cell.task.positions[p].id;
+            if let Ok(applied) = self.world.put_back(holder, position) {
+                self.trace.push(
+                    self.now,
+                    Event::Place {
+                        agent: name,
+                        op: op_id,
+                        object: &applied.object,
+                        position,
+                    },
+                );
+                self.world_changed_at(p);
+            }
+        }
+        if self.claims[op] == Some(agent) {
+            self.claims[op] = None;
+        }
+        self.dirty = true;
+    }
+
+    /// One sensor operation: render what the camera sees now, classify the asked positions.
+    fn sense(&mut self, r: usize, op: &SensorOp) -> Vec<(String, Observation)> {
+        let cell = self.cell;
+        self.sensor_ops += 1;
+        self.image_count += 1;
+        let pose = op.camera;
+        let scene = self.scene(pose);
+        let options = self
+            .options
+            .render
+            .with_seed(splitmix(self.seed ^ splitmix(self.image_count)));
+        let rpose = render::CameraPose::new(pose.x, pose.y);
+        // Validated options and a finite pose cannot fail; a blank image would read as unknown.
+        let _ = render::render_into(&scene, rpose, &cell.camera, &options, &mut self.buffer);
+        let queries: Vec<perception::Query> = op
+            .positions
+            .iter()
+            .map(|p| {
+                let at = cell
+                    .plan
+                    .position(p)
+                    .unwrap_or(Point::new(f64::NAN, f64::NAN));
+                perception::Query::new(p.clone(), at.x, at.y)
+            })
+            .collect();
+        let seen = perception::classify(
+            &self.buffer,
+            perception::CameraPose::new(pose.x, pose.y),
+            &cell.calibration,
+            &cell.palette,
+            &queries,
+        );
+        let agent = self.agent_name(r);
+        let out: Vec<(String, Observation)> = op
+            .positions
+            .iter()
+            .zip(seen)
+            .map(|(p, s)| {
+                let obs = match s {
+                    perception::Seen::Empty => Observation::Empty,
+                    perception::Seen::Object { type_id, stamped } => Observation::Object {
+                        object_type: type_id,
+                        stamped,
+                    },
+                    perception::Seen::Unknown => Observation::Unknown,
+                };
+                (p.clone(), obs)
+            })
+            .collect();
+        if self.trace.enabled() {
+            let seen: Vec<SeenAt<'_>> = out
+                .iter()
+                .map(|(p, o)| {
+                    let (saw, stamped) = match o {
+                        Observation::Empty => ("empty", false),
+                        Observation::Unknown => ("unknown", false),
+                        Observation::Object {
+                            object_type,
+                            stamped,
+                        } => (object_type.as_str(), *stamped),
+                    };
+                    SeenAt {
+                        position: p,
+                        saw,
+                        stamped,
+                    }
+                })
+                .collect();
+            self.trace.push(
+                self.now,
+                Event::Sense {
+                    agent,
+                    camera: Camera {
+                        x: pose.x,
+                        y: pose.y,
+                    },
+                    seen,
+                },
+            );
+        }
+        if self.options.images {
+            self.images.push(Captured {
+                index: self.image_count,
+                agent: agent.to_string(),
+                t: seconds(self.now),
+                camera: pose,
+                image: self.buffer.clone(),
+            });
+        }
+        out
+    }
+
+    /// What lies under the camera now: stacks bottom first, then every working hand.
+    fn scene(&self, pose: Point) -> render::Scene {
+        let cell = self.cell;
+        let margin = cell.palette.max_size().max(render::HAND_RADIUS_M);
+        let half_w = cell.camera.width() as f64 * cell.camera.metres_per_pixel() / 2.0 + margin;
+        let half_h = cell.camera.height() as f64 * cell.camera.metres_per_pixel() / 2.0 + margin;
+        let mut scene = render::Scene::default();
+        for p in cell.within(pose, half_w, half_h) {
+            let at = cell.points[p];
+            for (_, ty, stamped) in self.world.stack_at(p) {
+                if let Some(&(rgb, size)) = cell.looks.get(ty) {
+                    scene.items.push(render::TopFace {
+                        x: at.x,
+                        y: at.y,
+                        size,
+                        rgb,
+                        stamped,
+                    });
+                }
+            }
+        }
+        for h in &self.humans {
+            let Some((p, since)) = h.hand else { continue };
+            if since > self.now {
+                continue;
+            }
+            // The hand covers its position and, as a hand and forearm do, whatever lies
+            // within HAND_OCCLUDES_M of it.
+            for q in std::iter::once(p).chain(cell.neighbours[p].iter().copied()) {
+                let at = cell.points[q];
+                if (at.x - pose.x).abs() <= half_w && (at.y - pose.y).abs() <= half_h {
+                    scene.hands.push(render::Hand { x: at.x, y: at.y });
+                }
+            }
+        }
+        scene
+    }
+
+    // ---- humans ----------------------------------------------------------------------
+
+    fn duration(&mut self, h: usize, base_s: f64) -> u64 {
+        let factor: f64 = match self.spread {
+            Some(d) => self.rng.sample(d),
+            None => 1.0,
+        };
+        ms(base_s * self.humans[h].cfg.pace * factor).max(1)
+    }
+
+    fn human_leave(&mut self, h: usize) {
+        self.humans[h].status = Status::Gone;
+        self.humans[h].hand = None;
+        self.humans[h].token += 1;
+        let agent = &self.scenario.humans[h].id;
+        self.trace.push(self.now, Event::Leave { agent });
+    }
+
+    fn human_break(&mut self, h: usize, for_ms: u64) {
+        self.humans[h].status = Status::OnBreak;
+        self.humans[h].hand = None;
+        let agent = &self.scenario.humans[h].id;
+        self.trace.push(self.now, Event::BreakStart { agent });
+        self.schedule(self.now + for_ms, Ev::HumanBreakEnd(h));
+    }
+
+    /// An idle human: leave or take a break if due, else start an active operation nobody
+    /// else is doing, preferring the ones of its `prefers`.
+    fn human_choose(&mut self, h: usize) {
+        if self.humans[h].status != Status::Idle {
+            return;
+        }
+        if self.humans[h].leave_pending {
+            self.human_leave(h);
+            return;
+        }
+        if let Some(for_ms) = self.humans[h].breaks_pending.pop_front() {
+            self.human_break(h, for_ms);
+            return;
+        }
+        let plan = &self.cell.plan;
+        let prefers = &self.scenario.humans[h].prefers;
+        let mut preferred = Vec::new();
+        let mut others = Vec::new();
+        for &op in &self.candidates {
+            if self.claims[op].is_some() {
+                continue;
+            }
+            let info = &plan.ops[op];
+            let liked = prefers
+                .iter()
+                .any(|p| *p == info.template || info.object_type.as_deref() == Some(p.as_str()));
+            if liked {
+                preferred.push(op);
+            } else {
+                others.push(op);
+            }
+        }
+        let pool = if preferred.is_empty() {
+            others
+        } else {
+            preferred
+        };
+        if pool.is_empty() {
+            return;
+        }
+        let op = pool[self.rng.random_range(0..pool.len())];
+        let agent = self.human_holder(h);
+        self.claims[op] = Some(agent);
+        self.dirty = true;
+        self.humans[h].status = Status::Busy {
+            op,
+            step: 0,
+            taken_from: None,
+        };
+        self.human_next_step(h, op, 0);
+    }
+
+    fn human_next_step(&mut self, h: usize, op: usize, step: usize) {
+        let cell = self.cell;
+        let Some(e) = cell.effects[op].get(step) else {
+            return;
+        };
+        let (d, hand_from) = match e.kind {
+            EffectKind::Take => {
+                let d = self.duration(h, HUMAN_REACH_S);
+                (d, self.now)
+            }
+            EffectKind::Put => {
+                let d = self.duration(h, HUMAN_PLACE_S);
+                let carry = ((1.0 - PLACE_HAND_SHARE) * d as f64).round() as u64;
+                (d, self.now + carry)
+            }
+            EffectKind::Process(_) => {
+                let d = self.duration(h, HUMAN_STAMP_S);
+                (d, self.now)
+            }
+        };
+        self.humans[h].hand = Some((e.at, hand_from));
+        self.humans[h].token += 1;
+        let token = self.humans[h].token;
+        self.schedule(self.now + d, Ev::HumanStep { human: h, token });
+    }
+
+    fn human_step(&mut self, h: usize) {
+        let Status::Busy {
+            op,
+            step,
+            taken_from,
+        } = self.humans[h].status
+        else {
+            return;
+        };
+        let agent = self.human_holder(h);
+        self.humans[h].hand = None;
+        match self.act(agent, agent, op, step) {
+            Ok(took) => {
+                let taken_from = took.or(taken_from);
+                if step + 1 < self.cell.effects[op].len() {
+                    self.humans[h].status = Status::Busy {
+                        op,
+                        step: step + 1,
+                        taken_from,
+                    };
+                    self.human_next_step(h, op, step + 1);
+                    return;
+                }
+                self.claims[op] = None;
+                self.mark_done(op, Some(agent));
+                let name = self.agent_name(agent);
+                self.trace.push(
+                    self.now,
+                    Event::Complete {
+                        agent: name,
+                        op: self.op_id(op),
+                        how: How::Executed.as_str(),
+                    },
+                );
+            }
+            Err(reason) => self.give_up(agent, agent, op, taken_from, &reason),
+        }
+        self.humans[h].status = Status::Idle;
+        self.human_choose(h);
+    }
+
+    // ---- the report ------------------------------------------------------------------
+
+    fn finish(mut self) -> RunResult {
+        let (completed, stalled) = self.end.unwrap_or((false, false));
+        let makespan = self.now;
+        let mut time = RobotTime::default();
+        let mut busy_total = 0u64;
+        for r in &mut self.robots {
+            // An activity cut off by the end of the run counts up to the end.
+            let open = makespan.saturating_sub(r.since);
+            match r.activity {
+                Activity::Sensing(_) => r.sensing_ms += open,
+                Activity::Executing { .. } => r.executing_ms += open,
+                _ => {}
+            }
+            time.executing += seconds(r.executing_ms);
+            time.sensing += seconds(r.sensing_ms);
+            busy_total += r.executing_ms + r.sensing_ms;
+        }
+        let idle = (makespan * self.robots.len() as u64).saturating_sub(busy_total);
+        time.idle = seconds(idle);
+        time.executing = round3(time.executing);
+        time.sensing = round3(time.sensing);
+        let mut done_by = Vec::new();
+        for (i, n) in self.done_by.iter().enumerate() {
+            done_by.push((self.agent_name(i).to_string(), *n));
+        }
+        let report = RunReport {
+            task: self.cell.plan.task.clone(),
+            strategy: self.strategy.name().to_string(),
+            seed: self.seed,
+            robots: self.robots.len(),
+            humans: self.humans.len(),
+            completed,
+            stalled,
+            makespan_s: seconds(makespan),
+            operations: self.cell.plan.len(),
+            done_by: DoneBy(done_by),
+            sensor_ops: self.sensor_ops,
+            images: self.image_count,
+            robot_time_s: time,
+            camera_travel_m: round3(self.camera_travel),
+            failed_dispatches: self.failed,
+            invalid_dispatches: self.invalid,
+        };
+        RunResult {
+            report,
+            trace: std::mem::take(&mut self.trace).into_lines(),
+            images: std::mem::take(&mut self.images),
+            done: std::mem::take(&mut self.done_log),
+            gave_up: std::mem::take(&mut self.gave_up),
+        }
+    }
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
+/// SplitMix64, to give every image its own well-mixed noise seed.
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

@@ -1,0 +1,349 @@
+//! The scenario: who is in the cell, how fast, and when they come and go; read from simulation.md's TOML or built from `--humans N --robots N`.
+//!
+//! Unknown keys are refused with the key and its line: a typo (`spede = 0.4`) must not
+//! silently run a different experiment.
+
+use crate::SimError;
+use serde::Deserialize;
+
+/// Defaults from simulation.md.
+pub const DEFAULT_STALL_AFTER_S: f64 = 120.0;
+pub const DEFAULT_MAX_TIME_S: f64 = 3600.0;
+pub const DEFAULT_SEED: u64 = 1;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The seed used when the command line gives none.
+    pub seed: u64,
+    pub stall_after_s: f64,
+    pub max_time_s: f64,
+    pub robots: Vec<RobotConfig>,
+    pub humans: Vec<HumanConfig>,
+}
+
+/// A robot's timings (simulation.md's defaults). Base and reach come from the workcell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotConfig {
+    pub id: String,
+    /// Arm speed, m/s, straight line between points.
+    pub speed: f64,
+    pub grasp_s: f64,
+    pub release_s: f64,
+    pub stamp_s: f64,
+    /// Settle and capture after the camera arrived.
+    pub capture_s: f64,
+}
+
+impl RobotConfig {
+    pub fn new(id: impl Into<String>) -> Self {
+        RobotConfig {
+            id: id.into(),
+            speed: 0.5,
+            grasp_s: 1.0,
+            release_s: 1.0,
+            stamp_s: 2.0,
+            capture_s: 0.5,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct HumanConfig {
+    pub id: String,
+    /// Multiplies every default human duration: 0.5 is twice as fast.
+    pub pace: f64,
+    pub join_s: f64,
+    pub leave_s: Option<f64>,
+    /// Object types or templates chosen first.
+    pub prefers: Vec<String>,
+    pub breaks: Vec<Break>,
+}
+
+impl HumanConfig {
+    pub fn new(id: impl Into<String>) -> Self {
+        HumanConfig {
+            id: id.into(),
+            pace: 1.0,
+            join_s: 0.0,
+            leave_s: None,
+            prefers: Vec::new(),
+            breaks: Vec::new(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Break {
+    pub at_s: f64,
+    pub for_s: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    seed: Option<u64>,
+    stall_after_s: Option<f64>,
+    max_time_s: Option<f64>,
+    #[serde(default)]
+    robot: Vec<RawRobot>,
+    #[serde(default)]
+    human: Vec<RawHuman>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    id: String,
+    speed: Option<f64>,
+    grasp_s: Option<f64>,
+    release_s: Option<f64>,
+    stamp_s: Option<f64>,
+    capture_s: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHuman {
+    id: String,
+    pace: Option<f64>,
+    join_s: Option<f64>,
+    leave_s: Option<f64>,
+    #[serde(default)]
+    prefers: Vec<String>,
+    #[serde(default, rename = "break")]
+    breaks: Vec<RawBreak>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBreak {
+    at_s: f64,
+    for_s: f64,
+}
+
+impl Default for Scenario {
+    /// One robot, no humans.
+    fn default() -> Self {
+        Scenario::team(0, 1)
+    }
+}
+
+impl Scenario {
+    /// The default scenario of `--humans N --robots N`: `human-1`..., `robot-1`..., pace 1,
+    /// present the whole time.
+    pub fn team(humans: usize, robots: usize) -> Scenario {
+        Scenario {
+            seed: DEFAULT_SEED,
+            stall_after_s: DEFAULT_STALL_AFTER_S,
+            max_time_s: DEFAULT_MAX_TIME_S,
+            robots: (1..=robots)
+                .map(|i| RobotConfig::new(format!("robot-{i}")))
+                .collect(),
+            humans: (1..=humans)
+                .map(|i| HumanConfig::new(format!("human-{i}")))
+                .collect(),
+        }
+    }
+
+    /// Reads a scenario file's text and checks every value.
+    pub fn from_toml(src: &str) -> Result<Scenario, SimError> {
+        let raw: RawScenario = toml::from_str(src)
+            .map_err(|e| SimError::Scenario(e.to_string().trim_end().to_string()))?;
+        let mut robots = Vec::new();
+        for r in raw.robot {
+            let d = RobotConfig::new(r.id);
+            robots.push(RobotConfig {
+                speed: r.speed.unwrap_or(d.speed),
+                grasp_s: r.grasp_s.unwrap_or(d.grasp_s),
+                release_s: r.release_s.unwrap_or(d.release_s),
+                stamp_s: r.stamp_s.unwrap_or(d.stamp_s),
+                capture_s: r.capture_s.unwrap_or(d.capture_s),
+                ..d
+            });
+        }
+        let humans = raw
+            .human
+            .into_iter()
+            .map(|h| HumanConfig {
+                pace: h.pace.unwrap_or(1.0),
+                join_s: h.join_s.unwrap_or(0.0),
+                leave_s: h.leave_s,
+                prefers: h.prefers,
+                breaks: h
+                    .breaks
+                    .into_iter()
+                    .map(|b| Break {
+                        at_s: b.at_s,
+                        for_s: b.for_s,
+                    })
+                    .collect(),
+                id: h.id,
+            })
+            .collect();
+        let s = Scenario {
+            seed: raw.seed.unwrap_or(DEFAULT_SEED),
+            stall_after_s: raw.stall_after_s.unwrap_or(DEFAULT_STALL_AFTER_S),
+            max_time_s: raw.max_time_s.unwrap_or(DEFAULT_MAX_TIME_S),
+            robots,
+            humans,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Checks the values a file or a caller gave: positive durations and speeds, unique ids.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |m: String| Err(SimError::Scenario(m));
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+        if !positive(self.stall_after_s) {
+            return bad(format!(
+                "`stall_after_s` must be a positive number of seconds, not {}",
+                self.stall_after_s
+            ));
+        }
+        if !positive(self.max_time_s) {
+            return bad(format!(
+                "`max_time_s` must be a positive number of seconds, not {}",
+                self.max_time_s
+            ));
+        }
+        let mut ids: Vec<&str> = Vec::new();
+        for r in &self.robots {
+            for (key, v) in [
+                ("speed", r.speed),
+                ("grasp_s", r.grasp_s),
+                ("release_s", r.release_s),
+                ("stamp_s", r.stamp_s),
+                ("capture_s", r.capture_s),
+            ] {
+                let ok = if key == "speed" {
+                    positive(v)
+                } else {
+                    non_negative(v)
+                };
+                if !ok {
+                    return bad(format!(
+                        "robot `{}`: `{key}` must be a positive number, not {v}",
+                        r.id
+                    ));
+                }
+            }
+            ids.push(&r.id);
+        }
+        for h in &self.humans {
+            if !positive(h.pace) {
+                return bad(format!(
+                    "human `{}`: `pace` must be a positive number, not {}",
+                    h.id, h.pace
+                ));
+            }
+            if !non_negative(h.join_s) {
+                return bad(format!(
+                    "human `{}`: `join_s` must be a time of at least 0 s, not {}",
+                    h.id, h.join_s
+                ));
+            }
+            if let Some(l) = h.leave_s {
+                if !non_negative(l) || l < h.join_s {
+                    return bad(format!(
+                        "human `{}`: `leave_s` ({l}) must not be before `join_s` ({})",
+                        h.id, h.join_s
+                    ));
+                }
+            }
+            for b in &h.breaks {
+                if !non_negative(b.at_s) || !non_negative(b.for_s) {
+                    return bad(format!(
+                        "human `{}`: a break needs `at_s` and `for_s` of at least 0 s, not {} and {}",
+                        h.id, b.at_s, b.for_s
+                    ));
+                }
+            }
+            ids.push(&h.id);
+        }
+        for (i, id) in ids.iter().enumerate() {
+            if id.is_empty() {
+                return bad("an agent has an empty `id`".into());
+            }
+            if ids[..i].contains(id) {
+                return bad(format!("two agents have the id `{id}`; give each its own"));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SPEC: &str = r#"
+seed = 1
+stall_after_s = 120
+max_time_s = 3600
+
+[[robot]]
+id = "robot-1"
+speed = 0.5            # m/s
+
+[[human]]
+id = "human-1"
+pace = 1.0             # multiplies the default human durations
+join_s = 0.0
+leave_s = 90.0         # optional
+prefers = ["lid"]      # optional: object types or templates chosen first
+
+[[human.break]]
+at_s = 30.0
+for_s = 20.0
+"#;
+
+    #[test]
+    fn reads_the_spec_example() {
+        let s = Scenario::from_toml(SPEC).expect("spec example");
+        assert_eq!(s.robots, vec![RobotConfig::new("robot-1")]);
+        assert_eq!(s.humans.len(), 1);
+        let h = &s.humans[0];
+        assert_eq!(h.leave_s, Some(90.0));
+        assert_eq!(h.prefers, vec!["lid".to_string()]);
+        assert_eq!(
+            h.breaks,
+            vec![Break {
+                at_s: 30.0,
+                for_s: 20.0
+            }]
+        );
+    }
+
+    #[test]
+    fn an_unknown_key_is_named_with_its_line() {
+        let src = SPEC.replace("speed = 0.5", "spede = 0.5");
+        let e = Scenario::from_toml(&src).expect_err("typo").to_string();
+        assert!(e.contains("spede"), "{e}");
+        assert!(e.contains("line 8"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_refused() {
+        for (from, to) in [
+            ("pace = 1.0", "pace = 0.0"),
+            ("leave_s = 90.0", "leave_s = -1.0"),
+            ("id = \"human-1\"", "id = \"robot-1\""),
+            ("stall_after_s = 120", "stall_after_s = 0"),
+        ] {
+            assert!(
+                Scenario::from_toml(&SPEC.replace(from, to)).is_err(),
+                "{to}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_default_team() {
+        let s = Scenario::team(2, 1);
+        assert_eq!(s.humans[1].id, "human-2");
+        assert_eq!(s.robots[0].id, "robot-1");
+        assert!(s.validate().is_ok());
+    }
+}
