@@ -8,7 +8,12 @@ fuzz_target!(|data: &[u8]| {
     let registry = flexteam_model::Registry::default();
     let report = flexteam_model::check_source(src, &registry);
     for d in &report.diagnostics {
-        assert!(d.span.end <= src.len(), "span past the end: {d:?}");
+        assert!(d.span.start <= d.span.end && d.span.end <= src.len(), "span outside the text: {d:?}");
+        // A span cutting a character in two crashes every renderer that slices the text.
+        assert!(
+            src.is_char_boundary(d.span.start) && src.is_char_boundary(d.span.end),
+            "span inside a character: {d:?}"
+        );
         assert!(d.line >= 1 && d.column >= 1, "unlocated diagnostic: {d:?}");
     }
     if report.is_valid() {

@@ -2,7 +2,11 @@
 
 mod export;
 mod files;
+mod import;
+mod parallel;
 mod render;
+mod replay;
+mod schedule;
 mod simulate;
 
 use anyhow::{Result, bail};
@@ -67,6 +71,12 @@ enum Command {
     },
     /// Run the task in the simulated cell with robots and humans, and report who did what.
     Simulate(simulate::SimulateArgs),
+    /// Check a recorded run: replay its trace from the task's initial state.
+    Replay(replay::ReplayArgs),
+    /// Import a published precedence graph (SALBP .IN2, .alb, PSPLIB .sm) as a task model.
+    Import(import::ImportArgs),
+    /// Critical path, lower bound and a centralized list schedule for K equal agents.
+    Schedule(schedule::ScheduleArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -118,6 +128,46 @@ fn stdout(text: &str) -> Result<()> {
     }
 }
 
+/// Shows why a model was refused: every diagnostic, the count, and what was not done.
+fn report_invalid(
+    name: &str,
+    src: &str,
+    diagnostics: &[flexteam_model::Diagnostic],
+    outcome: &str,
+) {
+    stderr(&render::human(
+        name,
+        src,
+        diagnostics,
+        std::io::stderr().is_terminal(),
+    ));
+    stderr(&format!(
+        "{}\n{outcome}\n",
+        render::summary(name, diagnostics)
+    ));
+}
+
+/// Reads a model that is to be run; `None` (after showing why) when it is invalid.
+fn load_model(
+    path: &std::path::Path,
+    registry: &Registry,
+) -> Result<Option<(String, String, flexteam_model::ValidModel)>> {
+    let src = files::read_model(path)?;
+    let name = path.display().to_string();
+    match flexteam_model::load(&src, registry) {
+        Ok(model) => Ok(Some((name, src, model))),
+        Err(flexteam_model::Error::Invalid(d)) => {
+            report_invalid(
+                &name,
+                &src,
+                &d,
+                &format!("nothing run: fix the model first (`flexteam check {name}`)"),
+            );
+            Ok(None)
+        }
+    }
+}
+
 fn stderr(text: &str) {
     let _ = std::io::stderr().write_all(text.as_bytes());
 }
@@ -127,6 +177,9 @@ fn run(cli: Cli) -> Result<u8> {
     match cli.command {
         Command::Check { files, format } => check(&files, format, &registry),
         Command::Simulate(args) => simulate::run(args, &registry),
+        Command::Replay(args) => replay::run(args, &registry),
+        Command::Import(args) => import::run(args, &registry),
+        Command::Schedule(args) => schedule::run(args, &registry),
         Command::Conditions {
             file,
             output,
@@ -149,16 +202,12 @@ fn run(cli: Cli) -> Result<u8> {
                     Ok(0)
                 }
                 Err(flexteam_model::Error::Invalid(d)) => {
-                    stderr(&render::human(
+                    report_invalid(
                         &name,
                         &src,
                         &d,
-                        std::io::stderr().is_terminal(),
-                    ));
-                    stderr(&format!(
-                        "{}\nno file written: fix the errors above first\n",
-                        render::summary(&name, &d)
-                    ));
+                        "no file written: fix the errors above first",
+                    );
                     Ok(INVALID)
                 }
             }

@@ -3,14 +3,12 @@
 //! Outputs are never silently replaced: an existing `--trace` file, or an `--images`
 //! folder that already holds files, is refused unless `--force` is given.
 
-use crate::{INVALID, UNREADABLE, files, render, stderr, stdout};
+use crate::{INVALID, UNREADABLE, files, load_model, parallel, render, stderr, stdout};
 use anyhow::{Context, Result, bail};
 use flexteam_model::Registry;
 use flexteam_sim::{Cell, RunOptions, RunResult, Scenario, Strategy, simulate};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
@@ -25,8 +23,8 @@ pub struct SimulateArgs {
     /// Without --scenario: this many robots (robot-1, ...).
     #[arg(long, default_value_t = 1)]
     robots: usize,
-    /// How the robot coordinates: `paper` (the paper's algorithm) or `oracle` (reads the true state: a lower bound).
-    #[arg(long, value_enum, default_value_t = StrategyArg::Paper)]
+    /// How the robot coordinates: `memory` (remembers and forgets, verified dispatches), `paper` (the paper's algorithm) or `oracle` (reads the true state: a lower bound).
+    #[arg(long, value_enum, default_value_t = StrategyArg::Memory)]
     strategy: StrategyArg,
     /// Seed of the first run (default: the scenario's `seed`, else 1).
     #[arg(long)]
@@ -46,7 +44,7 @@ pub struct SimulateArgs {
     /// Write a self-contained HTML page: a Gantt chart of every agent and the run's figures (one run only).
     #[arg(long, value_name = "FILE.html")]
     report: Option<PathBuf>,
-    /// Replace an existing trace file, and images in a folder that is not empty.
+    /// Replace an existing trace or report file, and the images of an earlier run in the images folder.
     #[arg(long)]
     force: bool,
 }
@@ -54,6 +52,7 @@ pub struct SimulateArgs {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum StrategyArg {
     Paper,
+    Memory,
     Oracle,
 }
 
@@ -61,30 +60,25 @@ impl From<StrategyArg> for Strategy {
     fn from(s: StrategyArg) -> Strategy {
         match s {
             StrategyArg::Paper => Strategy::Paper,
+            StrategyArg::Memory => Strategy::Memory,
             StrategyArg::Oracle => Strategy::Oracle,
         }
     }
 }
 
 pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
-    let src = files::read_model(&args.task)?;
-    let name = args.task.display().to_string();
-    let model = match flexteam_model::load(&src, registry) {
-        Ok(m) => m,
-        Err(flexteam_model::Error::Invalid(d)) => {
-            stderr(&render::human(
-                &name,
-                &src,
-                &d,
-                std::io::stderr().is_terminal(),
-            ));
-            stderr(&format!(
-                "{}\nnothing simulated: fix the model first (`flexteam check {name}`)\n",
-                render::summary(&name, &d)
-            ));
-            return Ok(INVALID);
-        }
+    let Some((name, src, model)) = load_model(&args.task, registry)? else {
+        return Ok(INVALID);
     };
+    if !model.warnings.is_empty() {
+        // A warning (a position out of reach) often explains what the run then shows.
+        stderr(&render::human(
+            &name,
+            &src,
+            &model.warnings,
+            std::io::stderr().is_terminal(),
+        ));
+    }
     let scenario = match &args.scenario {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -176,10 +170,40 @@ fn prepare_image_dir(dir: &Path, force: bool) -> Result<()> {
                 dir.display()
             );
         }
+        if force {
+            // Images of an earlier run would be mistaken for this one's; only files named
+            // the way this command names them are removed, nothing else in the folder.
+            for entry in
+                std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?
+            {
+                let path = entry?.path();
+                if path
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(is_camera_image_name)
+                {
+                    std::fs::remove_file(&path).with_context(|| {
+                        format!("cannot remove the old image {}", path.display())
+                    })?;
+                }
+            }
+        }
     } else {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     Ok(())
+}
+
+/// `00012-robot-1.png`: the names `--images` gives camera images.
+fn is_camera_image_name(name: &str) -> bool {
+    let Some(stem) = name.strip_suffix(".png") else {
+        return false;
+    };
+    let (index, agent) = stem.split_at(stem.len().min(5));
+    index.len() == 5
+        && index.bytes().all(|b| b.is_ascii_digit())
+        && agent.starts_with('-')
+        && agent.len() > 1
 }
 
 /// Runs the seeds on every core, results in seed order; a progress bar on a terminal.
@@ -191,61 +215,15 @@ fn run_all(
     runs: u64,
     options: &RunOptions,
 ) -> Result<Vec<RunResult>> {
-    let n = runs as usize;
-    let workers = std::thread::available_parallelism()
-        .map(|p| p.get())
-        .unwrap_or(1)
-        .min(n);
-    let bar = (n > 1 && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(runs);
-        if let Ok(style) =
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left")
-        {
-            bar.set_style(style);
-        }
-        bar
-    });
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<Result<RunResult, flexteam_sim::SimError>>>> =
-        Mutex::new((0..n).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= n {
-                        break;
-                    }
-                    let seed = first.wrapping_add(i as u64);
-                    let r = simulate(cell, scenario, strategy, seed, options);
-                    if let Ok(mut slots) = slots.lock() {
-                        slots[i] = Some(r);
-                    }
-                    if let Some(b) = &bar {
-                        b.inc(1);
-                    }
-                }
-            });
-        }
-    });
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    let slots = slots
-        .into_inner()
-        .map_err(|_| anyhow::anyhow!("a simulation thread failed"))?;
-    let mut out = Vec::with_capacity(n);
-    for (i, r) in slots.into_iter().enumerate() {
-        match r {
-            Some(Ok(r)) => out.push(r),
-            Some(Err(e)) => bail!("seed {}: {e}", first.wrapping_add(i as u64)),
-            None => bail!(
-                "seed {}: the run did not finish",
-                first.wrapping_add(i as u64)
-            ),
-        }
-    }
-    Ok(out)
+    let seeds: Vec<u64> = (0..runs).map(|i| first.wrapping_add(i)).collect();
+    let results = parallel::map(&seeds, "runs", |&seed| {
+        simulate(cell, scenario, strategy, seed, options)
+    })?;
+    seeds
+        .iter()
+        .zip(results)
+        .map(|(seed, r)| r.map_err(|e| anyhow::anyhow!("seed {seed}: {e}")))
+        .collect()
 }
 
 fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
@@ -299,6 +277,9 @@ fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
         ));
         if let Some(p) = &args.trace {
             s.push_str(&format!("trace written to {}\n", p.display()));
+        }
+        if let Some(p) = &args.report {
+            s.push_str(&format!("report written to {}\n", p.display()));
         }
         if let Some(p) = &args.images {
             s.push_str(&format!(

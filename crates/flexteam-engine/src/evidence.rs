@@ -31,10 +31,33 @@ pub struct Evidence {
     pub when_ready: bool,
     /// Proves `o` done whenever seen.
     pub always: bool,
+    /// Seeing `o`'s preconditions at the position of its first effect proves that nobody
+    /// has begun `o`: false when they hold again in a later state of that position (the
+    /// take leaves another object of the type on top, or later operations bring the same
+    /// kind of object back), which a camera looking down cannot tell from "not begun".
+    pub start_visible: bool,
 }
 
 /// What lies on top at a position: its type and stamp, or nothing.
-type Top = Option<(String, bool)>;
+pub type Top = Option<(String, bool)>;
+
+/// One state a position goes through in the model's expected execution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The operation whose effect brought it (`None`: the initial state).
+    pub op: Option<usize>,
+    /// That effect is the operation's last: the operation is done in this state.
+    pub finishes: bool,
+    pub top: Top,
+}
+
+/// Per position (by id), the states it goes through in the expected execution, in order.
+/// The model orders every two operations at one position, so every correct execution
+/// takes each position through exactly this sequence: what `memory` tracks progress by.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Expected {
+    pub chains: Vec<(String, Vec<Step>)>,
+}
 
 fn top_at(world: &World, p: usize) -> Top {
     world
@@ -55,7 +78,7 @@ fn satisfies(top: &Top, c: &Condition) -> bool {
 
 /// Per operation (file order), what its postconditions prove. An operation whose effects
 /// cannot be played (impossible in a valid model) proves nothing: the safe side.
-pub fn analyse(model: &ValidModel, registry: &Registry) -> Vec<Evidence> {
+pub fn analyse(model: &ValidModel, registry: &Registry) -> (Vec<Evidence>, Expected) {
     let task = &model.task;
     let n = task.operations.len();
     let mut out = vec![Evidence::default(); n];
@@ -69,6 +92,19 @@ pub fn analyse(model: &ValidModel, registry: &Registry) -> Vec<Evidence> {
     // Per position, every distinct top it showed so far (few: types x stamps + empty).
     let mut history: Vec<Vec<Top>> = (0..task.positions.len())
         .map(|p| vec![top_at(&world, p)])
+        .collect();
+    let mut chains: Vec<(String, Vec<Step>)> = task
+        .positions
+        .iter()
+        .enumerate()
+        .map(|(p, pos)| {
+            let first = Step {
+                op: None,
+                finishes: true,
+                top: top_at(&world, p),
+            };
+            (pos.id.clone(), vec![first])
+        })
         .collect();
     for &i in &model.order {
         let (Some(op), Some(conditions)) = (task.operations.get(i), model.conditions.get(i)) else {
@@ -95,6 +131,14 @@ pub fn analyse(model: &ValidModel, registry: &Registry) -> Vec<Evidence> {
         if !played {
             break;
         }
+        let last = states.len();
+        for (k, (p, t)) in states.iter().enumerate() {
+            chains[*p].1.push(Step {
+                op: Some(i),
+                finishes: k + 1 == last,
+                top: t.clone(),
+            });
+        }
         // The last state is `o` finished; the ones before it are `o` under way.
         let during = states.split_last().map_or(&[][..], |(_, d)| d);
         let could_hold_before = |c: &Condition| {
@@ -106,6 +150,7 @@ pub fn analyse(model: &ValidModel, registry: &Registry) -> Vec<Evidence> {
         out[i] = Evidence {
             when_ready: !post.is_empty() && !held_before,
             always: post.iter().any(|c| !could_hold_before(c)),
+            start_visible: false,
         };
         for (p, t) in states {
             if !history[p].contains(&t) {
@@ -113,5 +158,33 @@ pub fn analyse(model: &ValidModel, registry: &Registry) -> Vec<Evidence> {
             }
         }
     }
-    out
+    // Whether the grasp position's preconditions come back after the first effect: needs
+    // the whole chain, so it is judged once the play is over.
+    for (i, o) in out.iter_mut().enumerate() {
+        let (Some(op), Some(conditions)) = (task.operations.get(i), model.conditions.get(i)) else {
+            continue;
+        };
+        let Some(first) = registry
+            .get(&op.template)
+            .and_then(|t| t.effects(op).first().map(|e| e.position().to_string()))
+        else {
+            continue;
+        };
+        let Some(&g) = index.get(first.as_str()) else {
+            continue;
+        };
+        let at_g: Vec<&Condition> = conditions
+            .pre
+            .iter()
+            .filter(|c| c.position() == first)
+            .collect();
+        let steps = &chains[g].1;
+        let Some(start) = steps.iter().position(|s| s.op == Some(i)) else {
+            continue;
+        };
+        o.start_visible = !steps[start..]
+            .iter()
+            .any(|s| at_g.iter().all(|c| satisfies(&s.top, c)));
+    }
+    (out, Expected { chains })
 }

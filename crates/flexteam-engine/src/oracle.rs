@@ -123,10 +123,15 @@ impl Oracle {
             let all = holds[at..at + len].iter().all(|&h| h);
             at += len;
             match role {
-                Role::Post(o) => s[o] = Some(all),
+                // Postconditions that may hold before the operation ran prove nothing
+                // (see crate::evidence): the operation is then judged not done.
+                Role::Post(o) => s[o] = Some(all && self.plan.ops[o].evidence.when_ready),
                 Role::Pre(o) => r[o] = Some(all),
                 // A descendant with no postconditions proves nothing.
-                Role::Probe { of, .. } => probes.push((of, all && len > 0)),
+                Role::Probe { of, descendant } => probes.push((
+                    of,
+                    all && len > 0 && self.plan.ops[descendant].evidence.always,
+                )),
             }
         }
         let t = self.t;

@@ -40,7 +40,7 @@ pub struct OpInfo {
     pub places: Vec<String>,
     /// The paper's capability index hook: how much the robot should prefer this operation
     /// (1.0 neutral, higher: leave it to the robot, lower: leave it to the humans). Read
-    /// by `memory`'s selection; the model cannot set it yet, so it is always 1.0.
+    /// by `memory`'s selection; from the operation's `capability` hint, else 1.0.
     pub capability: f64,
     /// What seeing the postconditions fulfilled proves (see [`crate::evidence`]).
     pub evidence: Evidence,
@@ -51,6 +51,9 @@ pub struct OpInfo {
 pub struct Plan {
     pub task: String,
     pub ops: Vec<OpInfo>,
+    /// The states every position goes through in a correct execution (see
+    /// [`crate::evidence::Expected`]).
+    pub expected: crate::evidence::Expected,
     positions: HashMap<String, Point>,
 }
 
@@ -101,15 +104,16 @@ impl Plan {
                 succ,
                 pred,
                 places,
-                capability: 1.0,
+                capability: op.capability.map_or(1.0, |c| c.weight()),
                 evidence: Evidence::default(),
             });
         }
-        let evidence = crate::evidence::analyse(model, registry);
+        let (evidence, expected) = crate::evidence::analyse(model, registry);
         for (op, e) in ops.iter_mut().zip(evidence) {
             op.evidence = e;
         }
         Ok(Plan {
+            expected,
             task: task.name.clone(),
             ops,
             positions: task

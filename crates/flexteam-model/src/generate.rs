@@ -47,6 +47,9 @@ fn op(id: String, template: &str, params: &[(&str, String)]) -> Operation {
                 value: v.clone(),
             })
             .collect(),
+        robot_duration_s: None,
+        human_duration_s: None,
+        capability: None,
         pre: None,
         post: None,
         loc: Loc::default(),

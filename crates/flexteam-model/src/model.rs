@@ -120,6 +120,14 @@ pub struct Operation {
     pub template: String,
     /// In the order written, so that writing the model back keeps attribute order.
     pub params: Vec<Param>,
+    /// `robot-duration-s`: how long a robot takes to execute it (seconds), e.g. a task time
+    /// from an assembly-line-balancing data set. Replaces the distance-based timing.
+    pub robot_duration_s: Option<f64>,
+    /// `human-duration-s`: the same for a human (before pace and spread).
+    pub human_duration_s: Option<f64>,
+    /// `capability`: the paper's capability index, how much the robot should prefer this
+    /// operation over leaving it to the humans. `None` is neutral.
+    pub capability: Option<Capability>,
     pub pre: Option<ConditionBlock>,
     pub post: Option<ConditionBlock>,
     pub loc: Loc,
@@ -131,6 +139,43 @@ impl Operation {
             .iter()
             .find(|p| p.name == name)
             .map(|p| p.value.as_str())
+    }
+}
+
+/// The capability hint of an operation, as written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Capability {
+    /// `robot-preferred`: a task for the robot (high automation potential).
+    RobotPreferred,
+    /// `human-preferred`: leave it to the people when they are there.
+    HumanPreferred,
+    /// A weight from 0 to 10: 1 is neutral, above prefers the robot, below the humans,
+    /// 0 means the robot never executes it (it still watches it being done).
+    Weight(f64),
+}
+
+impl Capability {
+    pub const MAX_WEIGHT: f64 = 10.0;
+
+    pub fn parse(s: &str) -> Option<Capability> {
+        match s.trim() {
+            "robot-preferred" => Some(Capability::RobotPreferred),
+            "human-preferred" => Some(Capability::HumanPreferred),
+            t => t
+                .parse::<f64>()
+                .ok()
+                .filter(|w| w.is_finite() && (0.0..=Self::MAX_WEIGHT).contains(w))
+                .map(Capability::Weight),
+        }
+    }
+
+    /// The weight the strategies use: robot-preferred is 2, human-preferred 0.5.
+    pub fn weight(self) -> f64 {
+        match self {
+            Capability::RobotPreferred => 2.0,
+            Capability::HumanPreferred => 0.5,
+            Capability::Weight(w) => w,
+        }
     }
 }
 

@@ -6,8 +6,8 @@
 
 use crate::diag::{Code, Diagnostic};
 use crate::model::{
-    Condition, ConditionBlock, Edge, FORMAT_VERSION, Loc, Object, ObjectType, Operation, Param,
-    Position, Rgb, Robot, Task, path,
+    Capability, Condition, ConditionBlock, Edge, FORMAT_VERSION, Loc, Object, ObjectType,
+    Operation, Param, Position, Rgb, Robot, Task, path,
 };
 use crate::span::Span;
 use crate::template::Registry;
@@ -293,9 +293,20 @@ impl<'r> Reader<'r> {
         let what = match rule {
             NumberRule::Any => "a number",
             NumberRule::Positive => "a positive number",
+            NumberRule::NonNegative => "zero or a positive number",
+        };
+        let (unit, example) = if name.ends_with("-s") {
+            ("seconds", "4.5")
+        } else {
+            ("metres", "0.35")
+        };
+        let ok = |v: f64| match rule {
+            NumberRule::Any => true,
+            NumberRule::Positive => v > 0.0,
+            NumberRule::NonNegative => v >= 0.0,
         };
         match parsed {
-            Some(v) if rule == NumberRule::Any || v > 0.0 => Some(v),
+            Some(v) if ok(v) => Some(v),
             _ => {
                 self.push(
                     Diagnostic::new(
@@ -303,11 +314,13 @@ impl<'r> Reader<'r> {
                         value_span(a.node, name),
                         path::attr(&a.path, name),
                         format!(
-                            "`{name}` must be {what} (metres), not `{}`",
+                            "`{name}` must be {what} ({unit}), not `{}`",
                             ellipsize(text, 30)
                         ),
                     )
-                    .with_help("write a plain number of metres with a decimal point, like 0.35"),
+                    .with_help(format!(
+                        "write a plain number of {unit} with a decimal point, like {example}"
+                    )),
                 );
                 None
             }
@@ -657,6 +670,8 @@ impl<'r> Reader<'r> {
             // An unknown template's parameters can't be judged; don't pile up errors on them.
             None => allowed.extend(node.attributes().map(|a| a.name())),
         }
+        // After the parameters, so that the help for a typo lists what matters first.
+        allowed.extend([ROBOT_DURATION, HUMAN_DURATION, CAPABILITY]);
         let (a, loc) = self.open(node, op_path.clone(), &allowed);
         let id = self.required(&a, "id");
         let template_text = self.required(&a, "template");
@@ -672,10 +687,33 @@ impl<'r> Reader<'r> {
                 .with_help(format!("the templates are {}", list(&known))),
             );
         }
+        let robot_duration_s = self.number(&a, ROBOT_DURATION, NumberRule::NonNegative);
+        let human_duration_s = self.number(&a, HUMAN_DURATION, NumberRule::NonNegative);
+        let capability = node.attribute(CAPABILITY).and_then(|text| {
+            let c = Capability::parse(text);
+            if c.is_none() {
+                self.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        value_span(node, CAPABILITY),
+                        path::attr(&op_path, CAPABILITY),
+                        format!(
+                            "`capability` must be robot-preferred, human-preferred or a weight from 0 to 10, not `{}`",
+                            ellipsize(text, 30)
+                        ),
+                    )
+                    .with_help("1 is neutral; above 1 the robot prefers the operation, below 1 it leaves it to the people, 0 never does it"),
+                );
+            }
+            c
+        });
         let mut params = Vec::new();
         for a in node.attributes() {
             if a.name() != "id"
                 && a.name() != "template"
+                && a.name() != ROBOT_DURATION
+                && a.name() != HUMAN_DURATION
+                && a.name() != CAPABILITY
                 && allowed.contains(&a.name())
                 && a.namespace().is_none()
             {
@@ -755,6 +793,9 @@ impl<'r> Reader<'r> {
             // the flow analysis.
             template: template_text.unwrap_or_default(),
             params,
+            robot_duration_s,
+            human_duration_s,
+            capability,
             pre: pre.flatten(),
             post: post.flatten(),
             loc,
@@ -868,10 +909,18 @@ impl<'r> Reader<'r> {
     }
 }
 
+/// Optional duration hints of any operation, whatever its template.
+const ROBOT_DURATION: &str = "robot-duration-s";
+const HUMAN_DURATION: &str = "human-duration-s";
+/// The optional capability hint of any operation.
+const CAPABILITY: &str = "capability";
+
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum NumberRule {
     Any,
     Positive,
+    /// Durations: zero means instantaneous.
+    NonNegative,
 }
 
 fn value_span(node: Node, name: &str) -> Span {

@@ -1,6 +1,6 @@
 //! Writing a task model as XML in the canonical layout (two-space indent, one element a line).
 
-use crate::model::{Condition, ConditionBlock, Task};
+use crate::model::{Capability, Condition, ConditionBlock, Task};
 use std::fmt::Write as _;
 
 /// Escapes text for an attribute value in double quotes (and for element text).
@@ -170,6 +170,20 @@ pub fn to_xml(task: &Task) -> String {
         );
         for p in &op.params {
             let _ = write!(head, " {}=\"{}\"", p.name, escape(&p.value));
+        }
+        if let Some(d) = op.robot_duration_s {
+            let _ = write!(head, " robot-duration-s=\"{}\"", number(d));
+        }
+        if let Some(d) = op.human_duration_s {
+            let _ = write!(head, " human-duration-s=\"{}\"", number(d));
+        }
+        match op.capability {
+            None => {}
+            Some(Capability::RobotPreferred) => head.push_str(" capability=\"robot-preferred\""),
+            Some(Capability::HumanPreferred) => head.push_str(" capability=\"human-preferred\""),
+            Some(Capability::Weight(w)) => {
+                let _ = write!(head, " capability=\"{}\"", number(w));
+            }
         }
         let blocks: Vec<(&str, &ConditionBlock)> = [("pre", &op.pre), ("post", &op.post)]
             .into_iter()

@@ -24,6 +24,15 @@ use std::collections::{BTreeSet, BinaryHeap, VecDeque};
 
 /// Default human durations (simulation.md), seconds, before pace and spread.
 const HUMAN_REACH_S: f64 = 0.8;
+
+/// Step `step`'s part of a hinted total, in proportion to the steps' nominal durations.
+fn share(nominal: &[f64], step: usize, total_s: f64) -> f64 {
+    let sum: f64 = nominal.iter().sum();
+    match nominal.get(step) {
+        Some(n) if sum > 0.0 => total_s * n / sum,
+        _ => total_s / nominal.len().max(1) as f64,
+    }
+}
 const HUMAN_PLACE_S: f64 = 2.0;
 const HUMAN_STAMP_S: f64 = 2.0;
 /// Relative spread (standard deviation) of the log-normal factor on human durations.
@@ -700,16 +709,20 @@ impl<'c> Sim<'c> {
         };
         let travel = self.move_arm(r, cell.points[e.at]);
         let cfg = &self.robots[r].cfg;
-        let act = match e.kind {
+        let act_of = |k: EffectKind| match k {
             EffectKind::Take => cfg.grasp_s,
             EffectKind::Put => cfg.release_s,
             EffectKind::Process(_) => cfg.stamp_s,
         };
+        let nominal: Vec<f64> = cell.effects[op].iter().map(|e| act_of(e.kind)).collect();
+        let d = match cell.task.operations[op].robot_duration_s {
+            // A duration hint replaces the distance-based timing: the arm still moves (and
+            // its travel is counted), but the operation takes the hinted time in all.
+            Some(hint) => ms(share(&nominal, step, hint)),
+            None => travel + ms(act_of(e.kind)),
+        };
         let token = self.robots[r].token;
-        self.schedule(
-            self.now + travel + ms(act),
-            Ev::RobotDone { robot: r, token },
-        );
+        self.schedule(self.now + d, Ev::RobotDone { robot: r, token });
     }
 
     fn robot_done(&mut self, r: usize) -> Result<(), SimError> {
@@ -1077,20 +1090,24 @@ impl<'c> Sim<'c> {
         let Some(e) = cell.effects[op].get(step) else {
             return;
         };
-        let (d, hand_from) = match e.kind {
-            EffectKind::Take => {
-                let d = self.duration(h, HUMAN_REACH_S);
-                (d, self.now)
+        let base_of = |k: EffectKind| match k {
+            EffectKind::Take => HUMAN_REACH_S,
+            EffectKind::Put => HUMAN_PLACE_S,
+            EffectKind::Process(_) => HUMAN_STAMP_S,
+        };
+        // A duration hint replaces the nominal durations, split between the effects as
+        // they are; pace and the spread still apply.
+        let base = match cell.task.operations[op].human_duration_s {
+            Some(hint) => {
+                let nominal: Vec<f64> = cell.effects[op].iter().map(|e| base_of(e.kind)).collect();
+                share(&nominal, step, hint)
             }
-            EffectKind::Put => {
-                let d = self.duration(h, HUMAN_PLACE_S);
-                let carry = ((1.0 - PLACE_HAND_SHARE) * d as f64).round() as u64;
-                (d, self.now + carry)
-            }
-            EffectKind::Process(_) => {
-                let d = self.duration(h, HUMAN_STAMP_S);
-                (d, self.now)
-            }
+            None => base_of(e.kind),
+        };
+        let d = self.duration(h, base);
+        let hand_from = match e.kind {
+            EffectKind::Put => self.now + ((1.0 - PLACE_HAND_SHARE) * d as f64).round() as u64,
+            _ => self.now,
         };
         self.humans[h].hand = Some((e.at, hand_from));
         self.humans[h].token += 1;

@@ -208,6 +208,12 @@ impl Scenario {
                 self.max_time_s
             ));
         }
+        if self.robots.is_empty() && self.humans.is_empty() {
+            return bad(
+                "the scenario has no [[robot]] and no [[human]]: nobody would work; add at least one"
+                    .to_string(),
+            );
+        }
         let mut ids: Vec<&str> = Vec::new();
         for r in &self.robots {
             for (key, v) in [

@@ -64,18 +64,27 @@ pub struct MemoryConfig {
     /// Every precondition (not only the grasp position's) must be seen in the images
     /// taken back to back right before the dispatch.
     pub verify_all_in_sweep: bool,
-    /// Start with the model's initial state as beliefs (seen at time 0, ageing like any
-    /// other), so that the first dispatch needs only its grasp image: the cell is set up
-    /// as the model says, the paper's assumption too. The grasp position is still always
-    /// verified by an image.
-    pub trust_initial_state: bool,
+    /// Believe what the model says the robot cannot see yet: the initial state (seen at
+    /// time 0, ageing like any other belief), so that the first dispatch needs only its
+    /// grasp image, and what lies under an object the robot itself took away. The cell is
+    /// set up and run as the model says: the paper's assumption too. The grasp position is
+    /// still always verified by an image.
+    pub trust_model: bool,
     /// Failed dispatches of one operation before it is left to the humans.
     pub max_failures: u32,
     /// How long an operation must look stuck (preconditions and postconditions false)
     /// before its descendants' postconditions are looked for, seconds.
     pub probe_after_s: f64,
-    /// How many levels of descendants are looked for.
+    /// How many levels of descendants are looked for: a human can carry one object through
+    /// a long chain while the robot only ever sees hands, and the chain's end is where the
+    /// object finally rests in view.
     pub probe_depth: usize,
+    /// At most this many descendants per stuck operation, nearest levels first.
+    pub max_probes: usize,
+    /// An operation seen begun by someone else counts as done this long after: partners
+    /// finish what they began (a human leaving finishes the operation in hand first), and
+    /// its result may be hidden for good under the next one (a lid on the bottle).
+    pub begun_done_after_s: f64,
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
     pub hand_backoff_s: f64,
@@ -124,10 +133,12 @@ impl Default for MemoryConfig {
             fov: Fov::default(),
             verify_max_age_s: 0.0,
             verify_all_in_sweep: false,
-            trust_initial_state: true,
+            trust_model: true,
             max_failures: 3,
             probe_after_s: 3.0,
-            probe_depth: 3,
+            probe_depth: 8,
+            max_probes: 24,
+            begun_done_after_s: 20.0,
             hand_backoff_s: 1.0,
             min_wait_s: 0.25,
             max_wait_s: 5.0,
@@ -181,10 +192,31 @@ pub struct Memory {
     rank: Vec<usize>,
     /// Per operation: when all its predecessors were known completed.
     ready_at: Vec<f64>,
+    /// Per operation: when it was known completed (infinity: not yet).
+    completed_at: Vec<f64>,
+    /// Per operation and position it has a condition at: the operation that last touches
+    /// the position before it (the model orders all operations at one position), if any.
+    writer_before: Vec<Vec<(usize, Option<usize>)>>,
+    /// Per operation: what its places show right after it, as the model expects (from its
+    /// postconditions, else the preconditions of the next operation there).
+    after: Vec<Vec<(usize, Observation)>>,
     /// Per operation: since when it looks in progress by someone else.
     blocked_since: Vec<Option<f64>>,
     failures: Vec<u32>,
     given_up: Vec<bool>,
+    /// Per position: the states it goes through in a correct execution, and how far along
+    /// them it is known to be (see [`Memory::track`]).
+    chain: Vec<Vec<crate::evidence::Step>>,
+    anchor: Vec<usize>,
+    /// Per operation: its last state at each of its places.
+    last_step: Vec<Vec<(usize, usize)>>,
+    /// Per operation: someone else has begun it (its object left its place): never
+    /// dispatch it, wait for it to be seen done.
+    started: Vec<bool>,
+    /// When each started operation was first seen begun.
+    started_at: Vec<Option<f64>>,
+    /// The operations seen begun, in that order.
+    begun: Vec<usize>,
     /// Per position: the last time a hand (`unknown`) was seen there.
     hand_at: Vec<Option<f64>>,
     /// Start of the current run of back-to-back images (reset by any other command).
@@ -257,9 +289,27 @@ impl Memory {
             .iter()
             .map(|ps| ps.iter().all(|&p| robot.reaches(world.point(p))))
             .collect();
-        let (rank, critical) = order_and_critical(&plan);
+        let (order, rank, critical) = order_and_critical(&plan);
+        let (writer_before, after) = chains(&plan, &world, &order, &places);
+        let mut chain: Vec<Vec<crate::evidence::Step>> = vec![Vec::new(); world.len()];
+        for (id, steps) in &plan.expected.chains {
+            if let Some(p) = world.index(id) {
+                chain[p] = steps.clone();
+            }
+        }
+        let mut last_step: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+        for (p, steps) in chain.iter().enumerate() {
+            for (j, step) in steps.iter().enumerate() {
+                if let Some(o) = step.op {
+                    match last_step[o].iter_mut().find(|(q, _)| *q == p) {
+                        Some(e) => e.1 = j,
+                        None => last_step[o].push((p, j)),
+                    }
+                }
+            }
+        }
         let mut world = world;
-        if cfg.trust_initial_state {
+        if cfg.trust_model {
             // Before anything ran, an operation without predecessors finds its positions
             // in the initial state, which its preconditions describe (nothing is stamped).
             for op in plan.ops.iter().filter(|o| o.pred.is_empty()) {
@@ -287,9 +337,18 @@ impl Memory {
             critical,
             rank,
             ready_at: vec![0.0; n],
+            completed_at: vec![f64::INFINITY; n],
+            writer_before,
+            after,
             blocked_since: vec![None; n],
             failures: vec![0; n],
             given_up: vec![false; n],
+            anchor: vec![0; chain.len()],
+            chain,
+            last_step,
+            started: vec![false; n],
+            started_at: vec![None; n],
+            begun: Vec::new(),
             hand_at: vec![None; world.len()],
             sweep_start: None,
             tour: Vec::new(),
@@ -346,6 +405,10 @@ impl Memory {
             return;
         }
         let added = self.progress.complete(&self.plan, op, how, t);
+        self.completed_at[op] = t;
+        for &(p, j) in &self.last_step[op] {
+            self.anchor[p] = self.anchor[p].max(j);
+        }
         self.blocked_since[op] = None;
         self.last_completed = Some(op);
         let key = self.kind(op);
@@ -394,8 +457,34 @@ impl Memory {
         }
     }
 
+    /// Matches a sighting of position `p` against the states the position goes through in
+    /// a correct execution, from the one it is known to have reached on: the first match
+    /// is the least progress the sighting proves. If that state was brought by an effect
+    /// of operation X, X has begun (so its ancestors, among them every earlier operation
+    /// at `p`, are done), and if it was X's last effect, X is done. Returns X and whether
+    /// it is done.
+    fn track(&mut self, p: usize, seen: &Observation) -> Option<(usize, bool)> {
+        let top = match seen {
+            Observation::Empty => None,
+            Observation::Object {
+                object_type,
+                stamped,
+            } => Some((object_type.clone(), *stamped)),
+            Observation::Unknown => return None,
+        };
+        let steps = &self.chain[p];
+        let from = self.anchor[p];
+        let j = (from..steps.len()).find(|&j| steps[j].top == top)?;
+        if j == from {
+            return None;
+        }
+        self.anchor[p] = j;
+        steps[j].op.map(|x| (x, steps[j].finishes))
+    }
+
     fn observe(&mut self, seen: Vec<(String, Observation)>, t: f64) {
         let mut changed = Vec::with_capacity(seen.len());
+        let mut implied = Vec::new();
         for (id, obs) in seen {
             let Some(p) = self.world.index(&id) else {
                 continue;
@@ -403,9 +492,26 @@ impl Memory {
             if obs == Observation::Unknown {
                 self.hand_at[p] = Some(t);
             }
+            implied.extend(self.track(p, &obs));
             self.world.observe(p, obs, t);
             changed.push(p);
         }
+        let mut work = Vec::new();
+        for (x, done) in implied {
+            if done {
+                self.complete_with_ancestors(x, How::Observed, t, &mut work);
+            } else {
+                self.started[x] = true;
+                if self.started_at[x].is_none() {
+                    self.started_at[x] = Some(t);
+                    self.begun.push(x);
+                }
+                for q in self.plan.ops[x].pred.clone() {
+                    self.complete_with_ancestors(q, How::Observed, t, &mut work);
+                }
+            }
+        }
+        changed.extend(work.iter().flat_map(|&o| self.places[o].clone()));
         self.absorb(&changed, t);
     }
 
@@ -447,6 +553,12 @@ impl Memory {
                 None => self.world.forget(p),
             }
         }
+        for (p, seen) in self.after[op].clone() {
+            if !set.contains(&p) && self.cfg.trust_model {
+                self.world.assume(p, seen, t);
+                set.push(p);
+            }
+        }
         for &p in &self.places[op].clone() {
             if !set.contains(&p) {
                 self.world.forget(p);
@@ -484,7 +596,7 @@ impl Memory {
     }
 
     fn dispatchable(&self, op: usize) -> bool {
-        self.reachable[op] && !self.given_up[op]
+        self.reachable[op] && !self.given_up[op] && !self.started[op]
     }
 
     /// Whether a position is worth an image now: its belief is stale and no hand was seen
@@ -521,37 +633,48 @@ impl Memory {
         }
     }
 
-    /// Whether `op` may be dispatched now; see the module documentation ("Safety").
-    pub fn verified(&self, op: usize, now: f64) -> bool {
-        let info = &self.plan.ops[op];
-        let grasp = self.grasp[op];
-        if grasp.is_none() {
-            return false;
+    /// Since when a position `op` has a condition at cannot have changed, until someone
+    /// starts `op`: the completion of the operation that touches it last before `op` (the
+    /// model orders every operation at one position), or the start.
+    fn stable_since(&self, op: usize, p: usize) -> f64 {
+        match self.writer_before[op].iter().find(|(q, _)| *q == p) {
+            Some((_, Some(w))) => self.completed_at[*w],
+            Some((_, None)) => 0.0,
+            None => f64::INFINITY,
         }
-        info.pre.iter().all(|c| {
-            let Some(p) = self.world.index(c.position()) else {
-                return false;
-            };
-            let Some(b) = self.world.belief(p) else {
-                return false;
-            };
-            if !b.seen.fulfils(c) || self.hand_at[p].is_some_and(|h| h >= b.t) {
-                return false;
-            }
-            let in_sweep = b.source == Source::Image
-                && self.sweep_start.is_some_and(|s| b.t >= s)
-                && self.world.is_fresh(p, now);
-            if Some(p) == grasp {
-                b.source == Source::Image && now - b.t <= self.cfg.verify_max_age_s
-            } else if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
-                in_sweep
-            } else {
-                b.t >= self.ready_at[op] && self.world.is_fresh(p, now)
-            }
-        })
     }
 
-    /// Positions whose beliefs do not yet satisfy [`Memory::verified`] for `op`, grasp last.
+    /// Whether the belief at `p` verifies `op`'s precondition `c` for a dispatch now.
+    fn verifies(&self, op: usize, p: usize, c: &Condition, now: f64) -> bool {
+        let Some(b) = self.world.belief(p) else {
+            return false;
+        };
+        if !b.seen.fulfils(c) || self.hand_at[p].is_some_and(|h| h >= b.t) {
+            return false;
+        }
+        if Some(p) == self.grasp[op] {
+            return b.source == Source::Image && now - b.t <= self.cfg.verify_max_age_s;
+        }
+        let fresh = self.world.is_fresh(p, now);
+        if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
+            // A position other operations may touch: seen in the images right before.
+            b.source == Source::Image && self.sweep_start.is_some_and(|s| b.t >= s) && fresh
+        } else {
+            b.t >= self.stable_since(op, p) && fresh
+        }
+    }
+
+    /// Whether `op` may be dispatched now; see the module documentation ("Safety").
+    pub fn verified(&self, op: usize, now: f64) -> bool {
+        self.grasp[op].is_some()
+            && self.plan.ops[op].pre.iter().all(|c| {
+                self.world
+                    .index(c.position())
+                    .is_some_and(|p| self.verifies(op, p, c, now))
+            })
+    }
+
+    /// Positions whose beliefs do not yet verify `op`, the grasp position last.
     fn to_verify(&self, op: usize, now: f64) -> Vec<usize> {
         let grasp = self.grasp[op];
         let mut out: Vec<usize> = Vec::new();
@@ -559,20 +682,7 @@ impl Memory {
             let Some(p) = self.world.index(c.position()) else {
                 continue;
             };
-            if Some(p) == grasp || out.contains(&p) {
-                continue;
-            }
-            let ok = self.world.belief(p).is_some_and(|b| {
-                let in_sweep = b.source == Source::Image
-                    && self.sweep_start.is_some_and(|s| b.t >= s)
-                    && self.world.is_fresh(p, now);
-                if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
-                    in_sweep
-                } else {
-                    b.t >= self.ready_at[op] && self.world.is_fresh(p, now)
-                }
-            });
-            if !ok {
+            if Some(p) != grasp && !out.contains(&p) && !self.verifies(op, p, c, now) {
                 out.push(p);
             }
         }
@@ -668,6 +778,9 @@ impl Memory {
                 if found.contains(&d) || self.progress.is_completed(d) {
                     continue;
                 }
+                if found.len() >= self.cfg.max_probes {
+                    break;
+                }
                 found.push(d);
                 next.extend(self.plan.ops[d].succ.iter().copied());
             }
@@ -684,6 +797,28 @@ impl Memory {
             self.state = State::Finished;
             return Command::Finished;
         }
+        let overdue: Vec<usize> = self
+            .begun
+            .iter()
+            .copied()
+            .filter(|&o| {
+                self.started_at[o].is_some_and(|s| now - s >= self.cfg.begun_done_after_s)
+                    && !self.progress.is_completed(o)
+            })
+            .collect();
+        if !overdue.is_empty() {
+            self.begun.retain(|o| !overdue.contains(o));
+            let mut work = Vec::new();
+            for o in overdue {
+                self.complete_with_ancestors(o, How::Observed, now, &mut work);
+            }
+            let changed: Vec<usize> = work.iter().flat_map(|&o| self.places[o].clone()).collect();
+            self.absorb(&changed, now);
+            if self.progress.all_completed() {
+                self.state = State::Finished;
+                return Command::Finished;
+            }
+        }
         let cap = self.cfg.max_candidates.max(1);
         let mut frontier: Vec<usize> = self.progress.i1().take(cap).collect();
         frontier.extend(self.progress.i2().take(cap));
@@ -699,7 +834,11 @@ impl Memory {
         };
         let mut next_due = f64::INFINITY;
         for &o in &frontier {
-            let status = self.status(o, now);
+            let status = if self.started[o] {
+                Status::Blocked
+            } else {
+                self.status(o, now)
+            };
             let value = f64::from(self.critical[o]);
             match status {
                 Status::Active => {
@@ -804,8 +943,9 @@ impl Memory {
     }
 }
 
-/// A topological rank per operation and the longest path (in operations) to the goal.
-fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<u32>) {
+/// A topological order, the rank of each operation in it, and the longest path (in
+/// operations) from each to the goal.
+fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<usize>, Vec<u32>) {
     let n = plan.len();
     let mut indeg: Vec<usize> = plan.ops.iter().map(|o| o.pred.len()).collect();
     let mut order: Vec<usize> = (0..n).filter(|&i| indeg[i] == 0).collect();
@@ -834,7 +974,76 @@ fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<u32>) {
             .unwrap_or(0);
         critical[o] = 1 + longest;
     }
-    (rank, critical)
+    (order, rank, critical)
+}
+
+/// The model's chains of operations per position: see [`Memory::writer_before`] and
+/// [`Memory::after`]. Operations at one position are totally ordered in a valid model, so
+/// a topological order visits each position's chain in order.
+#[allow(clippy::type_complexity)]
+fn chains(
+    plan: &Plan,
+    world: &WorldModel,
+    order: &[usize],
+    places: &[Vec<usize>],
+) -> (
+    Vec<Vec<(usize, Option<usize>)>>,
+    Vec<Vec<(usize, Observation)>>,
+) {
+    let n = plan.len();
+    let mut last: Vec<Option<usize>> = vec![None; world.len()];
+    let mut writer_before: Vec<Vec<(usize, Option<usize>)>> = vec![Vec::new(); n];
+    // Per operation and place: the next operation with a condition there.
+    let mut next: HashMap<(usize, usize), usize> = HashMap::new();
+    for &o in order {
+        let info = &plan.ops[o];
+        for c in info.pre.iter().chain(&info.post) {
+            let Some(p) = world.index(c.position()) else {
+                continue;
+            };
+            if writer_before[o].iter().any(|(q, _)| *q == p) {
+                continue;
+            }
+            writer_before[o].push((p, last[p]));
+            if let Some(w) = last[p] {
+                next.entry((w, p)).or_insert(o);
+            }
+        }
+        for &p in &places[o] {
+            last[p] = Some(o);
+        }
+    }
+    let expect = |c: &Condition| match c {
+        Condition::ObjectAt { object_type, .. } => Some(Observation::Object {
+            object_type: object_type.clone(),
+            stamped: false,
+        }),
+        Condition::Empty { .. } => Some(Observation::Empty),
+        _ => None,
+    };
+    let mut after: Vec<Vec<(usize, Observation)>> = vec![Vec::new(); n];
+    for o in 0..n {
+        for &p in &places[o] {
+            let id = world.id(p);
+            let from_post = plan.ops[o]
+                .post
+                .iter()
+                .filter(|c| c.position() == id)
+                .find_map(expect);
+            let from_next = || {
+                let s = *next.get(&(o, p))?;
+                plan.ops[s]
+                    .pre
+                    .iter()
+                    .filter(|c| c.position() == id)
+                    .find_map(expect)
+            };
+            if let Some(seen) = from_post.or_else(from_next) {
+                after[o].push((p, seen));
+            }
+        }
+    }
+    (writer_before, after)
 }
 
 impl Coordinator for Memory {

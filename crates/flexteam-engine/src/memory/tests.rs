@@ -1,1 +1,178 @@
+//! Unit tests of `memory` against a tiny fake world: perfect perception of the asked positions, instant operations.
 
+use super::*;
+use flexteam_model::world::World;
+use flexteam_model::{Registry, ValidModel};
+
+fn load(xml: &str) -> (ValidModel, Registry) {
+    let registry = Registry::default();
+    let model = flexteam_model::load(xml, &registry).expect("test model is valid");
+    (model, registry)
+}
+
+const CHAIN: &str = r##"<task name="chain" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="A" x="0.3" y="-0.4"/><position id="B" x="0.6" y="0"/><position id="C" x="0.3" y="0.4"/>
+  </workcell>
+  <object-types><object-type id="part" color="#e0a040" size="0.06"/></object-types>
+  <objects><object id="p" type="part" at="A"/></objects>
+  <operations>
+    <operation id="a" template="pick-and-place" object="p" from="A" to="B"/>
+    <operation id="s" template="stamp" object="p" at="B"/>
+    <operation id="b" template="pick-and-place" object="p" from="B" to="C"/>
+  </operations>
+  <precedence><edge from="a" to="s"/><edge from="s" to="b"/></precedence>
+</task>"##;
+
+#[derive(Debug, Default)]
+struct Run {
+    finished: bool,
+    images: usize,
+    dispatches: usize,
+    /// Every dispatch came right after an image.
+    dispatched_after_image: bool,
+    completed: Vec<(String, How)>,
+    gave_up: Vec<String>,
+}
+
+/// Drives `memory`; `fail` says whether a dispatch of an operation fails (and changes nothing).
+fn drive(
+    model: &ValidModel,
+    registry: &Registry,
+    mut world: World,
+    fail: impl Fn(&str) -> bool,
+) -> Run {
+    let plan = Arc::new(Plan::new(model, registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::new(plan.clone(), robot);
+    let mut run = Run {
+        dispatched_after_image: true,
+        ..Run::default()
+    };
+    let mut feedback = None;
+    let mut last_was_image = false;
+    for step in 0..5000 {
+        let t = step as f64;
+        let cmd = agent.next(feedback.take()).expect("protocol kept");
+        for note in agent.take_notes() {
+            match note {
+                Note::Completed { op, how, .. } => {
+                    run.completed.push((plan.ops[op].id.clone(), how))
+                }
+                Note::GaveUp { op, .. } => run.gave_up.push(plan.ops[op].id.clone()),
+                _ => {}
+            }
+        }
+        feedback = Some(match cmd {
+            Command::Finished => {
+                run.finished = true;
+                return run;
+            }
+            Command::Sense(s) => {
+                run.images += 1;
+                last_was_image = true;
+                let seen = s
+                    .positions
+                    .iter()
+                    .map(|p| {
+                        let obs = match world.top(p) {
+                            None => Observation::Empty,
+                            Some(o) => Observation::Object {
+                                object_type: model
+                                    .task
+                                    .object(o)
+                                    .map(|x| x.object_type.clone())
+                                    .unwrap_or_default(),
+                                stamped: world.is_stamped(o),
+                            },
+                        };
+                        (p.clone(), obs)
+                    })
+                    .collect();
+                Feedback::Seen { t, seen }
+            }
+            Command::Execute { op } => {
+                run.dispatches += 1;
+                run.dispatched_after_image &= last_was_image;
+                last_was_image = false;
+                let o = &model.task.operations[op];
+                let outcome = if fail(&o.id) {
+                    Outcome::Failed("nothing to grasp".into())
+                } else {
+                    for e in registry.get(&o.template).expect("template").effects(o) {
+                        world.apply(&e, 1).expect("valid dispatch");
+                    }
+                    Outcome::Done
+                };
+                Feedback::Executed { t, op, outcome }
+            }
+            Command::Wait { .. } => {
+                last_was_image = false;
+                Feedback::Woke { t }
+            }
+            Command::Peek { .. } => panic!("memory never peeks"),
+        });
+    }
+    run
+}
+
+#[test]
+fn alone_it_needs_one_image_per_dispatch_and_dispatches_right_after_one() {
+    let (m, r) = load(&flexteam_model::write::to_xml(
+        &flexteam_model::generate::palletizing(4, true),
+    ));
+    let run = drive(&m, &r, World::initial(&m.task), |_| false);
+    assert!(run.finished);
+    assert_eq!(run.dispatches, 12);
+    assert!(run.dispatched_after_image);
+    let plan = Plan::new(&m, &r).expect("plan");
+    // The paper needs one image per condition; memory one per dispatch plus a few surveys.
+    assert!(run.images <= run.dispatches + 3, "{} images", run.images);
+    assert!(run.images * 2 < plan.condition_count());
+}
+
+#[test]
+fn a_chain_done_behind_its_back_is_caught_up_from_its_end() {
+    let (m, r) = load(CHAIN);
+    let mut world = World::initial(&m.task);
+    for id in ["a", "s", "b"] {
+        let o = m.task.operation(id).expect("op");
+        for e in r.get(&o.template).expect("t").effects(o) {
+            world.apply(&e, 9).expect("scripted");
+        }
+    }
+    let run = drive(&m, &r, world, |_| false);
+    assert!(run.finished, "memory must not stall where paper does");
+    assert_eq!(run.dispatches, 0);
+    let ids: Vec<&str> = run.completed.iter().map(|(id, _)| id.as_str()).collect();
+    assert_eq!(ids, ["a", "s", "b"], "ancestors first");
+    assert!(run.completed.iter().all(|(_, how)| *how == How::Observed));
+}
+
+#[test]
+fn a_failing_operation_is_looked_at_again_then_left_to_the_humans_after_three_failures() {
+    let (m, r) = load(CHAIN);
+    let run = drive(&m, &r, World::initial(&m.task), |id| id == "a");
+    assert!(!run.finished, "nobody else can do it");
+    assert_eq!(run.dispatches, 3, "bounded, never an endless loop");
+    assert!(run.dispatched_after_image, "each retry re-evaluated first");
+    assert_eq!(run.gave_up, ["a"]);
+}
+
+#[test]
+fn postconditions_that_held_before_prove_nothing() {
+    // Moving a block onto a block: "a block on top" holds before and after.
+    let xml = r##"<task name="t" format="1">
+      <workcell><position id="A" x="0.3" y="0"/><position id="B" x="0.6" y="0"/></workcell>
+      <object-types><object-type id="block" color="#3264c8" size="0.05"/></object-types>
+      <objects><object id="x" type="block" at="A"/><object id="y" type="block" at="B"/></objects>
+      <operations><operation id="m" template="pick-and-place" object="x" from="A" to="B"/></operations>
+    </task>"##;
+    let (m, r) = load(xml);
+    let plan = Plan::new(&m, &r).expect("plan");
+    assert!(!plan.ops[0].evidence.when_ready && !plan.ops[0].evidence.always);
+    let run = drive(&m, &r, World::initial(&m.task), |_| false);
+    assert!(run.finished);
+    assert_eq!(run.completed, [("m".to_string(), How::Executed)]);
+}

@@ -1,0 +1,235 @@
+//! `flexteam simulate` and `flexteam replay` end to end: outputs, determinism, refusals and exit statuses.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn flexteam(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexteam"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run flexteam");
+    (
+        out.status.code().expect("exit status"),
+        String::from_utf8(out.stdout).expect("UTF-8 stdout"),
+        String::from_utf8(out.stderr).expect("UTF-8 stderr"),
+    )
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temp dir")
+}
+
+fn s(p: &Path) -> String {
+    p.display().to_string()
+}
+
+#[test]
+fn json_report_has_the_spec_fields_in_the_spec_order() {
+    let (code, out, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--strategy",
+        "paper",
+        "--json",
+        "--runs",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let runs = doc["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 3);
+    let keys: Vec<&str> = runs[0]
+        .as_object()
+        .expect("run")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let spec = [
+        "task",
+        "strategy",
+        "seed",
+        "robots",
+        "humans",
+        "completed",
+        "stalled",
+        "makespan_s",
+        "operations",
+        "done_by",
+        "sensor_ops",
+        "images",
+        "robot_time_s",
+        "camera_travel_m",
+        "failed_dispatches",
+        "invalid_dispatches",
+    ];
+    assert_eq!(&keys[..spec.len()], &spec, "RUN fields and their order");
+    let seeds: Vec<u64> = runs
+        .iter()
+        .map(|r| r["seed"].as_u64().expect("seed"))
+        .collect();
+    assert_eq!(seeds, [1, 2, 3]);
+    assert!(doc["summary"].is_object());
+    // No humans and the faithful strategy: one image per condition (the fidelity figure).
+    assert_eq!(runs[0]["sensor_ops"], 24);
+    assert_eq!(runs[0]["completed"], true);
+}
+
+#[test]
+fn the_same_seed_writes_the_same_trace_byte_for_byte() {
+    let dir = tmp();
+    let (a, b) = (dir.path().join("a.jsonl"), dir.path().join("b.jsonl"));
+    for path in [&a, &b] {
+        let (code, _, err) = flexteam(&[
+            "simulate",
+            "examples/stamping.xml",
+            "--humans",
+            "2",
+            "--seed",
+            "7",
+            "--trace",
+            &s(path),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (ta, tb) = (std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+    assert!(!ta.is_empty());
+    assert_eq!(ta, tb);
+    // And the independent replay accepts it.
+    let (code, out, err) = flexteam(&["replay", "examples/stamping.xml", &s(&a)]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("trace ok"), "{out}");
+}
+
+#[test]
+fn replay_reports_a_tampered_trace_with_its_line() {
+    let dir = tmp();
+    let trace = dir.path().join("t.jsonl");
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--trace",
+        &s(&trace),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&trace).expect("trace");
+    // Make the robot pick a lid from a bottle feeder: physically impossible.
+    let tampered: String = text
+        .lines()
+        .map(|l| {
+            if l.contains("\"kind\":\"pick\"") {
+                l.replace("\"position\":\"bottle-in-1\"", "\"position\":\"lid-in-2\"")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_ne!(tampered, text, "the trace has a pick at bottle-in-1");
+    std::fs::write(&trace, tampered).expect("write");
+    let (code, out, _) = flexteam(&["replay", "examples/palletizing.xml", &s(&trace)]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("line "), "the violation names its line: {out}");
+}
+
+#[test]
+fn report_images_and_trace_are_written_and_never_clobbered() {
+    let dir = tmp();
+    let (report, trace, images) = (
+        dir.path().join("r.html"),
+        dir.path().join("t.jsonl"),
+        dir.path().join("img"),
+    );
+    let args = |force: bool| {
+        let mut v = vec![
+            "simulate".to_string(),
+            "examples/palletizing.xml".into(),
+            "--humans".into(),
+            "1".into(),
+            "--report".into(),
+            s(&report),
+            "--trace".into(),
+            s(&trace),
+            "--images".into(),
+            s(&images),
+        ];
+        if force {
+            v.push("--force".into());
+        }
+        v
+    };
+    let run = |v: Vec<String>| {
+        let refs: Vec<&str> = v.iter().map(String::as_str).collect();
+        flexteam(&refs)
+    };
+    let (code, out, err) = run(args(false));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("report written to"), "{out}");
+    let html = std::fs::read_to_string(&report).expect("report");
+    assert!(html.contains("<svg") && html.contains("palletizing"));
+    // Self-contained: nothing is fetched (the SVG namespace is a name, not a request).
+    let fetched = html.replace("http://www.w3.org/2000/svg", "");
+    assert!(!fetched.contains("http://") && !fetched.contains("https://"));
+    let pngs = std::fs::read_dir(&images).expect("images").count();
+    assert!(pngs > 0);
+    let before = std::fs::read(&report).expect("report");
+
+    // A second run without --force refuses and leaves the files alone.
+    let (code, _, err) = run(args(false));
+    assert_eq!(code, 2);
+    assert!(err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read(&report).expect("report"), before);
+
+    // With --force, the images of the earlier run are replaced, other files are kept.
+    std::fs::write(images.join("notes.txt"), "mine").expect("notes");
+    let (code, _, err) = run(args(true));
+    assert_eq!(code, 0, "{err}");
+    let names: Vec<String> = std::fs::read_dir(&images)
+        .expect("images")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.contains(&"notes.txt".to_string()));
+    assert_eq!(
+        names.len(),
+        pngs + 1,
+        "same seed, same images, none left over"
+    );
+}
+
+#[test]
+fn bad_inputs_exit_non_zero_with_a_message() {
+    let dir = tmp();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(&scenario, "seed = 1\n[[human]]\nid = \"h\"\nspede = 2\n").expect("write");
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--scenario",
+        &s(&scenario),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("spede"), "names the unknown key: {err}");
+
+    let (code, _, err) = flexteam(&["simulate", "no-such-file.xml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no-such-file.xml"), "{err}");
+
+    let (code, _, err) = flexteam(&["simulate", "tests/bad-models/cycle.xml"]);
+    assert_eq!(code, 1, "an invalid model is not simulated");
+    assert!(err.contains("E201"), "{err}");
+
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--runs",
+        "2",
+        "--trace",
+        &s(&dir.path().join("t.jsonl")),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("single run"), "{err}");
+}

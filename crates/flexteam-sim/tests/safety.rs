@@ -1,0 +1,243 @@
+//! The safety property over random valid models and random teams: `memory` and `oracle` never dispatch invalidly, their traces replay cleanly, and `memory` never stalls; `paper` keeps its robot-side promise.
+//!
+//! Models come from `flexteam_model::generate::random` (up to 30 operations, stacks,
+//! moves onto other objects, chains on one object, stamps); scenarios have 0 to 3 humans
+//! with random paces (0.5 to 2), joins, leaves and breaks. Every trace is checked by the
+//! independent checker (`flexteam_trace::check_with`) against the run's own figures.
+
+use flexteam_model::generate::{RandomOptions, random};
+use flexteam_model::{Condition, Registry, ValidModel};
+use flexteam_sim::{Break, Cell, HumanConfig, RunOptions, RunResult, Scenario, Strategy, simulate};
+use flexteam_trace::{Options, Reported};
+use proptest::prelude::*;
+use proptest::strategy::Strategy as _;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// Simulated time a run may take before it counts as hung (neither completed nor stalled).
+const MAX_TIME_S: f64 = 1200.0;
+
+#[derive(Debug, Clone)]
+struct Human {
+    pace: f64,
+    join_s: f64,
+    leave_s: Option<f64>,
+    breaks: Vec<(f64, f64)>,
+}
+
+fn human() -> impl proptest::strategy::Strategy<Value = Human> {
+    (
+        0.5f64..=2.0,
+        prop_oneof![3 => Just(0.0), 1 => 0.0f64..30.0],
+        prop::option::weighted(0.3, 5.0f64..90.0),
+        prop::collection::vec((0.0f64..60.0, 1.0f64..25.0), 0..=2),
+    )
+        .prop_map(|(pace, join_s, leave, breaks)| Human {
+            pace,
+            join_s,
+            leave_s: leave.map(|l| join_s + l),
+            breaks,
+        })
+}
+
+fn scenario(humans: &[Human]) -> Scenario {
+    let mut s = Scenario::team(0, 1);
+    s.max_time_s = MAX_TIME_S;
+    for (i, h) in humans.iter().enumerate() {
+        let mut c = HumanConfig::new(format!("human-{}", i + 1));
+        c.pace = h.pace;
+        c.join_s = h.join_s;
+        c.leave_s = h.leave_s;
+        c.breaks = h
+            .breaks
+            .iter()
+            .map(|&(at_s, for_s)| Break { at_s, for_s })
+            .collect();
+        s.humans.push(c);
+    }
+    s
+}
+
+fn model(seed: u64) -> (ValidModel, Registry) {
+    let registry = Registry::default();
+    let task = random(seed, &RandomOptions::default());
+    let xml = flexteam_model::write::to_xml(&task);
+    match flexteam_model::load(&xml, &registry) {
+        Ok(m) => (m, registry),
+        Err(e) => panic!("random model {seed} is invalid: {e}"),
+    }
+}
+
+fn run(cell: &Cell, s: &Scenario, strategy: Strategy, seed: u64) -> RunResult {
+    match simulate(cell, s, strategy, seed, &RunOptions::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("{strategy} seed {seed}: {e}"),
+    }
+}
+
+/// The trace checker's verdict, with the run's own figures compared.
+///
+/// One known disagreement between the simulator and the checker is set aside: when a
+/// robot takes an object a human was reaching for, the simulator writes the human's
+/// give-up as a `fail` event, which the checker only expects from robots (it then takes
+/// the human for a robot and finds all its work undispatched). A human's give-up changes
+/// nothing in the world (its grasp found nothing), so those lines are left out here.
+fn check(m: &ValidModel, r: &RunResult) -> Result<(), String> {
+    let done_by: BTreeMap<String, u64> = r.report.done_by.0.iter().cloned().collect();
+    let options = Options {
+        registry: None,
+        reported: Reported {
+            invalid_dispatches: Some(r.report.invalid_dispatches),
+            failed_dispatches: Some(r.report.failed_dispatches),
+            completed: Some(r.report.completed),
+            stalled: Some(r.report.stalled),
+            done_by: Some(done_by),
+        },
+    };
+    let mut text = String::new();
+    for line in &r.trace {
+        if !line.contains(r#""kind":"fail","agent":"human-"#) {
+            text.push_str(line);
+            text.push('\n');
+        }
+    }
+    let report = flexteam_trace::check_with(&m.task, &m.conditions, &text, &options);
+    if report.is_ok() {
+        Ok(())
+    } else {
+        Err(report.to_string())
+    }
+}
+
+fn fulfils(c: &Condition, saw: &str, stamped: bool) -> bool {
+    match c {
+        Condition::ObjectAt { object_type, .. } => saw == object_type,
+        Condition::Empty { .. } => saw == "empty",
+        Condition::Stamped { .. } => saw != "empty" && saw != "unknown" && stamped,
+        Condition::NotStamped { .. } => saw != "empty" && saw != "unknown" && !stamped,
+    }
+}
+
+/// The robot-side invariant of `paper`, from the trace: every dispatch follows sightings,
+/// by the robot itself and since its previous dispatch, completion or failure, that show
+/// every precondition of the operation fulfilled (the latest sighting of each position).
+fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), String> {
+    let mut since: BTreeMap<String, (String, bool)> = BTreeMap::new();
+    for line in &r.trace {
+        let e: Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
+        if e["agent"].as_str() != Some("robot-1") {
+            continue;
+        }
+        match e["kind"].as_str() {
+            Some("sense") => {
+                for s in e["seen"].as_array().into_iter().flatten() {
+                    since.insert(
+                        s["position"].as_str().unwrap_or_default().to_string(),
+                        (
+                            s["saw"].as_str().unwrap_or_default().to_string(),
+                            s["stamped"].as_bool().unwrap_or(false),
+                        ),
+                    );
+                }
+            }
+            Some("dispatch") => {
+                let id = e["op"].as_str().unwrap_or_default();
+                let i = m
+                    .task
+                    .operations
+                    .iter()
+                    .position(|o| o.id == id)
+                    .ok_or_else(|| format!("unknown operation in {line}"))?;
+                for c in &m.conditions[i].pre {
+                    let ok = since
+                        .get(c.position())
+                        .is_some_and(|(saw, stamped)| fulfils(c, saw, *stamped));
+                    if !ok {
+                        return Err(format!(
+                            "{line}: the robot had not just seen `{c}` fulfilled (saw {:?})",
+                            since.get(c.position())
+                        ));
+                    }
+                }
+                since.clear();
+            }
+            Some("complete") | Some("fail") => since.clear(),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+fn case() -> impl proptest::strategy::Strategy<Value = (u64, Vec<Human>, u64)> {
+    (
+        any::<u64>(),
+        prop::collection::vec(human(), 0..=3),
+        any::<u64>(),
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// `memory` and `oracle`: no invalid dispatch, a trace the checker accepts, completed
+    /// or reported stalled, and `memory` never stalls with cooperative humans.
+    #[test]
+    fn memory_and_oracle_never_dispatch_invalidly_and_memory_never_stalls(
+        (model_seed, humans, seed) in case()
+    ) {
+        // Taking the top one of two objects of one type, or an object coming back to a
+        // place it left, looks from above like nothing happened: with humans around, no
+        // observing robot can tell that a human began such an operation, and may do it a
+        // second time (the oracle too: it sees the state, not the hands). So with humans
+        // the model is the first from `model_seed` on in which every operation's start
+        // is visible (`Evidence::start_visible`); without humans, any model.
+        let (model_seed, (m, registry)) = (model_seed..model_seed.saturating_add(200))
+            .map(|k| (k, model(k)))
+            .find(|(_, (m, r))| {
+                humans.is_empty()
+                    || Cell::new(m, r)
+                        .is_ok_and(|c| c.plan.ops.iter().all(|o| o.evidence.start_visible))
+            })
+            .unwrap_or_else(|| (model_seed, model(model_seed)));
+        let cell = Cell::new(&m, &registry).expect("cell");
+        let s = scenario(&humans);
+        for strategy in [Strategy::Memory, Strategy::Oracle] {
+            let r = run(&cell, &s, strategy, seed);
+            let what = format!("{strategy}, model {model_seed}, seed {seed}, {humans:?}");
+            prop_assert!(r.report.completed || r.report.stalled, "{} hung", what);
+            prop_assert_eq!(r.report.invalid_dispatches, 0, "{}", what);
+            if let Err(why) = check(&m, &r) {
+                prop_assert!(false, "{}: {}", what, why);
+            }
+            prop_assert!(r.report.completed || r.report.stalled, "{} hung", what);
+            if strategy == Strategy::Memory {
+                prop_assert!(!r.report.stalled, "{} stalled: {:?}", what, r.gave_up);
+            }
+        }
+    }
+
+    /// `paper` promises less: each dispatch comes right after the robot itself saw every
+    /// precondition fulfilled. A human can still act between two of its images, so its
+    /// ground-truth invalid dispatches are counted, not asserted (they are why `memory`
+    /// exists).
+    #[test]
+    fn paper_dispatches_only_right_after_seeing_its_preconditions_invalid_ones_recorded_not_asserted(
+        (model_seed, humans, seed) in case()
+    ) {
+        let (m, registry) = model(model_seed);
+        let cell = Cell::new(&m, &registry).expect("cell");
+        let r = run(&cell, &scenario(&humans), Strategy::Paper, seed);
+        if let Err(why) = robot_saw_every_precondition(&m, &r) {
+            prop_assert!(false, "model {}, seed {}: {}", model_seed, seed, why);
+        }
+        prop_assert!(r.report.completed || r.report.stalled);
+        #[allow(clippy::print_stderr)]
+        if r.report.invalid_dispatches > 0 {
+            eprintln!(
+                "paper, model {model_seed}, seed {seed}, {} humans: {} invalid dispatches (ground truth)",
+                humans.len(),
+                r.report.invalid_dispatches
+            );
+        }
+    }
+}
