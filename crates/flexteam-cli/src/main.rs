@@ -1,5 +1,6 @@
 //! `flexteam`: the command line of the flexteam task-model tools.
 
+mod bench;
 mod export;
 mod files;
 mod import;
@@ -77,6 +78,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Critical path, lower bound and a centralized list schedule for K equal agents.
     Schedule(schedule::ScheduleArgs),
+    /// Compare strategies on the same seeds, per task and team size (and imported graphs against scheduling bounds).
+    Bench(bench::BenchArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -180,6 +183,7 @@ fn run(cli: Cli) -> Result<u8> {
         Command::Replay(args) => replay::run(args, &registry),
         Command::Import(args) => import::run(args, &registry),
         Command::Schedule(args) => schedule::run(args, &registry),
+        Command::Bench(args) => bench::run(args, &registry),
         Command::Conditions {
             file,
             output,
@@ -192,7 +196,12 @@ fn run(cli: Cli) -> Result<u8> {
                 Ok(out) => {
                     if in_place {
                         if out != src {
-                            files::write_atomic(&file, out.as_bytes())?;
+                            // Reading dropped a byte order mark; the user's file keeps it.
+                            const BOM: &[u8] = b"\xef\xbb\xbf";
+                            let had_bom = std::fs::read(&file)?.starts_with(BOM);
+                            let mut bytes = if had_bom { BOM.to_vec() } else { Vec::new() };
+                            bytes.extend_from_slice(out.as_bytes());
+                            files::write_atomic(&file, &bytes)?;
                         }
                     } else if let Some(o) = output {
                         files::write_new(&o, out.as_bytes(), force)?;

@@ -1,4 +1,4 @@
-//! `flexteam simulate` and `flexteam replay` end to end: outputs, determinism, refusals and exit statuses.
+//! `flexteam simulate` and `flexteam replay` end to end (outputs, determinism, refusals, exit statuses), and a `conditions --in-place` regression.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -232,4 +232,20 @@ fn bad_inputs_exit_non_zero_with_a_message() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("single run"), "{err}");
+}
+
+#[test]
+fn conditions_in_place_keeps_a_byte_order_mark() {
+    let dir = tmp();
+    let file = dir.path().join("m.xml");
+    let src = std::fs::read(root().join("examples/palletizing.xml")).expect("example");
+    let mut with_bom = b"\xef\xbb\xbf".to_vec();
+    with_bom.extend_from_slice(&src);
+    std::fs::write(&file, &with_bom).expect("write");
+    let (code, _, err) = flexteam(&["conditions", "--in-place", &s(&file)]);
+    assert_eq!(code, 0, "{err}");
+    let out = std::fs::read(&file).expect("read");
+    assert!(out.starts_with(b"\xef\xbb\xbf<?xml"), "the BOM is kept");
+    let twin = std::fs::read(root().join("examples/palletizing.conditions.xml")).expect("twin");
+    assert_eq!(&out[3..], &twin[..]);
 }

@@ -42,6 +42,9 @@ pub struct OpInfo {
     /// (1.0 neutral, higher: leave it to the robot, lower: leave it to the humans). Read
     /// by `memory`'s selection; from the operation's `capability` hint, else 1.0.
     pub capability: f64,
+    /// How long a partner is expected to take (the model's duration hints, the larger of
+    /// the two), seconds; `None` without hints.
+    pub expected_s: Option<f64>,
     /// What seeing the postconditions fulfilled proves (see [`crate::evidence`]).
     pub evidence: Evidence,
 }
@@ -105,6 +108,10 @@ impl Plan {
                 pred,
                 places,
                 capability: op.capability.map_or(1.0, |c| c.weight()),
+                expected_s: match (op.human_duration_s, op.robot_duration_s) {
+                    (Some(h), Some(r)) => Some(h.max(r)),
+                    (h, r) => h.or(r),
+                },
                 evidence: Evidence::default(),
             });
         }

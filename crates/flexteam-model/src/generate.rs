@@ -290,6 +290,8 @@ pub fn random(seed: u64, options: &RandomOptions) -> Task {
     let mut edges: Vec<(usize, usize)> = Vec::new();
     let mut last_at: Vec<Option<usize>> = vec![None; n_positions];
     let mut last_on: Vec<Option<usize>> = vec![None; n_objects];
+    // The steps that became operations (a step with nowhere to go is skipped).
+    let mut made: Vec<usize> = Vec::new();
     for k in 0..n_ops {
         let occupied: Vec<usize> = (0..n_positions)
             .filter(|&p| !stacks[p].is_empty())
@@ -310,10 +312,16 @@ pub fn random(seed: u64, options: &RandomOptions) -> Task {
             stamped[object] = true;
             touched = vec![from];
         } else {
-            let mut to = rng.random_range(0..n_positions - 1);
-            if to >= from {
-                to += 1;
+            // Never onto an object of the same type: the postcondition would hold before
+            // the move, and nobody could tell by looking whether it was done.
+            let ty = |o: usize| task.objects[o].object_type.as_str();
+            let targets: Vec<usize> = (0..n_positions)
+                .filter(|&p| p != from && stacks[p].last().is_none_or(|&top| ty(top) != ty(object)))
+                .collect();
+            if targets.is_empty() {
+                continue;
             }
+            let to = targets[rng.random_range(0..targets.len())];
             stacks[from].pop();
             stacks[to].push(object);
             ops.push(op(
@@ -329,11 +337,12 @@ pub fn random(seed: u64, options: &RandomOptions) -> Task {
         }
         let mut preds: Vec<usize> = touched.iter().filter_map(|&p| last_at[p]).collect();
         preds.extend(last_on[object]);
-        for earlier in 0..k {
+        for &earlier in &made {
             if rng.random_bool(options.extra_edge_chance) {
                 preds.push(earlier);
             }
         }
+        made.push(k);
         preds.sort_unstable();
         preds.dedup();
         edges.extend(preds.into_iter().map(|p| (p, k)));

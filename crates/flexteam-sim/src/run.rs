@@ -638,8 +638,11 @@ impl<'c> Sim<'c> {
                         how: how.as_str(),
                     },
                 );
-                if how == How::Observed {
-                    // Seen done: nobody needs to do it any more, whoever did it.
+                // Seen done: nobody needs to do it any more, whoever did it. But only if
+                // the table agrees: a robot that takes a person's work in hand for
+                // finished (its postconditions do not hold yet) must not end the run
+                // early; the person finishes it and that counts.
+                if how == How::Observed && self.holds_all(&self.cell.plan.ops[op].post) {
                     self.mark_done(op, None);
                 }
                 self.last_progress = self.now;

@@ -161,6 +161,9 @@ fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), Str
                 }
                 since.clear();
             }
+            // The robot's own actions change what it saw; a completion it merely
+            // observed (in the same image) does not.
+            Some("complete") if e["how"].as_str() == Some("observed") => {}
             Some("complete") | Some("fail") => since.clear(),
             _ => {}
         }
@@ -213,6 +216,38 @@ proptest! {
             if strategy == Strategy::Memory {
                 prop_assert!(!r.report.stalled, "{} stalled: {:?}", what, r.gave_up);
             }
+        }
+    }
+
+    /// On every model, also those where an operation's start cannot be seen from above
+    /// (which the test above leaves out): `oracle` never dispatches while a precondition
+    /// is false; `memory` dispatches only right after its own images showed every
+    /// precondition fulfilled, and every run ends, completed or reported stalled. A
+    /// person can still act between two images of one verification (a target position
+    /// that does not fit in the grasp image), so `memory`'s ground-truth invalid
+    /// dispatches on such models are recorded, not asserted.
+    #[test]
+    fn on_any_model_oracle_is_safe_and_memory_dispatches_only_after_seeing_its_preconditions(
+        (model_seed, humans, seed) in case()
+    ) {
+        let (m, registry) = model(model_seed);
+        let cell = Cell::new(&m, &registry).expect("cell");
+        let s = scenario(&humans);
+        let what = format!("model {model_seed}, seed {seed}, {humans:?}");
+        let r = run(&cell, &s, Strategy::Oracle, seed);
+        prop_assert_eq!(r.report.invalid_dispatches, 0, "oracle, {}", what);
+        prop_assert!(r.report.completed || r.report.stalled, "oracle hung, {}", what);
+        let r = run(&cell, &s, Strategy::Memory, seed);
+        if let Err(why) = robot_saw_every_precondition(&m, &r) {
+            prop_assert!(false, "memory, {}: {}", what, why);
+        }
+        prop_assert!(r.report.completed || r.report.stalled, "memory hung, {}", what);
+        #[allow(clippy::print_stderr)]
+        if r.report.invalid_dispatches > 0 {
+            eprintln!(
+                "memory, {what}: {} invalid dispatches (ground truth)",
+                r.report.invalid_dispatches
+            );
         }
     }
 

@@ -25,13 +25,13 @@
 //! stamp) must be seen fulfilled in an image at most [`MemoryConfig::verify_max_age_s`]
 //! old, 0 by default: the dispatch is issued at the instant of that image, and since a
 //! human's reach shows as a hand there and a grasp removes the object, nobody can have
-//! started the operation unseen. Its other preconditions are at positions only this
-//! operation touches from the moment its predecessors are done (the model checker
-//! refuses two unordered operations at one position), and the operation's first step is
-//! at the grasp position, so they cannot change before anyone starts it: they must have
-//! been seen fulfilled after the predecessors were known done, and still be fresh. With
-//! [`MemoryConfig::verify_all_in_sweep`] every precondition is instead seen in the run of
-//! images taken right before the dispatch (the grasp image last).
+//! started the operation unseen. By default ([`MemoryConfig::verify_all_in_sweep`]) every
+//! other precondition must be seen in the run of images taken for this dispatch, after
+//! the operation was chosen, the grasp image last. Without it, the other preconditions
+//! may come from older images taken after the predecessors were known done: the model
+//! says only this operation touches those positions then, but a world that has drifted
+//! from the model (two same-type objects swapped unseen) breaks that, and the safety
+//! property test found invalid dispatches that way, so it is not the default.
 //!
 //! **Failures.** A failed dispatch forgets what was believed at the operation's places,
 //! so S and R are looked at again before any retry; after
@@ -132,7 +132,7 @@ impl Default for MemoryConfig {
             ageing: AgeingPolicy::default(),
             fov: Fov::default(),
             verify_max_age_s: 0.0,
-            verify_all_in_sweep: false,
+            verify_all_in_sweep: true,
             trust_model: true,
             max_failures: 3,
             probe_after_s: 3.0,
@@ -219,8 +219,13 @@ pub struct Memory {
     begun: Vec<usize>,
     /// Per position: the last time a hand (`unknown`) was seen there.
     hand_at: Vec<Option<f64>>,
-    /// Start of the current run of back-to-back images (reset by any other command).
+    /// Start of the current run of back-to-back images (reset by any other command, and
+    /// when the robot starts verifying another operation: see `verifying`).
     sweep_start: Option<f64>,
+    /// The operation whose preconditions the current sweep verifies. Images from before
+    /// it was chosen never count for it: a sweep that began while the robot was only
+    /// looking around can be seconds old, and a person may have acted meanwhile.
+    verifying: Option<usize>,
     /// The rest of the current monitoring tour (camera poses), dropped when the robot acts.
     tour: Vec<Point>,
     arm: Point,
@@ -351,6 +356,7 @@ impl Memory {
             begun: Vec::new(),
             hand_at: vec![None; world.len()],
             sweep_start: None,
+            verifying: None,
             tour: Vec::new(),
             arm: robot.base,
             last_completed: None,
@@ -802,7 +808,14 @@ impl Memory {
             .iter()
             .copied()
             .filter(|&o| {
-                self.started_at[o].is_some_and(|s| now - s >= self.cfg.begun_done_after_s)
+                // An operation known to take long (a duration hint) is given three times
+                // its duration before it is taken for done.
+                let after = self.plan.ops[o]
+                    .expected_s
+                    .map_or(self.cfg.begun_done_after_s, |d| {
+                        self.cfg.begun_done_after_s.max(3.0 * d)
+                    });
+                self.started_at[o].is_some_and(|s| now - s >= after)
                     && !self.progress.is_completed(o)
             })
             .collect();
@@ -896,9 +909,14 @@ impl Memory {
             .map(|o| (o, self.score(o, now)))
             .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         if let Some((o, _)) = best {
+            if self.verifying != Some(o) {
+                self.verifying = Some(o);
+                self.sweep_start = Some(now);
+            }
             if self.verified(o, now) {
                 self.state = State::Executing { op: o };
                 self.sweep_start = None;
+                self.verifying = None;
                 self.tour.clear();
                 return Command::Execute { op: o };
             }
@@ -907,6 +925,9 @@ impl Memory {
                 return self.sense(sense);
             }
         }
+        // Looking around, not verifying: a later verification starts a fresh sweep.
+        self.verifying = None;
+        self.sweep_start = None;
         look.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
         let targets: Vec<usize> = look.iter().map(|&(p, _)| p).collect();
         // Finish the tour planned before (so that every target of it is seen before the
@@ -931,6 +952,7 @@ impl Memory {
         let wait = (next_due - now).clamp(self.cfg.min_wait_s, self.cfg.max_wait_s);
         self.state = State::Waiting;
         self.sweep_start = None;
+        self.verifying = None;
         Command::Wait { max_s: wait }
     }
 

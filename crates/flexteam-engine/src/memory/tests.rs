@@ -118,7 +118,7 @@ fn drive(
 }
 
 #[test]
-fn alone_it_needs_one_image_per_dispatch_and_dispatches_right_after_one() {
+fn alone_it_verifies_every_dispatch_with_fresh_images_and_still_needs_fewer_than_paper() {
     let (m, r) = load(&flexteam_model::write::to_xml(
         &flexteam_model::generate::palletizing(4, true),
     ));
@@ -127,9 +127,15 @@ fn alone_it_needs_one_image_per_dispatch_and_dispatches_right_after_one() {
     assert_eq!(run.dispatches, 12);
     assert!(run.dispatched_after_image);
     let plan = Plan::new(&m, &r).expect("plan");
-    // The paper needs one image per condition; memory one per dispatch plus a few surveys.
-    assert!(run.images <= run.dispatches + 3, "{} images", run.images);
-    assert!(run.images * 2 < plan.condition_count());
+    // The paper needs one image per condition (36 here). Memory verifies every dispatch
+    // with images taken for it: one where the target fits in the grasp image, two where
+    // it does not (the feeders are 0.4 m from the pallet), plus a few surveys.
+    assert!(
+        run.images <= 2 * run.dispatches + 3,
+        "{} images",
+        run.images
+    );
+    assert!(run.images < plan.condition_count(), "{} images", run.images);
 }
 
 #[test]
