@@ -81,14 +81,9 @@ impl Metric {
     }
 }
 
-/// `near_human_s` is not a field of the simulator's report yet; read through the report's
-/// JSON (the spec's RUN object), the column appears by itself once the simulator has it,
-/// at the top level or among the robot times.
+/// The robot's time near people's hands, as the simulator reports it.
 fn near_human(r: &RunReport) -> Option<f64> {
-    let v = serde_json::to_value(r).ok()?;
-    v.get("near_human_s")
-        .or_else(|| v.get("robot_time_s").and_then(|t| t.get("near_human")))
-        .and_then(serde_json::Value::as_f64)
+    Some(r.near_human_s)
 }
 
 /// Whether a run ended as completed while fewer operations were physically done than the
@@ -295,6 +290,7 @@ pub(crate) mod tests {
             camera_travel_m: 1.0,
             failed_dispatches: 0,
             invalid_dispatches: 0,
+            near_human_s: 0.0,
         }
     }
 
@@ -320,9 +316,9 @@ pub(crate) mod tests {
         assert_eq!(rows, ["paper", "oracle"]);
         // A strategy without runs in a table has no row there.
         assert_eq!(t[1].rows.len(), 1);
-        // No run reports near_human_s: no such column.
-        assert!(!t[0].metrics.contains(&Metric::NearHuman));
-        assert_eq!(t[0].metrics.len(), 5);
+        // The simulator reports near_human_s: a column of its own.
+        assert!(t[0].metrics.contains(&Metric::NearHuman));
+        assert_eq!(t[0].metrics.len(), 6);
     }
 
     #[test]
@@ -398,6 +394,7 @@ pub(crate) mod tests {
             stalled: true,
             failed_dispatches: 2,
             invalid_dispatches: 1,
+            near_human_s: 0.0,
             ..run(strategy, 2, seed, 140.0, 90)
         };
         let runs = vec![

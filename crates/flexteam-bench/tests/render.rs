@@ -27,6 +27,7 @@ fn run(strategy: &str, humans: usize, seed: u64, makespan: f64, sensor_ops: u64)
         camera_travel_m: 0.5,
         failed_dispatches: 0,
         invalid_dispatches: 0,
+        near_human_s: 0.0,
     }
 }
 
@@ -191,8 +192,9 @@ fn html_is_self_contained_and_has_a_box_plot_per_figure() {
     ] {
         assert!(!page.contains(forbidden), "{forbidden}");
     }
-    // Two tables, each with box plots of makespan, sensor ops and sensing time.
-    assert_eq!(page.matches("<svg").count(), 6);
+    // Two tables, each with box plots of makespan, sensor ops, sensing time and the time
+    // near people.
+    assert_eq!(page.matches("<svg").count(), 8);
     assert_eq!(page.matches("<table").count(), 3);
     assert!(page.contains("memory: median 11.0"), "a box's tooltip");
     // The same bench gives the same page.

@@ -272,9 +272,15 @@ fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
             t.executing, t.sensing, t.idle
         ));
         s.push_str(&format!(
-            "failed dispatches: {}, invalid dispatches: {}\n",
-            r.failed_dispatches, r.invalid_dispatches
+            "failed dispatches: {}, invalid dispatches: {}, time near people: {:.1} s\n",
+            r.failed_dispatches, r.invalid_dispatches, r.near_human_s
         ));
+        for g in &first.gave_up {
+            s.push_str(&format!(
+                "{} gave up `{}` at {:.1} s after {} failures ({}); left to the people for now\n",
+                g.agent, g.op, g.t, g.failures, g.reason
+            ));
+        }
         if let Some(p) = &args.trace {
             s.push_str(&format!("trace written to {}\n", p.display()));
         }

@@ -10,6 +10,9 @@ use std::sync::Arc;
 
 /// Distance within which a working hand shows in images of other positions (simulation.md).
 pub const HAND_OCCLUDES_M: f64 = 0.08;
+/// Distance from a working hand within which the robot's time counts as near a person
+/// (`near_human_s`).
+pub const NEAR_HUMAN_M: f64 = 0.15;
 /// Grid cell of the position index: about the image's half-width, so a view touches few cells.
 const GRID_M: f64 = 0.1;
 

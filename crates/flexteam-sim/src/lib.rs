@@ -18,7 +18,7 @@ mod run;
 pub mod scenario;
 pub mod trace;
 
-pub use cell::Cell;
+pub use cell::{Cell, NEAR_HUMAN_M};
 pub use error::SimError;
 pub use flexteam_engine::Strategy;
 pub use report::{RunReport, summary};

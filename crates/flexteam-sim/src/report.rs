@@ -24,6 +24,9 @@ pub struct RunReport {
     pub camera_travel_m: f64,
     pub failed_dispatches: u64,
     pub invalid_dispatches: u64,
+    /// Robot time spent within [`crate::NEAR_HUMAN_M`] of a position where a person's hand
+    /// was working, seconds, summed over the robots (issue 5's ergonomics and safety figure).
+    pub near_human_s: f64,
 }
 
 /// Summed over robots.
@@ -150,6 +153,7 @@ mod tests {
             camera_travel_m: 1.5,
             failed_dispatches: 0,
             invalid_dispatches: 0,
+            near_human_s: 0.0,
         }
     }
 

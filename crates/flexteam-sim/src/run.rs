@@ -5,7 +5,7 @@
 //! a run is a pure function of (task, scenario, strategy, seed).
 
 use crate::SimError;
-use crate::cell::{Cell, EffectKind};
+use crate::cell::{Cell, EffectKind, NEAR_HUMAN_M};
 use crate::report::{DoneBy, RobotTime, RunReport};
 use crate::scenario::{HumanConfig, RobotConfig, Scenario};
 use crate::trace::{Camera, Event, SeenAt, Trace, seconds};
@@ -211,6 +211,8 @@ struct Robot {
     finished: bool,
     executing_ms: u64,
     sensing_ms: u64,
+    /// Time the arm spent within NEAR_HUMAN_M of a working hand.
+    near_ms: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -299,6 +301,7 @@ impl<'c> Sim<'c> {
                     finished: false,
                     executing_ms: 0,
                     sensing_ms: 0,
+                    near_ms: 0,
                 }
             })
             .collect();
@@ -492,6 +495,7 @@ impl<'c> Sim<'c> {
             let Some(next) = self.queue.pop() else {
                 continue;
             };
+            self.count_near_human(next.t);
             self.now = next.t;
             self.handle(next.ev)?;
             self.settle()?;
@@ -499,6 +503,33 @@ impl<'c> Sim<'c> {
         let (completed, stalled) = self.end.unwrap_or((false, false));
         self.trace.push(self.now, Event::End { completed, stalled });
         Ok(())
+    }
+
+    /// Adds the time until `until` to every robot whose arm is within [`NEAR_HUMAN_M`] of
+    /// a working hand. The arm is taken to be where it is heading (it is set at the start
+    /// of a motion), and hands where they work: sampled between events, which is where
+    /// both change.
+    fn count_near_human(&mut self, until: u64) {
+        let dt = until.saturating_sub(self.now);
+        if dt == 0 {
+            return;
+        }
+        let now = self.now;
+        let hands: Vec<Point> = self
+            .humans
+            .iter()
+            .filter_map(|h| h.hand)
+            .filter(|&(_, from)| from <= now)
+            .map(|(at, _)| self.cell.points[at])
+            .collect();
+        if hands.is_empty() {
+            return;
+        }
+        for r in &mut self.robots {
+            if hands.iter().any(|&h| r.arm.distance(h) <= NEAR_HUMAN_M) {
+                r.near_ms += dt;
+            }
+        }
     }
 
     fn is_complete(&self) -> bool {
@@ -749,7 +780,19 @@ impl<'c> Sim<'c> {
                 taken_from,
             } => {
                 let holder = Self::robot_holder(r);
-                match self.act(r, holder, op, step) {
+                // A worn gripper: the object slips (drawn only when configured, so that
+                // runs without it keep their random stream and traces).
+                let p = self.robots[r].cfg.grasp_failure_rate;
+                let is_take = self.cell.effects[op]
+                    .get(step)
+                    .is_some_and(|e| e.kind == EffectKind::Take);
+                let slipped = is_take && p > 0.0 && self.rng.random_bool(p);
+                let result = if slipped {
+                    Err("the object slipped from the gripper".to_string())
+                } else {
+                    self.act(r, holder, op, step)
+                };
+                match result {
                     Ok(took) => {
                         let taken_from = took.or(taken_from);
                         if step + 1 < self.cell.effects[op].len() {
@@ -1203,6 +1246,7 @@ impl<'c> Sim<'c> {
             camera_travel_m: round3(self.camera_travel),
             failed_dispatches: self.failed,
             invalid_dispatches: self.invalid,
+            near_human_s: seconds(self.robots.iter().map(|r| r.near_ms).sum()),
         };
         RunResult {
             report,

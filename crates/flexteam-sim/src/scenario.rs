@@ -32,6 +32,9 @@ pub struct RobotConfig {
     pub stamp_s: f64,
     /// Settle and capture after the camera arrived.
     pub capture_s: f64,
+    /// The fraction of grasps that fail because the object slips from the gripper (a worn
+    /// gripper), from 0 (never, the default) to below 1.
+    pub grasp_failure_rate: f64,
 }
 
 impl RobotConfig {
@@ -43,6 +46,7 @@ impl RobotConfig {
             release_s: 1.0,
             stamp_s: 2.0,
             capture_s: 0.5,
+            grasp_failure_rate: 0.0,
         }
     }
 }
@@ -99,6 +103,7 @@ struct RawRobot {
     release_s: Option<f64>,
     stamp_s: Option<f64>,
     capture_s: Option<f64>,
+    grasp_failure_rate: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -158,6 +163,7 @@ impl Scenario {
                 release_s: r.release_s.unwrap_or(d.release_s),
                 stamp_s: r.stamp_s.unwrap_or(d.stamp_s),
                 capture_s: r.capture_s.unwrap_or(d.capture_s),
+                grasp_failure_rate: r.grasp_failure_rate.unwrap_or(d.grasp_failure_rate),
                 ..d
             });
         }
@@ -229,11 +235,20 @@ impl Scenario {
                     non_negative(v)
                 };
                 if !ok {
-                    return bad(format!(
-                        "robot `{}`: `{key}` must be a positive number, not {v}",
-                        r.id
-                    ));
+                    let what = if key == "speed" {
+                        "a positive number"
+                    } else {
+                        "zero or a positive number"
+                    };
+                    return bad(format!("robot `{}`: `{key}` must be {what}, not {v}", r.id));
                 }
+            }
+            let p = r.grasp_failure_rate;
+            if !(p.is_finite() && (0.0..1.0).contains(&p)) {
+                return bad(format!(
+                    "robot `{}`: `grasp_failure_rate` must be a fraction from 0 to below 1 (e.g. 0.1 for one grasp in ten), not {p}",
+                    r.id
+                ));
             }
             ids.push(&r.id);
         }

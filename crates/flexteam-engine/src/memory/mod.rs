@@ -72,6 +72,9 @@ pub struct MemoryConfig {
     pub trust_model: bool,
     /// Failed dispatches of one operation before it is left to the humans.
     pub max_failures: u32,
+    /// How long an operation given up stays left to the humans before the robot tries it
+    /// again (when it is still to be done), seconds.
+    pub retry_given_up_after_s: f64,
     /// How long an operation must look stuck (preconditions and postconditions false)
     /// before its descendants' postconditions are looked for, seconds.
     pub probe_after_s: f64,
@@ -135,6 +138,7 @@ impl Default for MemoryConfig {
             verify_all_in_sweep: true,
             trust_model: true,
             max_failures: 3,
+            retry_given_up_after_s: 30.0,
             probe_after_s: 3.0,
             probe_depth: 8,
             max_probes: 24,
@@ -204,6 +208,8 @@ pub struct Memory {
     blocked_since: Vec<Option<f64>>,
     failures: Vec<u32>,
     given_up: Vec<bool>,
+    /// When each operation was last given up (see `MemoryConfig::retry_given_up_after_s`).
+    given_up_at: Vec<f64>,
     /// Per position: the states it goes through in a correct execution, and how far along
     /// them it is known to be (see [`Memory::track`]).
     chain: Vec<Vec<crate::evidence::Step>>,
@@ -348,6 +354,7 @@ impl Memory {
             blocked_since: vec![None; n],
             failures: vec![0; n],
             given_up: vec![false; n],
+            given_up_at: vec![0.0; n],
             anchor: vec![0; chain.len()],
             chain,
             last_step,
@@ -589,6 +596,7 @@ impl Memory {
         }
         if self.failures[op] >= self.cfg.max_failures && !self.given_up[op] {
             self.given_up[op] = true;
+            self.given_up_at[op] = t;
             self.notes.push(Note::GaveUp {
                 t,
                 op,
@@ -856,6 +864,15 @@ impl Memory {
             match status {
                 Status::Active => {
                     self.blocked_since[o] = None;
+                    // Given up, and still waiting for someone after a while: nobody else
+                    // is doing it (no people, or they leave it), so try again, afresh. The
+                    // stall detector bounds this if the gripper never succeeds.
+                    if self.given_up[o]
+                        && now - self.given_up_at[o] >= self.cfg.retry_given_up_after_s
+                    {
+                        self.given_up[o] = false;
+                        self.failures[o] = 0;
+                    }
                     if self.progress.in_i2(o) && !self.given_up[o] {
                         self.progress.retry(o, now);
                     }

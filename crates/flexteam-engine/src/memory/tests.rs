@@ -161,9 +161,12 @@ fn a_failing_operation_is_looked_at_again_then_left_to_the_humans_after_three_fa
     let (m, r) = load(CHAIN);
     let run = drive(&m, &r, World::initial(&m.task), |id| id == "a");
     assert!(!run.finished, "nobody else can do it");
-    assert_eq!(run.dispatches, 3, "bounded, never an endless loop");
+    // Rounds of three attempts, each round reported; between rounds the operation is left
+    // to the people for a while (the stall detector of the cell ends a hopeless run).
+    assert!(run.dispatches >= 3);
     assert!(run.dispatched_after_image, "each retry re-evaluated first");
-    assert_eq!(run.gave_up, ["a"]);
+    assert_eq!(run.gave_up.len(), run.dispatches / 3);
+    assert!(run.gave_up.iter().all(|g| g == "a"));
 }
 
 #[test]
