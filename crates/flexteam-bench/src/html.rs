@@ -16,21 +16,8 @@ macro_rules! w {
     };
 }
 
-/// Escapes text for HTML and SVG content and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
+/// The run report's escaping, so that both pages treat users' text alike.
+pub use flexteam_report::escape;
 
 /// Markdown's inline code in the shared sentences, as HTML.
 fn code_spans(s: &str) -> String {

@@ -119,9 +119,13 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     };
     let results = run_all(&cell, &scenario, strategy, first, args.runs, &options)?;
 
-    if let (Some(path), Some(r)) = (&args.trace, results.first()) {
+    // The recorded run's trace, as written to `--trace` and drawn by `--report`.
+    let trace_text = results.first().map(|r| {
         let mut text = r.trace.join("\n");
         text.push('\n');
+        text
+    });
+    if let (Some(path), Some(text)) = (&args.trace, &trace_text) {
         files::write_new(path, text.as_bytes(), args.force)?;
     }
     if let (Some(dir), Some(r)) = (&args.images, results.first()) {
@@ -132,19 +136,17 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             files::write_atomic(&file, &png)?;
         }
     }
-    if let (Some(path), Some(r)) = (&args.report, results.first()) {
-        let mut text = r.trace.join("\n");
-        text.push('\n');
+    if let (Some(path), Some(r), Some(text)) = (&args.report, results.first(), &trace_text) {
         let run = serde_json::to_value(&r.report)?;
-        let html = flexteam_report::render_run(&model.task, &model.conditions, &text, &run)
+        let html = flexteam_report::render_run(&model.task, &model.conditions, text, &run)
             .map_err(|e| anyhow::anyhow!("cannot draw the report: {e}"))?;
         files::write_new(path, html.as_bytes(), args.force)?;
     }
     if args.json {
-        let runs: Vec<&flexteam_sim::RunReport> = results.iter().map(|r| &r.report).collect();
-        let reports: Vec<flexteam_sim::RunReport> = runs.iter().map(|r| (*r).clone()).collect();
+        let reports: Vec<flexteam_sim::RunReport> =
+            results.iter().map(|r| r.report.clone()).collect();
         let doc = serde_json::json!({
-            "runs": runs,
+            "runs": &reports,
             "summary": flexteam_sim::summary(&reports),
         });
         stdout(&format!("{}\n", serde_json::to_string_pretty(&doc)?))?;

@@ -4,6 +4,7 @@
 use crate::diag::{Code, Diagnostic};
 use crate::graph::{Precedence, Reach, op_index};
 use crate::model::{Condition, ConditionBlock, Task, path};
+use crate::read::edit_distance;
 use crate::span::Span;
 use crate::template::{Conditions, Effect, Expected, ExpectedWorld, ParamKind, Registry};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
@@ -297,7 +298,7 @@ impl<'a> Checker<'a> {
         );
         let mut close: Vec<&&str> = known.iter().filter(|k| near(k, name)).collect();
         // The closest first; ties alphabetically, for stable output.
-        close.sort_by_key(|k| (strsim(&k.to_lowercase(), &name.to_lowercase()), **k));
+        close.sort_by_key(|k| (edit_distance(&k.to_lowercase(), &name.to_lowercase()), **k));
         d = match close.first() {
             Some(k) => d.with_help(format!("did you mean `{k}`?")),
             None => d.with_help(format!(
@@ -875,7 +876,7 @@ fn near(a: &str, b: &str) -> bool {
         return true;
     }
     let len = a.chars().count().max(b.chars().count());
-    len > 2 && (strsim(&a, &b) <= (len / 4).max(1) || same_parts(&a, &b))
+    len > 2 && (edit_distance(&a, &b) <= (len / 4).max(1) || same_parts(&a, &b))
 }
 
 /// The same hyphen-separated parts in another order: `lid-1-in` for `lid-in-1`.
@@ -886,21 +887,6 @@ fn same_parts(a: &str, b: &str) -> bool {
         p
     }
     a.contains('-') && parts(a) == parts(b)
-}
-
-fn strsim(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 /// The stacks the model expects, per operation, from the initial state and the
