@@ -5,7 +5,7 @@
 //! rendering. Output files are never replaced without `--force`, and that is checked
 //! before anything runs, so a long bench does not end in a refusal.
 
-use crate::{INVALID, files, load_model, parallel, render, stderr, stdout};
+use crate::{INVALID, files, load_model, parallel, render, scale, stderr, stdout};
 use anyhow::{Context, Result, bail};
 use flexteam_bench::imported::{self, Imported, Timing};
 use flexteam_bench::{Bench, Settings, TaskSource};
@@ -55,6 +55,17 @@ pub struct BenchArgs {
     /// Replace existing --report and --markdown files.
     #[arg(long)]
     force: bool,
+    /// Instead of the tables: `memory` on generated tasks of these numbers of operations
+    /// (comma-separated, e.g. 1000,10000,100000), for time, peak memory and time per
+    /// coordination step. --markdown writes docs/scale.md's table.
+    #[arg(long, value_name = "LIST", value_parser = scale::parse_sizes, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds"])]
+    scale: Option<scale::Sizes>,
+    /// One size of --scale, run in a process of its own (internal).
+    #[arg(long, value_name = "N", hide = true)]
+    scale_child: Option<usize>,
+    /// The humans of a --scale-child run (internal).
+    #[arg(long, value_name = "N", hide = true, default_value_t = 0)]
+    scale_humans: usize,
 }
 
 /// `--strategies`, parsed and checked.
@@ -158,7 +169,13 @@ pub fn run(args: BenchArgs, registry: &Registry) -> Result<u8> {
     let names: Vec<String> = strategies.iter().map(|s| s.name().to_string()).collect();
     let imported_on = args.imported || args.benchmarks.is_some() || args.imported_seeds.is_some();
     let imported_seeds = args.imported_seeds.unwrap_or(args.seeds);
+    if let Some(n) = args.scale_child {
+        return scale::child(n, args.scale_humans, registry);
+    }
     check_outputs(&args)?;
+    if let Some(sizes) = &args.scale {
+        return scale::run(&sizes.0, args.json, args.markdown.as_deref(), args.force);
+    }
 
     let root = workspace_root();
     let Some(tasks) = load_tasks(&args.tasks, &root, registry)? else {
@@ -532,6 +549,7 @@ fn hinted_cell(mut task: Task, durations: &[Option<f64>], registry: &Registry) -
             stderr(&render::human(&task.name, &xml, &d, false));
             bail!("it does not pass `flexteam check`: please report this bug");
         }
+        Err(e) => return Err(e.into()),
     };
     Cell::new(&model, registry).map_err(|e| anyhow::anyhow!("{e}"))
 }

@@ -1,7 +1,6 @@
 //! Reading models and writing results without ever leaving a half-written or clobbered file.
 
 use anyhow::{Context, Result, bail};
-use std::io::Write;
 use std::path::Path;
 
 /// Larger files are refused before reading: no task model comes near this, and it keeps
@@ -43,44 +42,10 @@ pub fn read_model(path: &Path) -> Result<String> {
 
 /// Writes `contents` to `path` atomically: a temporary file in the same folder, synced,
 /// then renamed over the target, so a crash leaves either the old file or the new one.
+/// The studio's saves are written by the same function.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let mut n = 0u32;
-    let (tmp, mut file) = loop {
-        let tmp = dir.join(format!(".{name}.flexteam-{}-{n}.tmp", std::process::id()));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-        {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 100 => n += 1,
-            Err(e) => {
-                return Err(e).with_context(|| format!("cannot write into {}", dir.display()));
-            }
-        }
-    };
-    let result = (|| -> Result<()> {
-        file.write_all(contents)?;
-        file.sync_all()?;
-        if let Ok(meta) = std::fs::metadata(path) {
-            // Keep the permissions the user gave the file being replaced.
-            std::fs::set_permissions(&tmp, meta.permissions())?;
-        }
-        std::fs::rename(&tmp, path)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("cannot write {}", path.display()))
+    flexteam_studio::workspace::write_atomic(path, contents)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Writes a new output file, refusing to replace an existing one unless `force`.

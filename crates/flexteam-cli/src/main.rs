@@ -7,8 +7,10 @@ mod import;
 mod parallel;
 mod render;
 mod replay;
+mod scale;
 mod schedule;
 mod simulate;
+mod studio;
 
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
@@ -70,6 +72,8 @@ enum Command {
         #[arg(long, requires = "output")]
         force: bool,
     },
+    /// Open the studio in the browser: edit task models, simulate them, watch live runs.
+    Studio(studio::StudioArgs),
     /// Run the task in the simulated cell with robots and humans, and report who did what.
     Simulate(simulate::SimulateArgs),
     /// Check a recorded run: replay its trace from the task's initial state.
@@ -168,6 +172,7 @@ fn load_model(
             );
             Ok(None)
         }
+        Err(e) => Err(e.into()),
     }
 }
 
@@ -179,6 +184,7 @@ fn run(cli: Cli) -> Result<u8> {
     let registry = Registry::default();
     match cli.command {
         Command::Check { files, format } => check(&files, format, &registry),
+        Command::Studio(args) => studio::run(args),
         Command::Simulate(args) => simulate::run(args, &registry),
         Command::Replay(args) => replay::run(args, &registry),
         Command::Import(args) => import::run(args, &registry),
@@ -219,6 +225,7 @@ fn run(cli: Cli) -> Result<u8> {
                     );
                     Ok(INVALID)
                 }
+                Err(e) => Err(e.into()),
             }
         }
         Command::New { generator: None } => {

@@ -70,6 +70,12 @@ pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<A
     let hints = hints::read(src);
     let model = flexteam_model::load(&hints::strip(src), registry).map_err(|e| match e {
         flexteam_model::Error::Invalid(d) => Failure::Invalid(d),
+        // `load` refuses only invalid models; anything else is reported, not trusted.
+        other => Failure::Hint(hints::HintError {
+            line: 0,
+            column: 0,
+            message: other.to_string(),
+        }),
     })?;
     let hints = hints.map_err(Failure::Hint)?;
     let task = model.task;

@@ -3,7 +3,7 @@
 //! Outputs are never silently replaced: an existing `--trace` file, or an `--images`
 //! folder that already holds files, is refused unless `--force` is given.
 
-use crate::{INVALID, UNREADABLE, files, load_model, parallel, render, stderr, stdout};
+use crate::{INVALID, UNREADABLE, files, load_model, parallel, render, stderr, stdout, studio};
 use anyhow::{Context, Result, bail};
 use flexteam_model::Registry;
 use flexteam_sim::{Cell, RunOptions, RunResult, Scenario, Strategy, simulate};
@@ -47,6 +47,18 @@ pub struct SimulateArgs {
     /// Replace an existing trace or report file, and the images of an earlier run in the images folder.
     #[arg(long)]
     force: bool,
+    /// Pace the run by the wall clock and print each trace event (a JSON line, as in --trace) as it happens. The simulation itself is computed first, deterministically; only the events' delivery is paced.
+    #[arg(long, conflicts_with_all = ["json", "images"])]
+    realtime: bool,
+    /// With --realtime: simulated seconds per wall-clock second (1 is real time, 10 ten times faster).
+    #[arg(long, default_value_t = 1.0, requires = "realtime")]
+    speed: f64,
+    /// With --realtime: serve the studio's live monitor on this address (127.0.0.1:0 picks a free port) and keep serving after the run until Ctrl-C.
+    #[arg(long, value_name = "ADDR", requires = "realtime")]
+    monitor: Option<String>,
+    /// With --monitor: every request must carry this token (required for a non-loopback address).
+    #[arg(long, requires = "monitor")]
+    token: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -117,7 +129,25 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
         images: args.images.is_some(),
         ..RunOptions::default()
     };
-    let results = run_all(&cell, &scenario, strategy, first, args.runs, &options)?;
+    let (results, model) = if args.realtime {
+        if args.runs > 1 {
+            bail!("--realtime plays a single run; drop --runs");
+        }
+        let prepared = flexteam_studio::simulate::Prepared {
+            model,
+            cell,
+            scenario,
+            strategy,
+            seed: first,
+        };
+        let ran = flexteam_studio::simulate::run(prepared, true)
+            .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        realtime(&ran, &args)?;
+        (vec![ran.result], ran.prepared.model)
+    } else {
+        let results = run_all(&cell, &scenario, strategy, first, args.runs, &options)?;
+        (results, model)
+    };
 
     // The recorded run's trace, as written to `--trace` and drawn by `--report`.
     let trace_text = results.first().map(|r| {
@@ -154,6 +184,55 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
         stdout(&human_summary(&results, &args))?;
     }
     Ok(0)
+}
+
+/// `--realtime`: prints each event when its time comes (× speed) and, with `--monitor`,
+/// serves the live run to the studio's monitor, which then stays up until Ctrl-C.
+fn realtime(ran: &flexteam_studio::simulate::Ran, args: &SimulateArgs) -> Result<()> {
+    let speed = flexteam_studio::live::check_speed(Some(args.speed))
+        .map_err(|e| anyhow::anyhow!("--speed: {e}"))?;
+    let monitor = match &args.monitor {
+        Some(text) => {
+            let addr = studio::parse_bind(text)?;
+            studio::check_bind(addr, args.token.as_deref())?;
+            Some(addr)
+        }
+        None => None,
+    };
+    let token = args.token.clone().filter(|t| !t.is_empty());
+    studio::runtime()?.block_on(async {
+        let state = flexteam_studio::AppState::new(None, token.clone());
+        let server = match monitor {
+            Some(addr) => Some(studio::Server::bind(addr, state.clone()).await?),
+            None => None,
+        };
+        let run = state.live().start(ran, speed);
+        if let Some(s) = &server {
+            let url = studio::page_url(s.addr, token.as_deref(), None, Some(&run.id));
+            stderr(&format!("flexteam monitor: {url}\n"));
+            studio::warn_if_placeholder();
+        }
+        let mut follower = run.follow();
+        loop {
+            tokio::select! {
+                next = follower.next() => {
+                    let Some(message) = next else { break };
+                    if let flexteam_studio::api::LiveMessage::Event { event, .. } = message {
+                        stdout(&format!("{}\n", serde_json::to_string(&event)?))?;
+                    }
+                }
+                r = tokio::signal::ctrl_c() => {
+                    r.context("cannot wait for Ctrl-C")?;
+                    bail!("interrupted");
+                }
+            }
+        }
+        if let Some(s) = server {
+            stderr("the run is over; the monitor keeps showing it until Ctrl-C\n");
+            s.until_ctrl_c().await?;
+        }
+        Ok(())
+    })
 }
 
 /// An images folder is created if missing; an existing one must be empty unless `force`.

@@ -14,7 +14,7 @@
 use crate::plan::Point;
 use crate::port::Observation;
 use flexteam_model::Condition;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// How fast beliefs go stale.
 #[derive(Debug, Clone, PartialEq)]
@@ -113,8 +113,101 @@ pub struct WorldModel {
     beliefs: Vec<Option<Belief>>,
     /// Per position, the last time activity was marked there.
     activity: Vec<Option<f64>>,
-    /// Positions with an activity mark, for nearest-activity queries (few at a time).
+    /// Positions with an activity mark.
     active: Vec<usize>,
+    /// Every position by grid cell, for the positions an image shows.
+    cells: Grid,
+    /// The positions with an activity mark by grid cell, for nearest-activity queries:
+    /// only activity within a hand's reach changes a lifetime, and scanning every mark for
+    /// every condition made a decision grow with the team's pace (issue 7, 10,000 ops).
+    active_cells: Grid,
+}
+
+/// Edge of a grid cell, metres: the reach of activity that shortens a lifetime
+/// (`near_m + fade_m` by default), so that a query looks at 3 x 3 cells.
+const CELL_M: f64 = 0.3;
+/// Activity marks up to this many are scanned, not looked up in the grid.
+const SCAN_MARKS: usize = 16;
+
+/// Position indices bucketed by a square grid over the task's positions (a dense one: a
+/// lookup is an index, no hashing). Cells grow when positions lie far apart, so that
+/// there are never many more cells than positions.
+#[derive(Debug, Clone, Default)]
+struct Grid {
+    min: Point,
+    cell: f64,
+    cols: usize,
+    rows: usize,
+    buckets: Vec<Vec<usize>>,
+}
+
+impl Grid {
+    fn over(points: &[Point]) -> Grid {
+        let finite = points.iter().filter(|p| p.x.is_finite() && p.y.is_finite());
+        let (mut min, mut max) = (Point::new(0.0, 0.0), Point::new(0.0, 0.0));
+        for (i, p) in finite.enumerate() {
+            if i == 0 {
+                (min, max) = (*p, *p);
+            }
+            min = Point::new(min.x.min(p.x), min.y.min(p.y));
+            max = Point::new(max.x.max(p.x), max.y.max(p.y));
+        }
+        let limit = (4 * points.len()).max(1024) as f64;
+        let mut cell = CELL_M;
+        while ((max.x - min.x) / cell + 1.0) * ((max.y - min.y) / cell + 1.0) > limit {
+            cell *= 2.0;
+        }
+        let cols = ((max.x - min.x) / cell) as usize + 1;
+        let rows = ((max.y - min.y) / cell) as usize + 1;
+        Grid {
+            min,
+            cell,
+            cols,
+            rows,
+            buckets: vec![Vec::new(); cols * rows],
+        }
+    }
+
+    /// The cell of a point, clamped to the grid.
+    fn cell_of(&self, p: Point) -> (usize, usize) {
+        let clamp = |v: f64, n: usize| {
+            if v.is_nan() || v <= 0.0 {
+                0
+            } else {
+                (v as usize).min(n.saturating_sub(1))
+            }
+        };
+        (
+            clamp((p.x - self.min.x) / self.cell, self.cols),
+            clamp((p.y - self.min.y) / self.cell, self.rows),
+        )
+    }
+
+    fn insert(&mut self, p: usize, at: Point) {
+        let (cx, cy) = self.cell_of(at);
+        if let Some(b) = self.buckets.get_mut(cy * self.cols + cx) {
+            b.push(p);
+        }
+    }
+
+    fn remove(&mut self, p: usize, at: Point) {
+        let (cx, cy) = self.cell_of(at);
+        if let Some(b) = self.buckets.get_mut(cy * self.cols + cx) {
+            b.retain(|&q| q != p);
+        }
+    }
+
+    /// Calls `f` with every index in the cells overlapping the rectangle (a superset of
+    /// those inside it, in no particular order).
+    fn near(&self, at: Point, half_x: f64, half_y: f64, mut f: impl FnMut(usize)) {
+        let lo = self.cell_of(Point::new(at.x - half_x, at.y - half_y));
+        let hi = self.cell_of(Point::new(at.x + half_x, at.y + half_y));
+        for cy in lo.1..=hi.1 {
+            for b in &self.buckets[cy * self.cols + lo.0..=cy * self.cols + hi.0] {
+                b.iter().copied().for_each(&mut f);
+            }
+        }
+    }
 }
 
 impl WorldModel {
@@ -126,7 +219,12 @@ impl WorldModel {
             .map(|(i, (id, _))| (id.clone(), i))
             .collect();
         let n = positions.len();
-        let (ids, points) = positions.into_iter().unzip();
+        let (ids, points): (Vec<String>, Vec<Point>) = positions.into_iter().unzip();
+        let mut cells = Grid::over(&points);
+        for (p, &at) in points.iter().enumerate() {
+            cells.insert(p, at);
+        }
+        let active_cells = Grid::over(&points);
         WorldModel {
             policy,
             ids,
@@ -135,7 +233,26 @@ impl WorldModel {
             beliefs: vec![None; n],
             activity: vec![None; n],
             active: Vec::new(),
+            cells,
+            active_cells,
         }
+    }
+
+    /// The positions inside the rectangle of half extents `half_x`, `half_y` around `at`
+    /// (edges included, with the same tolerance as [`crate::views::Fov::covers`]), by index.
+    pub fn within(&self, at: Point, half_x: f64, half_y: f64) -> Vec<usize> {
+        let inside =
+            |q: Point| (q.x - at.x).abs() <= half_x + 1e-9 && (q.y - at.y).abs() <= half_y + 1e-9;
+        let mut out: Vec<usize> = Vec::new();
+        if at.x.is_finite() && at.y.is_finite() {
+            self.cells.near(at, half_x + 1e-9, half_y + 1e-9, |p| {
+                if inside(self.points[p]) {
+                    out.push(p);
+                }
+            });
+        }
+        out.sort_unstable();
+        out
     }
 
     pub fn len(&self) -> usize {
@@ -208,6 +325,7 @@ impl WorldModel {
         }
         if self.activity[p].is_none() {
             self.active.push(p);
+            self.active_cells.insert(p, self.points[p]);
         }
         self.activity[p] = Some(self.activity[p].map_or(t, |a: f64| a.max(t)));
     }
@@ -221,35 +339,61 @@ impl WorldModel {
     pub fn prune(&mut self, now: f64) {
         let horizon = self.policy.ttl_s.max(self.policy.activity_s);
         let activity = &mut self.activity;
+        let cells = &mut self.active_cells;
+        let points = &self.points;
         self.active.retain(|&p| match activity[p] {
             Some(a) if now - a <= horizon => true,
             _ => {
                 activity[p] = None;
+                cells.remove(p, points[p]);
                 false
             }
         });
     }
 
-    /// Distance from `p` to the nearest activity that matters for a belief seen at
-    /// `belief_t` (see [`AgeingPolicy::activity_counts`]).
-    pub fn nearest_activity(&self, p: usize, belief_t: f64, now: f64) -> Option<f64> {
-        let at = self.points[p];
-        self.active
-            .iter()
-            .filter(|&&q| {
-                self.activity[q].is_some_and(|a| self.policy.activity_counts(a, belief_t, now))
-            })
-            .map(|&q| self.points[q].distance(at))
-            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
+    /// The distance from `at` to the nearest marked position within `range` that passes
+    /// `counts`; `None` when there is none that near.
+    fn nearest_within(&self, at: Point, range: f64, counts: impl Fn(f64) -> bool) -> Option<f64> {
+        let marks = |q: &usize| self.activity[*q].is_some_and(&counts);
+        let d2 = |q: usize| {
+            let (dx, dy) = (self.points[q].x - at.x, self.points[q].y - at.y);
+            dx * dx + dy * dy
+        };
+        // A few marks are quicker to scan than to look up in the grid.
+        let best = if self.active.len() <= SCAN_MARKS || !(range.is_finite() && range >= 0.0) {
+            self.active
+                .iter()
+                .filter(|q| marks(q))
+                .map(|&q| d2(q))
+                .reduce(f64::min)
+        } else {
+            let mut best: Option<f64> = None;
+            self.active_cells.near(at, range, range, |q| {
+                if marks(&q) {
+                    let d = d2(q);
+                    best = Some(best.map_or(d, |b| b.min(d)));
+                }
+            });
+            best
+        };
+        best.map(f64::sqrt).filter(|&d| d <= range)
     }
 
-    /// Distance from a point to the nearest recent activity (for selection: stay away).
-    pub fn nearest_recent_activity(&self, at: Point, now: f64) -> Option<f64> {
-        self.active
-            .iter()
-            .filter(|&&q| self.activity[q].is_some_and(|a| now - a <= self.policy.activity_s))
-            .map(|&q| self.points[q].distance(at))
-            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d))))
+    /// Distance from `p` to the nearest activity that matters for a belief seen at
+    /// `belief_t` (see [`AgeingPolicy::activity_counts`]).
+    /// Only activity within `near_m + fade_m` is looked for: farther away it changes no
+    /// lifetime ([`AgeingPolicy::ttl`] is `ttl_s` there, as for none).
+    pub fn nearest_activity(&self, p: usize, belief_t: f64, now: f64) -> Option<f64> {
+        let range = self.policy.near_m + self.policy.fade_m.max(0.0);
+        self.nearest_within(self.points[p], range, |a| {
+            self.policy.activity_counts(a, belief_t, now)
+        })
+    }
+
+    /// Distance from a point to the nearest recent activity within `range` (for
+    /// selection: stay away); `None` if there is none that near.
+    pub fn nearest_recent_activity(&self, at: Point, range: f64, now: f64) -> Option<f64> {
+        self.nearest_within(at, range, |a| now - a <= self.policy.activity_s)
     }
 
     /// The lifetime of the belief at `p` as things stand now.
@@ -265,7 +409,16 @@ impl WorldModel {
         if self.activity_at(p).is_some_and(|a| a > b.t) {
             return 0.0;
         }
-        self.policy.freshness(now - b.t, self.ttl(p, now))
+        // Stale whatever the activity (no lifetime is longer), or no activity to look for:
+        // the answer without the nearest-activity query, the one costly part.
+        let age = now - b.t;
+        if age >= self.policy.ttl_s.max(self.policy.ttl_near_s) {
+            return 0.0;
+        }
+        if self.active.is_empty() {
+            return self.policy.freshness(age, self.policy.ttl(None));
+        }
+        self.policy.freshness(age, self.ttl(p, now))
     }
 
     pub fn is_fresh(&self, p: usize, now: f64) -> bool {
@@ -290,9 +443,14 @@ impl WorldModel {
 
     /// A condition as memory answers it now: from a fresh belief, else unknown.
     pub fn condition(&self, c: &Condition, now: f64) -> Tri {
-        let Some(p) = self.index(c.position()) else {
-            return Tri::Unknown;
-        };
+        match self.index(c.position()) {
+            Some(p) => self.condition_at(p, c, now),
+            None => Tri::Unknown,
+        }
+    }
+
+    /// [`WorldModel::condition`] for a condition known to be at position `p`.
+    pub fn condition_at(&self, p: usize, c: &Condition, now: f64) -> Tri {
         match self.belief(p) {
             Some(b) if self.is_fresh(p, now) => {
                 if b.seen.fulfils(c) {
@@ -450,9 +608,52 @@ mod tests {
         assert_eq!(w.activity_at(0), None);
         assert_eq!(w.activity_at(3), Some(15.0));
         assert_eq!(
-            w.nearest_recent_activity(Point::new(1.0, 0.1), 16.0),
+            w.nearest_recent_activity(Point::new(1.0, 0.1), 0.3, 16.0),
             Some(0.1)
         );
-        assert_eq!(w.nearest_recent_activity(Point::new(1.0, 0.1), 30.0), None);
+        assert_eq!(
+            w.nearest_recent_activity(Point::new(1.0, 0.1), 0.3, 30.0),
+            None
+        );
+        // Beyond the range asked for, activity does not count.
+        assert_eq!(
+            w.nearest_recent_activity(Point::new(1.0, 0.1), 0.05, 16.0),
+            None
+        );
+    }
+
+    #[test]
+    fn within_finds_what_a_scan_finds() {
+        // A grid of positions spanning many cells, some exactly on a cell's edge.
+        let positions: Vec<(String, Point)> = (0..400)
+            .map(|i| {
+                let (x, y) = (
+                    f64::from(i % 20) * 0.05 - 0.5,
+                    f64::from(i / 20) * 0.125 - 1.0,
+                );
+                (format!("p{i}"), Point::new(x, y))
+            })
+            .collect();
+        let w = WorldModel::new(positions.clone(), AgeingPolicy::default());
+        for (cx, cy, hx, hy) in [
+            (0.0, 0.0, 0.12, 0.08),
+            (-0.5, -1.0, 0.12, 0.08),
+            (0.25, 0.5, 0.3, 0.3),
+            (3.0, 3.0, 0.1, 0.1),
+            (0.0, 0.0, 100.0, 100.0),
+        ] {
+            let at = Point::new(cx, cy);
+            let scan: Vec<usize> = (0..positions.len())
+                .filter(|&p| {
+                    let q = positions[p].1;
+                    (q.x - at.x).abs() <= hx + 1e-9 && (q.y - at.y).abs() <= hy + 1e-9
+                })
+                .collect();
+            assert_eq!(
+                w.within(at, hx, hy),
+                scan,
+                "around ({cx}, {cy}) ±({hx}, {hy})"
+            );
+        }
     }
 }

@@ -6,6 +6,8 @@ use crate::diag::Diagnostic;
 pub enum Error {
     /// The model has errors; all of them, located, in reading order.
     Invalid(Vec<Diagnostic>),
+    /// A structured edit or a goal that cannot be applied to the model, said in the user's words.
+    Edit { message: String },
 }
 
 impl std::fmt::Display for Error {
@@ -19,6 +21,7 @@ impl std::fmt::Display for Error {
                     if n == 1 { "" } else { "s" }
                 )
             }
+            Error::Edit { message } => f.write_str(message),
         }
     }
 }

@@ -3,7 +3,9 @@
 //! This crate does no IO: it takes and returns strings. The binary reads the files.
 
 pub mod conditions;
+pub mod derive;
 pub mod diag;
+pub mod edit;
 pub mod error;
 pub mod generate;
 pub mod graph;

@@ -104,6 +104,7 @@ fn supplemented(src: &str) -> String {
     match supplement(src, &Registry::default()) {
         Ok(out) => out,
         Err(Error::Invalid(d)) => panic!("refused: {d:#?}"),
+        Err(e) => panic!("refused: {e}"),
     }
 }
 

@@ -22,5 +22,8 @@ pub use cell::{Cell, NEAR_HUMAN_M};
 pub use error::SimError;
 pub use flexteam_engine::Strategy;
 pub use report::{RunReport, summary};
-pub use run::{Captured, Done, GaveUp, RunOptions, RunResult, simulate};
+pub use run::{
+    AgentNote, Captured, DecisionTiming, Done, GaveUp, RunOptions, RunResult, simulate,
+    simulate_timed,
+};
 pub use scenario::{Break, HumanConfig, RobotConfig, Scenario};

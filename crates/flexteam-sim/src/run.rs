@@ -53,6 +53,9 @@ pub struct RunOptions {
     pub images: bool,
     /// Sensor noise and lighting; each image gets its own noise seed from the run's seed.
     pub render: render::RenderOptions,
+    /// Collect every coordinator's decisions ([`RunResult::notes`]): what a live monitor
+    /// shows as each robot's I1 and I2. Off by default; it changes nothing else in a run.
+    pub notes: bool,
 }
 
 impl Default for RunOptions {
@@ -61,6 +64,7 @@ impl Default for RunOptions {
             trace: true,
             images: false,
             render: render::RenderOptions::default(),
+            notes: false,
         }
     }
 }
@@ -88,6 +92,20 @@ pub struct GaveUp {
     pub reason: String,
 }
 
+/// One decision of a robot's coordination agent ([`RunOptions::notes`]), placed in the trace.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentNote {
+    /// The robot whose agent decided it.
+    pub agent: String,
+    /// The operation's id (`note`'s index is into the cell's plan).
+    pub op: String,
+    /// How many trace lines had been written when the agent decided it: the note comes
+    /// right after line `trace_lines` (1-based), before the next one.
+    pub trace_lines: usize,
+    /// With its time, in simulated seconds.
+    pub note: Note,
+}
+
 /// Who physically did an operation, when.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Done {
@@ -106,6 +124,8 @@ pub struct RunResult {
     pub done: Vec<Done>,
     /// Operations robots gave up on, in order.
     pub gave_up: Vec<GaveUp>,
+    /// Every coordinator decision in order (empty unless [`RunOptions::notes`]).
+    pub notes: Vec<AgentNote>,
 }
 
 /// Runs the task once.
@@ -125,6 +145,39 @@ pub fn simulate(
     let mut sim = Sim::new(cell, scenario, strategy, seed, options);
     sim.run()?;
     Ok(sim.finish())
+}
+
+/// How long the coordination agents took to decide, over a run ([`simulate_timed`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DecisionTiming {
+    /// Calls of a coordinator's `next`: one step each (a decision, or taking in feedback).
+    pub decisions: u64,
+    /// Their total duration by the clock given.
+    pub total: std::time::Duration,
+}
+
+/// [`simulate`], also timing every coordinator step with `clock` (a monotonic clock the
+/// caller owns: the simulator itself never reads the wall clock, so that runs stay
+/// deterministic). The run is the same as without timing.
+pub fn simulate_timed(
+    cell: &Cell,
+    scenario: &Scenario,
+    strategy: Strategy,
+    seed: u64,
+    options: &RunOptions,
+    clock: fn() -> std::time::Duration,
+) -> Result<(RunResult, DecisionTiming), SimError> {
+    scenario.validate()?;
+    check_prefers(cell, scenario)?;
+    options
+        .render
+        .validate()
+        .map_err(|e| SimError::Perception(e.to_string()))?;
+    let mut sim = Sim::new(cell, scenario, strategy, seed, options);
+    sim.clock = Some(clock);
+    sim.run()?;
+    let timing = sim.timing;
+    Ok((sim.finish(), timing))
 }
 
 fn check_prefers(cell: &Cell, scenario: &Scenario) -> Result<(), SimError> {
@@ -259,6 +312,9 @@ struct Sim<'c> {
     candidates: BTreeSet<usize>,
     /// Per operation, the agent doing it now.
     claims: Vec<Option<usize>>,
+    /// The candidates nobody claimed, for a human's uniform choice without a scan of every
+    /// candidate (which made runs of 100,000 operations quadratic).
+    free: Free,
     last_progress: u64,
     dirty: bool,
     rng: ChaCha8Rng,
@@ -269,6 +325,7 @@ struct Sim<'c> {
     buffer: RgbImage,
     done_log: Vec<Done>,
     gave_up: Vec<GaveUp>,
+    notes: Vec<AgentNote>,
     sensor_ops: u64,
     image_count: u64,
     camera_travel: f64,
@@ -276,6 +333,9 @@ struct Sim<'c> {
     invalid: u64,
     done_by: Vec<u64>,
     end: Option<(bool, bool)>,
+    /// Set by [`simulate_timed`] only.
+    clock: Option<fn() -> std::time::Duration>,
+    timing: DecisionTiming,
 }
 
 impl<'c> Sim<'c> {
@@ -339,6 +399,7 @@ impl<'c> Sim<'c> {
             preds_left: cell.plan.ops.iter().map(|o| o.pred.len()).collect(),
             candidates: BTreeSet::new(),
             claims: vec![None; n],
+            free: Free::new(n),
             last_progress: 0,
             dirty: false,
             rng: ChaCha8Rng::seed_from_u64(seed),
@@ -348,6 +409,7 @@ impl<'c> Sim<'c> {
             buffer: RgbImage::new(cell.camera.width(), cell.camera.height()),
             done_log: Vec::new(),
             gave_up: Vec::new(),
+            notes: Vec::new(),
             sensor_ops: 0,
             image_count: 0,
             camera_travel: 0.0,
@@ -355,6 +417,8 @@ impl<'c> Sim<'c> {
             invalid: 0,
             done_by: vec![0; agents],
             end: None,
+            clock: None,
+            timing: DecisionTiming::default(),
         };
         for op in 0..n {
             sim.refresh(op);
@@ -409,6 +473,17 @@ impl<'c> Sim<'c> {
         } else {
             self.candidates.remove(&op);
         }
+        self.sync_free(op);
+    }
+
+    fn sync_free(&mut self, op: usize) {
+        let free = self.claims[op].is_none() && self.candidates.contains(&op);
+        self.free.set(op, free);
+    }
+
+    fn claim(&mut self, op: usize, agent: Option<usize>) {
+        self.claims[op] = agent;
+        self.sync_free(op);
     }
 
     fn world_changed_at(&mut self, position: usize) {
@@ -621,7 +696,16 @@ impl<'c> Sim<'c> {
     /// Gives a robot's agent its feedback and carries out commands until one takes time.
     fn robot_feedback(&mut self, r: usize, mut feedback: Option<Feedback>) -> Result<(), SimError> {
         for _ in 0..MAX_INSTANT_COMMANDS {
-            let cmd = self.robots[r].agent.next(feedback.take())?;
+            let cmd = match self.clock {
+                None => self.robots[r].agent.next(feedback.take())?,
+                Some(clock) => {
+                    let start = clock();
+                    let cmd = self.robots[r].agent.next(feedback.take());
+                    self.timing.total += clock().saturating_sub(start);
+                    self.timing.decisions += 1;
+                    cmd?
+                }
+            };
             self.robot_notes(r);
             match cmd {
                 Command::Peek { conditions } => {
@@ -660,7 +744,8 @@ impl<'c> Sim<'c> {
                     reason: reason.clone(),
                 });
             }
-            if let Note::Completed { op, how, .. } = note {
+            if let Note::Completed { op, how, .. } = &note {
+                let (op, how) = (*op, *how);
                 self.trace.push(
                     self.now,
                     Event::Complete {
@@ -677,6 +762,20 @@ impl<'c> Sim<'c> {
                     self.mark_done(op, None);
                 }
                 self.last_progress = self.now;
+            }
+            if self.options.notes {
+                let op = match &note {
+                    Note::Completed { op, .. }
+                    | Note::Deferred { op, .. }
+                    | Note::Retried { op, .. }
+                    | Note::GaveUp { op, .. } => *op,
+                };
+                self.notes.push(AgentNote {
+                    agent: agent.to_string(),
+                    op: self.op_id(op).to_string(),
+                    trace_lines: self.trace.len(),
+                    note,
+                });
             }
         }
     }
@@ -712,7 +811,7 @@ impl<'c> Sim<'c> {
                 if !self.holds_all(&self.cell.plan.ops[op].pre) {
                     self.invalid += 1;
                 }
-                self.claims[op] = Some(r);
+                self.claim(op, Some(r));
                 self.dirty = true;
                 self.robots[r].activity = Activity::Executing {
                     op,
@@ -805,7 +904,7 @@ impl<'c> Sim<'c> {
                             return Ok(());
                         }
                         self.robots[r].executing_ms += span;
-                        self.claims[op] = None;
+                        self.claim(op, None);
                         self.mark_done(op, Some(r));
                         self.robot_feedback(
                             r,
@@ -918,7 +1017,7 @@ impl<'c> Sim<'c> {
             }
         }
         if self.claims[op] == Some(agent) {
-            self.claims[op] = None;
+            self.claim(op, None);
         }
         self.dirty = true;
     }
@@ -1095,6 +1194,17 @@ impl<'c> Sim<'c> {
         }
         let plan = &self.cell.plan;
         let prefers = &self.scenario.humans[h].prefers;
+        if prefers.is_empty() {
+            // The same draw as from the list below, found in O(log n).
+            let total = self.free.total();
+            if total == 0 {
+                return;
+            }
+            let k = self.rng.random_range(0..total);
+            let op = self.free.select(k);
+            self.human_start(h, op);
+            return;
+        }
         let mut preferred = Vec::new();
         let mut others = Vec::new();
         for &op in &self.candidates {
@@ -1120,8 +1230,12 @@ impl<'c> Sim<'c> {
             return;
         }
         let op = pool[self.rng.random_range(0..pool.len())];
+        self.human_start(h, op);
+    }
+
+    fn human_start(&mut self, h: usize, op: usize) {
         let agent = self.human_holder(h);
-        self.claims[op] = Some(agent);
+        self.claim(op, Some(agent));
         self.dirty = true;
         self.humans[h].status = Status::Busy {
             op,
@@ -1184,7 +1298,7 @@ impl<'c> Sim<'c> {
                     self.human_next_step(h, op, step + 1);
                     return;
                 }
-                self.claims[op] = None;
+                self.claim(op, None);
                 self.mark_done(op, Some(agent));
                 let name = self.agent_name(agent);
                 self.trace.push(
@@ -1254,6 +1368,7 @@ impl<'c> Sim<'c> {
             images: std::mem::take(&mut self.images),
             done: std::mem::take(&mut self.done_log),
             gave_up: std::mem::take(&mut self.gave_up),
+            notes: std::mem::take(&mut self.notes),
         }
     }
 }
@@ -1268,4 +1383,96 @@ fn splitmix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// A set of operation indices with its size and its k-th smallest member in O(log n): a
+/// Fenwick tree of 0/1 counts.
+#[derive(Debug, Clone)]
+struct Free {
+    tree: Vec<usize>,
+    member: Vec<bool>,
+    total: usize,
+}
+
+impl Free {
+    fn new(n: usize) -> Free {
+        Free {
+            tree: vec![0; n + 1],
+            member: vec![false; n],
+            total: 0,
+        }
+    }
+
+    fn set(&mut self, i: usize, on: bool) {
+        if self.member[i] == on {
+            return;
+        }
+        self.member[i] = on;
+        if on {
+            self.total += 1;
+        } else {
+            self.total -= 1;
+        }
+        let mut j = i + 1;
+        while j < self.tree.len() {
+            if on {
+                self.tree[j] += 1;
+            } else {
+                self.tree[j] -= 1;
+            }
+            j += j & j.wrapping_neg();
+        }
+    }
+
+    fn total(&self) -> usize {
+        self.total
+    }
+
+    /// The member with exactly `k` smaller members (`k < total`).
+    fn select(&self, mut k: usize) -> usize {
+        let n = self.tree.len() - 1;
+        let mut pos = 0;
+        let mut step = n.next_power_of_two();
+        while step > 0 {
+            let next = pos + step;
+            if next <= n && self.tree[next] <= k {
+                pos = next;
+                k -= self.tree[next];
+            }
+            step >>= 1;
+        }
+        pos
+    }
+}
+
+#[cfg(test)]
+mod free_tests {
+    use super::Free;
+
+    #[test]
+    fn select_finds_the_kth_member_as_a_scan_does() {
+        let mut f = Free::new(37);
+        let mut model = std::collections::BTreeSet::new();
+        for (i, on) in [
+            (3, true),
+            (0, true),
+            (36, true),
+            (17, true),
+            (3, false),
+            (20, true),
+            (0, false),
+            (35, true),
+        ] {
+            f.set(i, on);
+            if on {
+                model.insert(i);
+            } else {
+                model.remove(&i);
+            }
+            assert_eq!(f.total(), model.len());
+            for (k, &m) in model.iter().enumerate() {
+                assert_eq!(f.select(k), m, "k = {k}");
+            }
+        }
+    }
 }

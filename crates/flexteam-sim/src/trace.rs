@@ -122,6 +122,15 @@ impl Trace {
             .push(serde_json::to_string(&line).unwrap_or_default());
     }
 
+    /// Lines written so far (0 when disabled).
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
     pub fn into_lines(self) -> Vec<String> {
         self.lines
     }

@@ -1,17 +1,9 @@
 //! A slipping gripper (`grasp_failure_rate`) and the robot's time near people (`near_human_s`).
 
-use flexteam_model::Registry;
-use flexteam_sim::{Cell, RunOptions, Scenario, Strategy, simulate};
+mod common;
 
-fn cell(name: &str) -> Cell {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name);
-    let xml = std::fs::read_to_string(path).expect("example");
-    let registry = Registry::default();
-    let model = flexteam_model::load(&xml, &registry).expect("valid");
-    Cell::new(&model, &registry).expect("cell")
-}
+use common::cell;
+use flexteam_sim::{RunOptions, Scenario, Strategy, simulate};
 
 fn traced() -> RunOptions {
     RunOptions {

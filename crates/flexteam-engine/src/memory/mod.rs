@@ -96,6 +96,11 @@ pub struct MemoryConfig {
     pub max_wait_s: f64,
     /// Arm speed assumed for travel costs in selection, m/s.
     pub speed_hint: f64,
+    /// Time one image is assumed to take (capture and classification), seconds.
+    pub capture_hint_s: f64,
+    /// The longest a tour of images looking around may be planned to take, seconds; well
+    /// below the lifetime of a belief away from humans.
+    pub look_budget_s: f64,
     /// Frontier operations considered per decision (from I1, then from I2).
     pub max_candidates: usize,
     /// Selection weights (see [`Memory::score`]), in seconds of robot time.
@@ -147,7 +152,9 @@ impl Default for MemoryConfig {
             min_wait_s: 0.25,
             max_wait_s: 5.0,
             speed_hint: 0.5,
-            max_candidates: 64,
+            capture_hint_s: 0.5,
+            look_budget_s: 15.0,
+            max_candidates: 32,
             weights: Weights::default(),
         }
     }
@@ -189,6 +196,10 @@ pub struct Memory {
     grasp: Vec<Option<usize>>,
     /// Per operation: the positions of its places, and whether the robot reaches them all.
     places: Vec<Vec<usize>>,
+    /// Per operation: the position of each precondition and of each postcondition, in
+    /// order (looked up once: a decision evaluates hundreds of conditions).
+    pre_at: Vec<Vec<Option<usize>>>,
+    post_at: Vec<Vec<Option<usize>>>,
     reachable: Vec<bool>,
     /// Per operation: operations on the longest path from it to the goal, itself included.
     critical: Vec<u32>,
@@ -237,7 +248,9 @@ pub struct Memory {
     arm: Point,
     last_completed: Option<usize>,
     /// Per kind of operation (template and object type): (done by others, by this robot).
-    kinds: HashMap<String, (u32, u32)>,
+    kinds: Vec<(u32, u32)>,
+    /// Per operation: its kind, an index into `kinds`.
+    kind_of: Vec<usize>,
     state: State,
     t: f64,
     notes: Vec<Note>,
@@ -296,6 +309,21 @@ impl Memory {
             }
         }
         let grasp = places.iter().map(|ps| ps.first().copied()).collect();
+        let mut kind_ids: HashMap<(&str, Option<&str>), usize> = HashMap::new();
+        let kind_of: Vec<usize> = plan
+            .ops
+            .iter()
+            .map(|o| {
+                let next = kind_ids.len();
+                *kind_ids
+                    .entry((o.template.as_str(), o.object_type.as_deref()))
+                    .or_insert(next)
+            })
+            .collect();
+        let n_kinds = kind_ids.len();
+        let at = |cs: &[Condition]| cs.iter().map(|c| world.index(c.position())).collect();
+        let pre_at = plan.ops.iter().map(|o| at(&o.pre)).collect();
+        let post_at = plan.ops.iter().map(|o| at(&o.post)).collect();
         let reachable = places
             .iter()
             .map(|ps| ps.iter().all(|&p| robot.reaches(world.point(p))))
@@ -344,6 +372,8 @@ impl Memory {
             ops_at,
             grasp,
             places,
+            pre_at,
+            post_at,
             reachable,
             critical,
             rank,
@@ -367,7 +397,8 @@ impl Memory {
             tour: Vec::new(),
             arm: robot.base,
             last_completed: None,
-            kinds: HashMap::new(),
+            kinds: vec![(0, 0); n_kinds],
+            kind_of,
             state: State::Ready,
             t: 0.0,
             notes: Vec::new(),
@@ -388,11 +419,6 @@ impl Memory {
 
     pub fn config(&self) -> &MemoryConfig {
         &self.cfg
-    }
-
-    fn kind(&self, op: usize) -> String {
-        let o = &self.plan.ops[op];
-        format!("{}/{}", o.template, o.object_type.as_deref().unwrap_or(""))
     }
 
     /// Completes `op` and, first, every ancestor not completed yet (in topological order).
@@ -424,8 +450,7 @@ impl Memory {
         }
         self.blocked_since[op] = None;
         self.last_completed = Some(op);
-        let key = self.kind(op);
-        let entry = self.kinds.entry(key).or_insert((0, 0));
+        let entry = &mut self.kinds[self.kind_of[op]];
         match how {
             How::Observed => entry.0 += 1,
             How::Executed => entry.1 += 1,
@@ -615,11 +640,6 @@ impl Memory {
 
     /// Whether a position is worth an image now: its belief is stale and no hand was seen
     /// there just now (it would show the hand again).
-    fn due(&self, p: usize, now: f64) -> bool {
-        !self.world.is_fresh(p, now)
-            && self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
-    }
-
     /// When a position becomes due (for the wait).
     fn due_at(&self, p: usize, now: f64) -> f64 {
         let stale = self.world.stale_at(p, now);
@@ -640,11 +660,15 @@ impl Memory {
     }
 
     fn status(&self, op: usize, now: f64) -> Status {
-        match self.world.all(&self.plan.ops[op].pre, now) {
-            Tri::True => Status::Active,
-            Tri::False => Status::Blocked,
-            Tri::Unknown => Status::Unknown,
+        let mut out = Status::Active;
+        for (c, &p) in self.plan.ops[op].pre.iter().zip(&self.pre_at[op]) {
+            match p.map_or(Tri::Unknown, |p| self.world.condition_at(p, c, now)) {
+                Tri::False => return Status::Blocked,
+                Tri::Unknown => out = Status::Unknown,
+                Tri::True => {}
+            }
         }
+        out
     }
 
     /// Since when a position `op` has a condition at cannot have changed, until someone
@@ -681,19 +705,19 @@ impl Memory {
     /// Whether `op` may be dispatched now; see the module documentation ("Safety").
     pub fn verified(&self, op: usize, now: f64) -> bool {
         self.grasp[op].is_some()
-            && self.plan.ops[op].pre.iter().all(|c| {
-                self.world
-                    .index(c.position())
-                    .is_some_and(|p| self.verifies(op, p, c, now))
-            })
+            && self.plan.ops[op]
+                .pre
+                .iter()
+                .zip(&self.pre_at[op])
+                .all(|(c, p)| p.is_some_and(|p| self.verifies(op, p, c, now)))
     }
 
     /// Positions whose beliefs do not yet verify `op`, the grasp position last.
     fn to_verify(&self, op: usize, now: f64) -> Vec<usize> {
         let grasp = self.grasp[op];
         let mut out: Vec<usize> = Vec::new();
-        for c in &self.plan.ops[op].pre {
-            let Some(p) = self.world.index(c.position()) else {
+        for (c, &p) in self.plan.ops[op].pre.iter().zip(&self.pre_at[op]) {
+            let Some(p) = p else {
                 continue;
             };
             if Some(p) != grasp && !out.contains(&p) && !self.verifies(op, p, c, now) {
@@ -713,17 +737,20 @@ impl Memory {
         let info = &self.plan.ops[op];
         let at = self.grasp[op].map_or(self.arm, |g| self.world.point(g));
         let travel = self.arm.distance(at) / self.cfg.speed_hint.max(1e-3);
+        let reach = 2.0 * self.cfg.ageing.near_m;
         let near = self.places[op]
             .iter()
-            .filter_map(|&p| self.world.nearest_recent_activity(self.world.point(p), now))
+            .filter_map(|&p| {
+                self.world
+                    .nearest_recent_activity(self.world.point(p), reach, now)
+            })
             .fold(f64::INFINITY, f64::min);
-        let reach = 2.0 * self.cfg.ageing.near_m;
         let near_pen = if near < reach {
             w.near_human * (1.0 - near / reach)
         } else {
             0.0
         };
-        let (others, mine) = self.kinds.get(&self.kind(op)).copied().unwrap_or((0, 0));
+        let (others, mine) = self.kinds[self.kind_of[op]];
         let human_share = f64::from(others) / f64::from(others + mine + 1);
         let branch = self
             .last_completed
@@ -770,10 +797,32 @@ impl Memory {
         (!plan.is_empty()).then(|| plan.into_iter().map(|v| v.pose).collect())
     }
 
+    /// The most wanted targets that one tour can see within [`MemoryConfig::look_budget_s`]
+    /// (estimated from straight travel between them): a tour longer than a belief lives
+    /// would find its first images stale by its end, and no operation would ever have all
+    /// its preconditions believed at once (seen on tasks whose places lie metres apart).
+    fn within_look_budget(&self, wanted: impl Iterator<Item = usize>) -> Vec<usize> {
+        let mut at = self.arm;
+        let mut cost = 0.0;
+        let mut kept = Vec::new();
+        for p in wanted {
+            let point = self.world.point(p);
+            cost += self.cfg.capture_hint_s + at.distance(point) / self.cfg.speed_hint;
+            if cost > self.cfg.look_budget_s && !kept.is_empty() {
+                break;
+            }
+            at = point;
+            kept.push(p);
+        }
+        kept
+    }
+
     /// An image at `pose`, asking perception for every task position it shows.
     fn sensor_op(&self, pose: Point) -> SensorOp {
-        let positions = (0..self.world.len())
-            .filter(|&p| self.cfg.fov.covers(pose, self.world.point(p)))
+        let positions = self
+            .world
+            .within(pose, self.cfg.fov.half_x, self.cfg.fov.half_y)
+            .into_iter()
             .map(|p| self.world.id(p).to_string())
             .collect();
         SensorOp {
@@ -811,6 +860,10 @@ impl Memory {
             self.state = State::Finished;
             return Command::Finished;
         }
+        // Completed ones leave the list here: kept, they made every decision scan every
+        // operation ever seen begun (100,000-operation runs with humans).
+        let progress = &self.progress;
+        self.begun.retain(|&o| !progress.is_completed(o));
         let overdue: Vec<usize> = self
             .begun
             .iter()
@@ -845,14 +898,7 @@ impl Memory {
         frontier.extend(self.progress.i2().take(cap));
         let mut active: Vec<usize> = Vec::new();
         // Positions to look at, most wanted first (by the best score of an op needing it).
-        let mut look: Vec<(usize, f64)> = Vec::new();
-        let want = |p: usize, value: f64, look: &mut Vec<(usize, f64)>| match look
-            .iter_mut()
-            .find(|(q, _)| *q == p)
-        {
-            Some(e) => e.1 = e.1.max(value),
-            None => look.push((p, value)),
-        };
+        let mut look = Wanted::default();
         let mut next_due = f64::INFINITY;
         for &o in &frontier {
             let status = if self.started[o] {
@@ -892,11 +938,11 @@ impl Memory {
                     }
                     if now - since >= self.cfg.probe_after_s {
                         for d in self.probes(o) {
-                            for c in &self.plan.ops[d].post {
-                                if let Some(p) = self.world.index(c.position()) {
+                            for &p in &self.post_at[d] {
+                                if let Some(p) = p {
                                     let due = self.probe_due_at(p, now);
                                     if due <= now {
-                                        want(p, value * 0.5, &mut look);
+                                        look.want(p, value * 0.5);
                                     } else {
                                         next_due = next_due.min(due);
                                     }
@@ -908,23 +954,34 @@ impl Memory {
                 Status::Unknown => {}
             }
             // Unknown, blocked, or not the robot's to do: watch its conditions.
-            let info = &self.plan.ops[o];
-            for c in info.pre.iter().chain(&info.post) {
-                let Some(p) = self.world.index(c.position()) else {
+            for &p in self.pre_at[o].iter().chain(&self.post_at[o]) {
+                let Some(p) = p else {
                     continue;
                 };
-                if self.due(p, now) {
-                    want(p, value, &mut look);
-                } else if !self.world.is_fresh(p, now) || status == Status::Blocked {
+                let fresh = self.world.is_fresh(p, now);
+                let hand_ok = self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s);
+                if !fresh && hand_ok {
+                    look.want(p, value);
+                } else if !fresh || status == Status::Blocked {
                     next_due = next_due.min(self.due_at(p, now));
                 }
             }
         }
-        let best = active
-            .iter()
-            .copied()
-            .map(|o| (o, self.score(o, now)))
-            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+        // Stay with the operation being verified while it is still active: scores depend on
+        // where the camera is, so re-choosing after every image can make the robot start a
+        // new sweep for a new favourite forever and never dispatch (seen on a 10,000-op
+        // palletizing task, where places lie metres apart).
+        let kept = self
+            .verifying
+            .filter(|v| active.contains(v))
+            .map(|v| (v, 0.0));
+        let best = kept.or_else(|| {
+            active
+                .iter()
+                .copied()
+                .map(|o| (o, self.score(o, now)))
+                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+        });
         if let Some((o, _)) = best {
             if self.verifying != Some(o) {
                 self.verifying = Some(o);
@@ -945,8 +1002,11 @@ impl Memory {
         // Looking around, not verifying: a later verification starts a fresh sweep.
         self.verifying = None;
         self.sweep_start = None;
-        look.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        let targets: Vec<usize> = look.iter().map(|&(p, _)| p).collect();
+        // Stable: equal values keep the frontier's order, so one operation's places stay
+        // together and the budget below keeps whole operations.
+        let mut look = look.list;
+        look.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let targets = self.within_look_budget(look.iter().map(|&(p, _)| p));
         // Finish the tour planned before (so that every target of it is seen before the
         // first ones, soon due again, are looked at again), skipping images that would
         // show nothing wanted any more; then plan a new tour.
@@ -979,6 +1039,27 @@ impl Memory {
         }
         self.state = State::Sensing { pose: op.camera };
         Command::Sense(op)
+    }
+}
+
+/// Positions to look at, in the order first wanted, each with the best value of an
+/// operation wanting it; found by position in O(1) (a linear search made a decision grow
+/// with the square of the frontier).
+#[derive(Debug, Default)]
+struct Wanted {
+    list: Vec<(usize, f64)>,
+    slot: rustc_hash::FxHashMap<usize, usize>,
+}
+
+impl Wanted {
+    fn want(&mut self, p: usize, value: f64) {
+        match self.slot.get(&p) {
+            Some(&i) => self.list[i].1 = self.list[i].1.max(value),
+            None => {
+                self.slot.insert(p, self.list.len());
+                self.list.push((p, value));
+            }
+        }
     }
 }
 

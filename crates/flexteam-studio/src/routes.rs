@@ -1,0 +1,380 @@
+//! The endpoints: each a few lines over `document`, `workspace`, `simulate` and `live`, with the file work and the computing moved off the async threads.
+
+use crate::api::{
+    AnalyzeRequest, DeriveRequest, DeriveResponse, Document, EditRequest, EditView, ErrorBody,
+    LiveRequest, LiveRunInfo, LiveStarted, NewFile, ParamInfo, ParamKind, SaveRequest, Saved,
+    SimRequest, SimResult, Starter, TemplateInfo, Workspace,
+};
+use crate::{ApiError, AppState, assets, document, live, openapi, simulate};
+use axum::Json;
+use axum::Router;
+use axum::extract::rejection::{JsonRejection, PathRejection};
+use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
+use axum::extract::{Path, State};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{any, get, post};
+use flexteam_model::edit::Edit;
+use flexteam_model::template::ParamKind as ModelParamKind;
+
+pub fn router() -> Router<AppState> {
+    Router::new()
+        .route("/api/workspace", get(workspace))
+        .route("/api/files", post(create_file))
+        .route("/api/files/{*path}", get(read_file).put(save_file))
+        .route("/api/analyze", post(analyze))
+        .route("/api/edit", post(edit))
+        .route("/api/derive", post(derive))
+        .route("/api/simulate", post(simulate_run))
+        .route("/api/live", post(live_start).get(live_list))
+        .route("/api/live/{id}/ws", get(live_ws))
+        .route("/api/openapi.json", get(openapi_json))
+        .route("/api", any(no_such_endpoint))
+        .route("/api/{*rest}", any(no_such_endpoint))
+        .method_not_allowed_fallback(wrong_method)
+        .fallback(assets::serve)
+}
+
+/// A known endpoint asked with another method: 405, in the one error shape.
+async fn wrong_method(method: axum::http::Method, uri: axum::http::Uri) -> Response {
+    let e = ApiError::bad_request(format!(
+        "{method} is not an operation of {}; /api/openapi.json lists what is",
+        uri.path()
+    ));
+    let mut r = e.into_response();
+    *r.status_mut() = axum::http::StatusCode::METHOD_NOT_ALLOWED;
+    r
+}
+
+/// Runs file work and computation on the blocking pool, so a large model or a long
+/// simulation never stalls the server's other requests.
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    tokio::task::spawn_blocking(f)
+        .await
+        .map_err(|e| ApiError::internal(format!("the request's work failed: {e}")))?
+}
+
+async fn no_such_endpoint() -> ApiError {
+    ApiError::not_found("no such API endpoint; the endpoints are listed at /api/openapi.json")
+}
+
+async fn openapi_json() -> Response {
+    Json(openapi::document()).into_response()
+}
+
+#[utoipa::path(get, path = "/api/workspace", tag = "files",
+    responses((status = 200, body = Workspace), (status = 401, body = ErrorBody)))]
+pub async fn workspace(State(state): State<AppState>) -> Result<Json<Workspace>, ApiError> {
+    let templates: Vec<TemplateInfo> = state
+        .registry()
+        .iter()
+        .map(|t| TemplateInfo {
+            name: t.name().to_string(),
+            description: t.description().to_string(),
+            params: t
+                .params()
+                .iter()
+                .map(|p| ParamInfo {
+                    name: p.name.to_string(),
+                    kind: match p.kind {
+                        ModelParamKind::Object => ParamKind::Object,
+                        ModelParamKind::Position => ParamKind::Position,
+                    },
+                    help: p.help.to_string(),
+                })
+                .collect(),
+        })
+        .collect();
+    let strategies = flexteam_sim::Strategy::ALL
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect();
+    let (name, files, has_files) = match state.workspace().cloned() {
+        Some(ws) => {
+            let name = ws.name();
+            (name, blocking(move || ws.list()).await?, true)
+        }
+        None => ("live monitor".to_string(), Vec::new(), false),
+    };
+    Ok(Json(Workspace {
+        name,
+        files,
+        templates,
+        strategies,
+        has_files,
+    }))
+}
+
+#[utoipa::path(get, path = "/api/files/{path}", tag = "files",
+    params(("path" = String, Path, description = "Relative to the workspace, `/`-separated")),
+    responses((status = 200, body = Document), (status = 403, body = ErrorBody),
+        (status = 404, body = ErrorBody), (status = 413, body = ErrorBody)))]
+pub async fn read_file(
+    State(state): State<AppState>,
+    path: Result<Path<String>, PathRejection>,
+) -> Result<Json<Document>, ApiError> {
+    let Path(path) = path?;
+    let ws = state.files()?.clone();
+    let registry = state.registry().clone();
+    blocking(move || {
+        let file = ws.resolve(&path)?;
+        let text = ws.read(&file)?;
+        Ok(Json(describe(&file, text, &registry)))
+    })
+    .await
+}
+
+/// A model is checked; a scenario is read as `flexteam simulate --scenario` reads it.
+fn describe(
+    file: &crate::workspace::Resolved,
+    text: String,
+    registry: &flexteam_model::Registry,
+) -> Document {
+    match file.kind {
+        crate::api::FileKind::Model => document::analyze(Some(file.rel.clone()), text, registry),
+        crate::api::FileKind::Scenario => document::scenario(Some(file.rel.clone()), text),
+    }
+}
+
+#[utoipa::path(post, path = "/api/files", tag = "files", request_body = NewFile,
+    responses((status = 200, body = Document), (status = 403, body = ErrorBody),
+        (status = 409, body = ErrorBody)))]
+pub async fn create_file(
+    State(state): State<AppState>,
+    body: Result<Json<NewFile>, JsonRejection>,
+) -> Result<Json<Document>, ApiError> {
+    let Json(req) = body?;
+    let ws = state.files()?.clone();
+    let registry = state.registry().clone();
+    blocking(move || {
+        let file = ws.resolve(&req.path)?;
+        if file.kind != crate::api::FileKind::Model {
+            return Err(ApiError::bad_request(format!(
+                "`{}`: new files are task models, named `*.xml`",
+                file.rel
+            )));
+        }
+        let text = match req.from.unwrap_or(Starter::Empty) {
+            Starter::Empty => empty_model(&file.rel),
+            Starter::Palletizing => PALLETIZING.to_string(),
+        };
+        ws.create(&file, &text)?;
+        Ok(Json(document::analyze(Some(file.rel), text, &registry)))
+    })
+    .await
+}
+
+const PALLETIZING: &str = include_str!("../../../examples/palletizing.xml");
+
+/// The skeleton of a new model: readable as a task, every section present to edit into.
+fn empty_model(rel: &str) -> String {
+    let stem = rel
+        .rsplit('/')
+        .next()
+        .unwrap_or(rel)
+        .trim_end_matches(".xml");
+    let name: String = stem
+        .chars()
+        .map(|c| match c {
+            '&' | '<' | '>' | '"' | '\'' => '-',
+            c => c,
+        })
+        .collect();
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<task name="{name}" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+  </workcell>
+  <object-types>
+  </object-types>
+  <objects>
+  </objects>
+  <operations>
+  </operations>
+  <precedence>
+  </precedence>
+</task>
+"#
+    )
+}
+
+#[utoipa::path(put, path = "/api/files/{path}", tag = "files", request_body = SaveRequest,
+    params(("path" = String, Path, description = "Relative to the workspace, `/`-separated")),
+    responses((status = 200, body = Saved), (status = 403, body = ErrorBody),
+        (status = 413, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn save_file(
+    State(state): State<AppState>,
+    path: Result<Path<String>, PathRejection>,
+    body: Result<Json<SaveRequest>, JsonRejection>,
+) -> Result<Json<Saved>, ApiError> {
+    let Path(path) = path?;
+    let Json(req) = body?;
+    let ws = state.files()?.clone();
+    let registry = state.registry().clone();
+    blocking(move || {
+        let file = ws.resolve(&path)?;
+        let doc = describe(&file, req.text.clone(), &registry);
+        if !doc.valid && !req.allow_invalid.unwrap_or(false) {
+            let errors = doc
+                .diagnostics
+                .iter()
+                .filter(|d| d.severity == crate::api::Severity::Error)
+                .count();
+            let first = doc
+                .diagnostics
+                .first()
+                .map(|d| format!(" The first, line {}: {}", d.line, d.message))
+                .unwrap_or_default();
+            return Err(ApiError::invalid_model(format!(
+                "`{}` has {errors} error{}; nothing was saved. Fix them, or save with allow_invalid.{first}",
+                file.rel,
+                if errors == 1 { "" } else { "s" }
+            )));
+        }
+        let backup = ws.save(&file, &req.text)?;
+        Ok(Json(Saved {
+            path: file.rel,
+            backup,
+            document: doc,
+        }))
+    })
+    .await
+}
+
+#[utoipa::path(post, path = "/api/analyze", tag = "models", request_body = AnalyzeRequest,
+    responses((status = 200, body = Document), (status = 413, body = ErrorBody)))]
+pub async fn analyze(
+    State(state): State<AppState>,
+    body: Result<Json<AnalyzeRequest>, JsonRejection>,
+) -> Result<Json<Document>, ApiError> {
+    let Json(req) = body?;
+    let registry = state.registry().clone();
+    blocking(move || Ok(Json(document::analyze(None, req.text, &registry)))).await
+}
+
+#[utoipa::path(post, path = "/api/edit", tag = "models", request_body = EditRequest,
+    responses((status = 200, body = Document), (status = 400, body = ErrorBody)))]
+pub async fn edit(
+    State(state): State<AppState>,
+    body: Result<Json<EditRequest>, JsonRejection>,
+) -> Result<Json<Document>, ApiError> {
+    let Json(req) = body?;
+    let registry = state.registry().clone();
+    blocking(move || {
+        let edits: Vec<Edit> = req.edits.into_iter().map(Edit::from).collect();
+        let text = flexteam_model::edit::apply(&req.text, &edits, &registry)
+            .map_err(|e| ApiError::bad_request(crate::error::model_error(&e)))?;
+        Ok(Json(document::analyze(None, text, &registry)))
+    })
+    .await
+}
+
+#[utoipa::path(post, path = "/api/derive", tag = "models", request_body = DeriveRequest,
+    responses((status = 200, body = DeriveResponse), (status = 400, body = ErrorBody)))]
+pub async fn derive(
+    State(state): State<AppState>,
+    body: Result<Json<DeriveRequest>, JsonRejection>,
+) -> Result<Json<DeriveResponse>, ApiError> {
+    let Json(req) = body?;
+    let registry = state.registry().clone();
+    blocking(move || {
+        let read = flexteam_model::read::read(&req.text, &registry);
+        let task = read.task.ok_or_else(|| {
+            ApiError::bad_request("the text is not a task model; fix it before deriving operations")
+        })?;
+        let goal: Vec<_> = req.goal.into_iter().map(Into::into).collect();
+        let edits = flexteam_model::derive::from_goal(&task, &goal, &registry)
+            .map_err(|e| ApiError::bad_request(crate::error::model_error(&e)))?;
+        Ok(Json(DeriveResponse {
+            edits: edits.into_iter().map(EditView::from).collect(),
+        }))
+    })
+    .await
+}
+
+#[utoipa::path(post, path = "/api/simulate", tag = "simulation", request_body = SimRequest,
+    responses((status = 200, body = SimResult), (status = 400, body = ErrorBody),
+        (status = 422, body = ErrorBody)))]
+pub async fn simulate_run(
+    State(state): State<AppState>,
+    body: Result<Json<SimRequest>, JsonRejection>,
+) -> Result<Json<SimResult>, ApiError> {
+    let Json(req) = body?;
+    let registry = state.registry().clone();
+    blocking(move || {
+        let prepared = simulate::prepare(&req, &registry)?;
+        let ran = simulate::run(prepared, false)?;
+        Ok(Json(simulate::sim_result(&ran, &registry)))
+    })
+    .await
+}
+
+#[utoipa::path(post, path = "/api/live", tag = "live", request_body = LiveRequest,
+    responses((status = 200, body = LiveStarted), (status = 400, body = ErrorBody),
+        (status = 422, body = ErrorBody)))]
+pub async fn live_start(
+    State(state): State<AppState>,
+    body: Result<Json<LiveRequest>, JsonRejection>,
+) -> Result<Json<LiveStarted>, ApiError> {
+    let Json(req) = body?;
+    let speed = live::check_speed(req.speed)?;
+    let registry = state.registry().clone();
+    let ran =
+        blocking(move || simulate::run(simulate::prepare(&req.sim, &registry)?, true)).await?;
+    let run = state.live().start(&ran, speed);
+    Ok(Json(LiveStarted { id: run.id.clone() }))
+}
+
+#[utoipa::path(get, path = "/api/live", tag = "live",
+    responses((status = 200, body = Vec<LiveRunInfo>)))]
+pub async fn live_list(State(state): State<AppState>) -> Json<Vec<LiveRunInfo>> {
+    Json(state.live().list())
+}
+
+#[utoipa::path(get, path = "/api/live/{id}/ws", tag = "live",
+    params(("id" = String, Path, description = "From `POST /api/live`")),
+    responses((status = 101, description = "A WebSocket of `LiveMessage` JSON texts: hello, events, end"),
+        (status = 404, body = ErrorBody)))]
+pub async fn live_ws(
+    State(state): State<AppState>,
+    id: Result<Path<String>, PathRejection>,
+    ws: Result<WebSocketUpgrade, axum::extract::ws::rejection::WebSocketUpgradeRejection>,
+) -> Result<Response, ApiError> {
+    let Path(id) = id?;
+    let run = state.live().get(&id).ok_or_else(|| {
+        ApiError::not_found(format!("no live run `{id}` (it may have ended long ago)"))
+    })?;
+    let ws = ws.map_err(|e| {
+        ApiError::bad_request(format!(
+            "{}: connect with a WebSocket client",
+            e.body_text()
+        ))
+    })?;
+    Ok(ws.on_upgrade(move |socket| stream(socket, run)))
+}
+
+/// Sends the run's messages as they come, until `end` or the client leaves.
+async fn stream(mut socket: WebSocket, run: std::sync::Arc<live::LiveRun>) {
+    let mut follower = run.follow();
+    loop {
+        tokio::select! {
+            next = follower.next() => {
+                let Some(message) = next else { break };
+                let Ok(text) = serde_json::to_string(&message) else { break };
+                if socket.send(Message::Text(text.into())).await.is_err() {
+                    return;
+                }
+            }
+            incoming = socket.recv() => {
+                // The monitor sends nothing; a close or an error ends the stream.
+                match incoming {
+                    Some(Ok(Message::Close(_))) | None | Some(Err(_)) => return,
+                    Some(Ok(_)) => {}
+                }
+            }
+        }
+    }
+    let _ = socket.send(Message::Close(None)).await;
+}

@@ -1,0 +1,189 @@
+//! The e2e tests' harness: the real studio server on a temporary workspace, Debian's
+//! chromium through playwright-core, screenshots, and small DOM helpers.
+import { spawn, spawnSync } from 'node:child_process';
+import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const WEB_DIR = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+export const REPO_DIR = path.resolve(WEB_DIR, '..');
+export const BIN = path.resolve(WEB_DIR, process.env.FLEXTEAM_BIN ?? '../target/debug/flexteam');
+export const SHOTS = path.resolve(REPO_DIR, 'target/e2e-screenshots');
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+
+export class Failure extends Error {}
+
+export function assert(cond, message) {
+  if (!cond) throw new Failure(message);
+}
+
+/** A fresh temporary folder, removed after the test (`ctx` null: the caller removes it). */
+export function tempDir(prefix, ctx = null) {
+  const dir = mkdtempSync(path.join(tmpdir(), `flexteam-e2e-${prefix}-`));
+  if (ctx) ctx.cleanups.push(() => rmSync(dir, { recursive: true, force: true }));
+  return dir;
+}
+
+/** Runs the flexteam binary to completion: { status, stdout, stderr }. */
+export function flexteam(args) {
+  const r = spawnSync(BIN, args, { encoding: 'utf8' });
+  if (r.error) throw new Failure(`cannot run ${BIN}: ${r.error.message}`);
+  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+/**
+ * `flexteam studio WORKSPACE --bind 127.0.0.1:0`, resolved with the URL it prints once it
+ * listens. The server is killed by `stop()` (and when this process exits).
+ */
+export function startStudio(workspace, extra = []) {
+  return new Promise((resolve, reject) => {
+    const proc = spawn(BIN, ['studio', workspace, '--bind', '127.0.0.1:0', ...extra], {
+      stdio: ['ignore', 'pipe', 'pipe'],
+    });
+    let out = '';
+    let err = '';
+    const timer = setTimeout(() => {
+      proc.kill('SIGKILL');
+      reject(new Failure(`the studio printed no URL within 30 s\nstdout: ${out}\nstderr: ${err}`));
+    }, 30_000);
+    const stop = () =>
+      new Promise((done) => {
+        if (proc.exitCode !== null || proc.signalCode !== null) return done();
+        proc.once('exit', () => done());
+        proc.kill('SIGTERM');
+        setTimeout(() => proc.kill('SIGKILL'), 3000).unref();
+      });
+    process.once('exit', () => proc.kill('SIGKILL'));
+    proc.stdout.setEncoding('utf8');
+    proc.stderr.setEncoding('utf8');
+    proc.stdout.on('data', (chunk) => {
+      out += chunk;
+      const m = /(https?:\/\/127\.0\.0\.1:\d+\/\S*)/.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolve({ url: m[1], stop, output: () => out + err });
+      }
+    });
+    proc.stderr.on('data', (chunk) => {
+      err += chunk;
+    });
+    proc.on('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Failure(`the studio exited (${code}) before printing its URL\nstdout: ${out}\nstderr: ${err}`));
+    });
+  });
+}
+
+/** The studio's URL with the page's query (`file`) and view (`#/editor`) set. */
+export function pageUrl(base, { file, view } = {}) {
+  const u = new URL(base);
+  if (file) u.searchParams.set('file', file);
+  if (view) u.hash = `#/${view}`;
+  return u.toString();
+}
+
+/** A fresh chromium profile and page. */
+export async function openBrowser({ width = 1400, height = 900 } = {}) {
+  const profile = tempDir('profile');
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport: { width, height },
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-quic',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+    ],
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  const close = async () => {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  };
+  return { context, page, errors, close };
+}
+
+export async function screenshot(page, name) {
+  mkdirSync(SHOTS, { recursive: true });
+  const file = path.join(SHOTS, `${name}.png`);
+  await page.screenshot({ path: file, fullPage: false });
+  return file;
+}
+
+export const byTestId = (id) => `[data-testid="${id}"]`;
+
+/** Client coordinates of a table point (metres) in a workcell SVG. */
+export async function tableToClient(page, svgSelector, x, y) {
+  return page.$eval(
+    svgSelector,
+    (svg, p) => {
+      const ctm = svg.getScreenCTM();
+      const pt = new DOMPoint(-p.y * 1000, -p.x * 1000).matrixTransform(ctm);
+      return { x: pt.x, y: pt.y };
+    },
+    { x, y },
+  );
+}
+
+/** The centre of an element's box. */
+export async function centre(page, selector) {
+  const box = await page.locator(selector).first().boundingBox();
+  assert(box, `${selector} is not visible`);
+  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+}
+
+/** A mouse drag in small steps, so pointer-move handlers see the way. */
+export async function drag(page, from, to, steps = 12) {
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let i = 1; i <= steps; i++) {
+    await page.mouse.move(from.x + ((to.x - from.x) * i) / steps, from.y + ((to.y - from.y) * i) / steps);
+  }
+  await page.mouse.up();
+}
+
+/** Waits until the model is valid (or invalid) as the header says. */
+export async function waitValid(page, valid = true, timeout = 15_000) {
+  await page.waitForSelector(`${byTestId('validity')}[data-valid="${valid}"]`, { timeout });
+}
+
+/** The studio's JSON API, from the test itself (the token, if any, is in the base URL). */
+export async function apiGet(base, apiPath) {
+  const u = new URL(base);
+  const token = u.searchParams.get('token');
+  const url = new URL(apiPath, u.origin);
+  if (token) url.searchParams.set('token', token);
+  const r = await fetch(url, { headers: token ? { Authorization: `Bearer ${token}` } : {} });
+  if (!r.ok) throw new Failure(`GET ${apiPath}: ${r.status} ${await r.text()}`);
+  return r.json();
+}
+
+/** A studio on `workspace` and a browser on its page, both cleaned up after the test. */
+export async function session(ctx, workspace, { file, view, width, height, init } = {}) {
+  const studio = await startStudio(workspace);
+  ctx.cleanups.push(studio.stop);
+  const browser = await openBrowser({ width, height });
+  ctx.cleanups.push(browser.close);
+  ctx.page = browser.page;
+  if (init) await browser.page.addInitScript(init);
+  await browser.page.goto(pageUrl(studio.url, { file, view }));
+  return { studio, page: browser.page, errors: browser.errors };
+}
+
+/** Fails on uncaught errors the page logged (React errors, failed requests shown as errors). */
+export function assertNoPageErrors(errors) {
+  const real = errors.filter((e) => !/favicon/.test(e));
+  assert(real.length === 0, `the page logged errors:\n${real.join('\n')}`);
+}

@@ -1,0 +1,163 @@
+//! The studio's frame: header with file, validity, undo/redo and save; tabs; the current view.
+import { useEffect, useState } from 'react';
+import { summary } from './model/diagnostics';
+import { useStudio } from './studio';
+import { EditorView } from './graph/EditorView';
+import { WorkcellView } from './cell/WorkcellView';
+import { SimulationView } from './sim/SimulationView';
+import { LiveView } from './live/LiveView';
+import { FilesView } from './files/FilesView';
+import { Dialog } from './ui/Dialog';
+
+export type ViewName = 'editor' | 'workcell' | 'simulation' | 'live' | 'files';
+
+const VIEWS: { name: ViewName; label: string; needsModel: boolean }[] = [
+  { name: 'editor', label: 'Task editor', needsModel: true },
+  { name: 'workcell', label: 'Workcell', needsModel: true },
+  { name: 'simulation', label: 'Simulation', needsModel: true },
+  { name: 'live', label: 'Live monitor', needsModel: false },
+  { name: 'files', label: 'Files', needsModel: false },
+];
+
+function viewFromHash(): ViewName {
+  const name = window.location.hash.replace(/^#\/?/, '').split('?')[0];
+  return (VIEWS.find((v) => v.name === name)?.name ?? 'editor') as ViewName;
+}
+
+/** Where the shortcut came from: typing in a field keeps the field's own undo. */
+function inField(target: EventTarget | null): boolean {
+  const el = target as HTMLElement | null;
+  if (!el || !el.tagName) return false;
+  return el.isContentEditable || ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
+}
+
+export function App() {
+  const s = useStudio();
+  const [view, setView] = useState<ViewName>(viewFromHash);
+
+  useEffect(() => {
+    const onHash = () => setView(viewFromHash());
+    window.addEventListener('hashchange', onHash);
+    return () => window.removeEventListener('hashchange', onHash);
+  }, []);
+
+  const go = (v: ViewName) => {
+    window.location.hash = `#/${v}`;
+    setView(v);
+  };
+
+  // A monitor-only server (`flexteam simulate --realtime`) has no files: only the live view.
+  const monitorOnly = s.workspace !== null && !s.workspace.has_files;
+  const shown: ViewName = monitorOnly ? 'live' : !s.doc && VIEWS.find((v) => v.name === view)?.needsModel ? 'files' : view;
+
+  useEffect(() => {
+    const onKey = (e: KeyboardEvent) => {
+      const mod = e.ctrlKey || e.metaKey;
+      if (!mod || inField(e.target)) return;
+      const key = e.key.toLowerCase();
+      if (key === 'z' && !e.shiftKey) {
+        e.preventDefault();
+        s.undo();
+      } else if ((key === 'z' && e.shiftKey) || key === 'y') {
+        e.preventDefault();
+        s.redo();
+      } else if (key === 's') {
+        e.preventDefault();
+        void s.save();
+      }
+    };
+    window.addEventListener('keydown', onKey);
+    return () => window.removeEventListener('keydown', onKey);
+  }, [s]);
+
+  return (
+    <div className="app">
+      <header className="topbar">
+        <div className="brand">flexteam studio</div>
+        {s.doc && (
+          <div className="docinfo">
+            <span className="filename" data-testid="file-name">
+              {s.path ?? 'untitled'}
+            </span>
+            {s.dirty && (
+              <span className="unsaved" data-testid="unsaved-marker" title="Unsaved changes">
+                ● unsaved
+              </span>
+            )}
+            <span
+              className={`validity ${s.doc.valid ? 'ok' : 'bad'}`}
+              data-testid="validity"
+              data-valid={String(s.doc.valid)}
+              title={summary(s.doc.diagnostics)}
+            >
+              {s.doc.valid ? '✓ valid' : '✗ invalid'} · {summary(s.doc.diagnostics)}
+            </span>
+          </div>
+        )}
+        {!monitorOnly && (
+          <div className="actions">
+            <button data-testid="undo" disabled={!s.canUndo} onClick={s.undo} title="Undo (Ctrl+Z)">
+              ↶ Undo
+            </button>
+            <button data-testid="redo" disabled={!s.canRedo} onClick={s.redo} title="Redo (Ctrl+Shift+Z)">
+              ↷ Redo
+            </button>
+            <button
+              data-testid="save"
+              className="primary"
+              disabled={!s.doc || !s.path}
+              onClick={() => void s.save()}
+              title="Save (Ctrl+S)"
+            >
+              Save
+            </button>
+          </div>
+        )}
+        <nav className="tabs" role="tablist">
+          {VIEWS.filter((v) => !monitorOnly || v.name === 'live').map((v) => (
+            <button
+              key={v.name}
+              role="tab"
+              aria-selected={shown === v.name}
+              className={shown === v.name ? 'tab active' : 'tab'}
+              data-testid={`tab-${v.name}`}
+              disabled={v.needsModel && !s.doc}
+              onClick={() => go(v.name)}
+            >
+              {v.label}
+            </button>
+          ))}
+        </nav>
+      </header>
+      {s.notice && (
+        <div className={`notice ${s.notice.kind}`} data-testid="notice" role={s.notice.kind === 'error' ? 'alert' : 'status'}>
+          <span>{s.notice.text}</span>
+          <button className="link" onClick={() => s.notify(null)} aria-label="Dismiss">
+            ✕
+          </button>
+        </div>
+      )}
+      <main className="main">
+        {shown === 'editor' && <EditorView />}
+        {shown === 'workcell' && <WorkcellView />}
+        {shown === 'simulation' && <SimulationView onShowOp={() => go('editor')} />}
+        {shown === 'live' && <LiveView />}
+        {shown === 'files' && <FilesView onOpened={() => go('editor')} />}
+      </main>
+      {s.confirm && (
+        <Dialog
+          title={s.confirm.title}
+          confirmLabel={s.confirm.confirm}
+          onCancel={() => s.ask(null)}
+          onConfirm={() => {
+            const c = s.confirm;
+            s.ask(null);
+            c?.onConfirm();
+          }}
+        >
+          {s.confirm.body}
+        </Dialog>
+      )}
+    </div>
+  );
+}

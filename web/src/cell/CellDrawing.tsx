@@ -1,0 +1,339 @@
+//! The top-down drawing of the workcell, to scale: table, robot and reach, positions, stacked
+//! objects, and the replay's overlays (arm, hands, camera footprint, classifications).
+import { forwardRef, useEffect, useState, type PointerEvent as ReactPointerEvent, type ReactNode } from 'react';
+import type { PositionView, RobotView, Severity } from '../api/types';
+import { toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
+
+/** One object as drawn: where, at which level of its stack, in which colour. */
+export interface Piece {
+  id: string;
+  type: string;
+  color: string;
+  size: number;
+  at: Pt;
+  position: string | null;
+  level: number;
+  stamped: boolean;
+  heldBy: string | null;
+  /** Drawn faintly: where an object was at the start, in goal mode. */
+  ghost?: boolean;
+}
+
+/** Each level of a stack is drawn a little up and to the right, so stacks read as stacks. */
+const LEVEL_OFFSET = 7;
+
+export function stackPieces(
+  stacks: ReadonlyMap<string, readonly string[]>,
+  positions: ReadonlyMap<string, Pt>,
+  objectType: ReadonlyMap<string, string>,
+  types: ReadonlyMap<string, { color: string; size: number }>,
+  stamped: ReadonlySet<string> = new Set(),
+): Piece[] {
+  const out: Piece[] = [];
+  for (const [position, stack] of stacks) {
+    const at = positions.get(position);
+    if (!at) continue;
+    stack.forEach((id, level) => {
+      const type = objectType.get(id) ?? '';
+      const t = types.get(type);
+      out.push({
+        id,
+        type,
+        color: t?.color ?? '#888888',
+        size: t?.size ?? 0.05,
+        at,
+        position,
+        level,
+        stamped: stamped.has(id),
+        heldBy: null,
+      });
+    });
+  }
+  return out;
+}
+
+export interface AgentMark {
+  id: string;
+  kind: 'robot' | 'human';
+  at: Pt;
+  base: Pt | null;
+  label: string;
+  active: boolean;
+  onBreak?: boolean;
+}
+
+export interface CameraMark {
+  agent: string;
+  at: Pt;
+  widthM: number;
+  heightM: number;
+  /** 1 right after the picture, fading to 0. */
+  freshness: number;
+}
+
+export interface SeenMark {
+  position: string;
+  at: Pt;
+  label: string;
+  kind: 'object' | 'empty' | 'unknown';
+  freshness: number;
+}
+
+export interface CellDrawingProps {
+  viewBox: ViewBox;
+  positions: readonly PositionView[];
+  robots: readonly RobotView[];
+  pieces: readonly Piece[];
+  agents?: readonly AgentMark[];
+  cameras?: readonly CameraMark[];
+  seen?: readonly SeenMark[];
+  arrows?: readonly { from: Pt; to: Pt; id: string }[];
+  selectedPosition?: string | null;
+  positionSeverity?: ReadonlyMap<string, Severity>;
+  /** Highlighted as a drop target while dragging. */
+  dropTarget?: string | null;
+  showLabels?: boolean;
+  testid?: string;
+  onPointerDown?: (e: ReactPointerEvent<SVGSVGElement>) => void;
+  onPointerMove?: (e: ReactPointerEvent<SVGSVGElement>) => void;
+  onPointerUp?: (e: ReactPointerEvent<SVGSVGElement>) => void;
+  onPositionPointerDown?: (id: string, e: ReactPointerEvent<SVGGElement>) => void;
+  onPiecePointerDown?: (piece: Piece, e: ReactPointerEvent<SVGGElement>) => void;
+  cursor?: string;
+  children?: ReactNode;
+}
+
+function gridLines(vb: ViewBox): ReactNode[] {
+  const lines: ReactNode[] = [];
+  const step = 100;
+  const x0 = Math.floor(vb.x / step) * step;
+  const y0 = Math.floor(vb.y / step) * step;
+  for (let x = x0; x <= vb.x + vb.width; x += step) {
+    lines.push(<line key={`vx${x}`} x1={x} y1={vb.y} x2={x} y2={vb.y + vb.height} className={x === 0 ? 'axis' : 'grid'} />);
+  }
+  for (let y = y0; y <= vb.y + vb.height; y += step) {
+    lines.push(<line key={`hy${y}`} x1={vb.x} y1={y} x2={vb.x + vb.width} y2={y} className={y === 0 ? 'axis' : 'grid'} />);
+  }
+  return lines;
+}
+
+function PieceView({ p, onPointerDown }: { p: Piece; onPointerDown?: CellDrawingProps['onPiecePointerDown'] }) {
+  const c = toSvg(p.at);
+  const side = p.size * UNITS_PER_M;
+  const dx = p.heldBy ? 0 : p.level * LEVEL_OFFSET;
+  const x = c.x - side / 2 + dx;
+  const y = c.y - side / 2 - dx;
+  return (
+    <g
+      className={`piece${p.ghost ? ' ghost' : ''}${p.heldBy ? ' held' : ''}${onPointerDown && !p.ghost ? ' draggable' : ''}`}
+      data-testid={p.ghost ? 'cell-ghost' : 'cell-object'}
+      data-object={p.id}
+      data-type={p.type}
+      data-position={p.position ?? ''}
+      data-level={p.heldBy ? '' : String(p.level)}
+      data-held-by={p.heldBy ?? ''}
+      data-stamped={String(p.stamped)}
+      onPointerDown={onPointerDown && !p.ghost ? (e) => onPointerDown(p, e) : undefined}
+    >
+      <rect x={x} y={y} width={side} height={side} rx={3} fill={p.color} />
+      {p.stamped && <circle cx={x + side / 2} cy={y + side / 2} r={side * 0.22} className="stamp" />}
+      <title>
+        {p.id} ({p.type}){p.position ? ` at ${p.position}, level ${p.level}` : ''}
+        {p.heldBy ? ` held by ${p.heldBy}` : ''}
+        {p.stamped ? ', stamped' : ''}
+      </title>
+    </g>
+  );
+}
+
+/** Text stays this many screen pixels high whatever the drawing's scale. */
+const TEXT_PX = 12;
+
+/** The element's size on screen, kept up to date. */
+function useSize(el: SVGSVGElement | null): { width: number; height: number } {
+  const [size, setSize] = useState({ width: 0, height: 0 });
+  useEffect(() => {
+    if (!el || typeof ResizeObserver === 'undefined') return;
+    const ro = new ResizeObserver(([entry]) => {
+      const r = entry.contentRect;
+      setSize((s) => (s.width === r.width && s.height === r.height ? s : { width: r.width, height: r.height }));
+    });
+    ro.observe(el);
+    return () => ro.disconnect();
+  }, [el]);
+  return size;
+}
+
+export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function CellDrawing(props, ref) {
+  const vb = props.viewBox;
+  const [el, setEl] = useState<SVGSVGElement | null>(null);
+  const setRef = (node: SVGSVGElement | null) => {
+    if (node !== el) setEl(node);
+    if (typeof ref === 'function') ref(node);
+    else if (ref) ref.current = node;
+  };
+  const size = useSize(el);
+  const scale = size.width > 0 ? Math.min(size.width / vb.width, size.height / vb.height) : 0;
+  const labels = props.showLabels ?? props.positions.length <= 80;
+  const onTable = props.pieces.filter((p) => !p.heldBy);
+  const held = props.pieces.filter((p) => p.heldBy);
+  const font = scale > 0 ? TEXT_PX / scale : Math.max(14, Math.min(vb.width, vb.height) / 45);
+  // The table and its grid reach past the view box, which the element's shape may widen.
+  const big = { x: vb.x - vb.width, y: vb.y - vb.height, width: vb.width * 3, height: vb.height * 3 };
+  return (
+    <svg
+      ref={setRef}
+      className="cell"
+      data-testid={props.testid ?? 'cell-svg'}
+      viewBox={`${vb.x} ${vb.y} ${vb.width} ${vb.height}`}
+      preserveAspectRatio="xMidYMid meet"
+      onPointerDown={props.onPointerDown}
+      onPointerMove={props.onPointerMove}
+      onPointerUp={props.onPointerUp}
+      onPointerCancel={props.onPointerUp}
+      style={{ cursor: props.cursor, fontSize: font }}
+      role="img"
+      aria-label="top-down view of the workcell"
+    >
+      <rect className="table" x={big.x} y={big.y} width={big.width} height={big.height} />
+      <g className="gridlines">{gridLines(big)}</g>
+      <g className="scale" transform={`translate(${vb.x + font} ${vb.y + vb.height - font})`}>
+        <line x1={0} y1={0} x2={100} y2={0} />
+        <text x={0} y={-font * 0.4}>
+          10 cm
+        </text>
+      </g>
+      {props.robots.map((r) => {
+        const b = toSvg(r);
+        return (
+          <g key={r.id} className="robot" data-testid="cell-robot" data-robot={r.id}>
+            {r.reach !== null && <circle cx={b.x} cy={b.y} r={r.reach * UNITS_PER_M} className="reach" />}
+            <circle cx={b.x} cy={b.y} r={45} className="base" />
+            <text x={b.x} y={b.y + 75} textAnchor="middle">
+              {r.id}
+            </text>
+          </g>
+        );
+      })}
+      {props.cameras?.map((c) => {
+        const p = toSvg(c.at);
+        // The picture's width runs along the table's x, which is drawn vertically.
+        const w = c.heightM * UNITS_PER_M;
+        const h = c.widthM * UNITS_PER_M;
+        return (
+          <rect
+            key={`cam-${c.agent}`}
+            className="camera"
+            data-testid="camera-footprint"
+            data-agent={c.agent}
+            x={p.x - w / 2}
+            y={p.y - h / 2}
+            width={w}
+            height={h}
+            style={{ opacity: 0.25 + 0.75 * c.freshness }}
+          />
+        );
+      })}
+      {props.arrows?.map((a) => {
+        const f = toSvg(a.from);
+        const t = toSvg(a.to);
+        return <line key={`arrow-${a.id}`} className="move-arrow" x1={f.x} y1={f.y} x2={t.x} y2={t.y} markerEnd="url(#arrowhead)" />;
+      })}
+      <defs>
+        <marker id="arrowhead" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto-start-reverse">
+          <path d="M 0 0 L 10 5 L 0 10 z" className="arrowhead" />
+        </marker>
+      </defs>
+      {props.positions.map((p) => {
+        const c = toSvg(p);
+        const sev = props.positionSeverity?.get(p.id);
+        const cls = [
+          'position',
+          props.selectedPosition === p.id ? 'selected' : '',
+          props.dropTarget === p.id ? 'drop' : '',
+          sev ?? '',
+        ]
+          .filter(Boolean)
+          .join(' ');
+        return (
+          <g
+            key={p.id}
+            className={cls}
+            data-testid="cell-position"
+            data-position={p.id}
+            data-x={p.x}
+            data-y={p.y}
+            transform={`translate(${c.x} ${c.y})`}
+            onPointerDown={props.onPositionPointerDown ? (e) => props.onPositionPointerDown?.(p.id, e) : undefined}
+          >
+            <rect x={-36} y={-36} width={72} height={72} rx={8} className="place" />
+            <line x1={-8} y1={0} x2={8} y2={0} className="cross" />
+            <line x1={0} y1={-8} x2={0} y2={8} className="cross" />
+            {labels && (
+              <text y={54} textAnchor="middle" className="label">
+                {p.id}
+              </text>
+            )}
+          </g>
+        );
+      })}
+      <g className="pieces">
+        {onTable.map((p) => (
+          <PieceView key={`${p.ghost ? 'g' : 'o'}-${p.id}`} p={p} onPointerDown={props.onPiecePointerDown} />
+        ))}
+      </g>
+      {props.seen?.map((s) => {
+        const c = toSvg(s.at);
+        return (
+          <g
+            key={`seen-${s.position}`}
+            className={`seen ${s.kind}`}
+            data-testid="cell-seen"
+            data-position={s.position}
+            data-saw={s.label}
+            transform={`translate(${c.x - 34} ${c.y - 34})`}
+            style={{ opacity: 0.35 + 0.65 * s.freshness }}
+          >
+            <rect x={0} y={0} width={(s.label.length * 0.6 + 0.8) * font * 0.62} height={font * 0.85} rx={3} />
+            <text x={font * 0.25} y={font * 0.66}>
+              {s.label}
+            </text>
+          </g>
+        );
+      })}
+      {props.agents?.map((a) => {
+        const p = toSvg(a.at);
+        if (a.kind === 'robot') {
+          const b = a.base ? toSvg(a.base) : null;
+          return (
+            <g key={a.id} className={`gripper${a.active ? ' active' : ''}`} data-testid="agent-robot" data-agent={a.id}>
+              {b && <line x1={b.x} y1={b.y} x2={p.x} y2={p.y} className="arm" />}
+              <circle cx={p.x} cy={p.y} r={22} />
+              <line x1={p.x - 30} y1={p.y} x2={p.x + 30} y2={p.y} />
+              <line x1={p.x} y1={p.y - 30} x2={p.x} y2={p.y + 30} />
+            </g>
+          );
+        }
+        return (
+          <g
+            key={a.id}
+            className={`hand${a.active ? ' active' : ''}${a.onBreak ? ' break' : ''}`}
+            data-testid="agent-hand"
+            data-agent={a.id}
+          >
+            <circle cx={p.x} cy={p.y} r={50} />
+            <text x={p.x + 56} y={p.y + 5}>
+              {a.label}
+            </text>
+          </g>
+        );
+      })}
+      <g className="held">
+        {held.map((p) => (
+          <PieceView key={`h-${p.id}`} p={p} />
+        ))}
+      </g>
+      {props.children}
+    </svg>
+  );
+});

@@ -1,0 +1,388 @@
+//! The workcell view: positions added by clicking and moved by dragging, objects placed by
+//! dragging, and the goal-state mode that turns dragged objects into proposed operations.
+import { useMemo, useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
+import { api, ApiError } from '../api/client';
+import type { Edit, ModelView, Severity } from '../api/types';
+import { diagnosticsOf, worst } from '../model/diagnostics';
+import { initialStacks, moveObject, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
+import { freshId } from '../model/ids';
+import { ObjectForm, PositionForm } from '../graph/Inspector';
+import { useStudio } from '../studio';
+import { CommitInput, Problems } from '../ui/fields';
+import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
+import { describeEdit, keptEdits } from './proposal';
+import { distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt } from './geometry';
+
+type Mode = 'select' | 'add' | 'goal';
+
+type Drag =
+  | { kind: 'position'; id: string; pointer: number; origin: Pt; at: Pt }
+  | { kind: 'piece'; piece: Piece; pointer: number; origin: Pt; at: Pt };
+
+/** How far (m) a drop may land from a position and still be on it. */
+const DROP_RADIUS = 0.07;
+/** Below this (m) a pointer press is a click, not a drag. */
+const CLICK_SLOP = 0.004;
+
+/** Converts a pointer event to table metres through the SVG's current transform. */
+export function pointerToTable(svg: SVGSVGElement, clientX: number, clientY: number): Pt {
+  const ctm = svg.getScreenCTM();
+  if (!ctm) return { x: 0, y: 0 };
+  const p = new DOMPoint(clientX, clientY).matrixTransform(ctm.inverse());
+  return fromSvg({ x: p.x, y: p.y });
+}
+
+function RobotForm({ model }: { model: ModelView }) {
+  const s = useStudio();
+  const r = model.robots[0];
+  const set = (x: number, y: number, reach: number | null) => {
+    if (![x, y].every(Number.isFinite) || (reach !== null && !(reach > 0))) {
+      s.notify({ kind: 'error', text: 'The robot base is at x, y metres; its reach is a number of metres above 0.' });
+      return;
+    }
+    void s.edit([{ kind: 'set_robot', id: r?.id ?? 'robot-1', x, y, reach }]);
+  };
+  return (
+    <div className="form" data-testid="robot-form">
+      <h3>Robot {r && <code>{r.id}</code>}</h3>
+      <div className="row">
+        <label className="field">
+          <span className="label">x (m)</span>
+          <CommitInput inputMode="decimal" value={String(r?.x ?? 0)} onCommit={(v) => set(Number(v), r?.y ?? 0, r?.reach ?? null)} />
+        </label>
+        <label className="field">
+          <span className="label">y (m)</span>
+          <CommitInput inputMode="decimal" value={String(r?.y ?? 0)} onCommit={(v) => set(r?.x ?? 0, Number(v), r?.reach ?? null)} />
+        </label>
+        <label className="field">
+          <span className="label">reach (m)</span>
+          <CommitInput
+            inputMode="decimal"
+            placeholder="unlimited"
+            value={r?.reach === null || r?.reach === undefined ? '' : String(r.reach)}
+            onCommit={(v) => set(r?.x ?? 0, r?.y ?? 0, v.trim() === '' ? null : Number(v))}
+          />
+        </label>
+      </div>
+      {r && <Problems list={diagnosticsOf(s.diagnostics, 'robot', r.id)} />}
+    </div>
+  );
+}
+
+export function WorkcellView() {
+  const s = useStudio();
+  const model = s.doc?.model;
+  const svg = useRef<SVGSVGElement>(null);
+  const [mode, setMode] = useState<Mode>('select');
+  const [drag, setDrag] = useState<Drag | null>(null);
+  const [goal, setGoal] = useState<Stacks | null>(null);
+  const [proposal, setProposal] = useState<{ edits: Edit[]; dropped: Set<number> } | null>(null);
+  const [busy, setBusy] = useState(false);
+
+  const initial = useMemo(() => (model ? initialStacks(model) : new Map()), [model]);
+  // Goals start from the world the model's operations already leave, so deriving adds to them.
+  const base = useMemo<Stacks>(() => {
+    if (model && model.goal.length > 0 && model.operations.length > 0) return stacksFromGoal(model.goal);
+    return initial;
+  }, [model, initial]);
+
+  // The drawing frames the positions and the robot once; dragging never rescales it.
+  const viewBox = useMemo(() => {
+    if (!model) return viewBoxFor([]);
+    const pts: Pt[] = [...model.positions, ...model.robots];
+    return viewBoxFor(pts, 0.18, 0.9);
+  }, [model]);
+
+  if (!model) return <p className="muted pad">This text is not a task model.</p>;
+
+  const posMap = new Map(model.positions.map((p) => [p.id, { x: p.x, y: p.y }] as const));
+  if (drag?.kind === 'position') posMap.set(drag.id, snap(drag.at));
+  const positions = model.positions.map((p) => (drag?.kind === 'position' && drag.id === p.id ? { ...p, ...snap(drag.at) } : p));
+  const objectType = new Map(model.objects.map((o) => [o.id, o.type] as const));
+  const types = new Map(model.object_types.map((t) => [t.id, t] as const));
+  const shownStacks = mode === 'goal' ? (goal ?? base) : initial;
+  let pieces = stackPieces(shownStacks, posMap, objectType, types);
+  const moves = mode === 'goal' ? movesBetween(base, goal ?? base) : [];
+  const arrows: { from: Pt; to: Pt; id: string }[] = [];
+  if (mode === 'goal') {
+    const ghosts: Piece[] = [];
+    for (const m of moves) {
+      const from = posMap.get(m.from.position);
+      const to = posMap.get(m.to.position);
+      const t = types.get(objectType.get(m.object) ?? '');
+      if (from && m.from.position !== m.to.position) {
+        ghosts.push({
+          id: m.object,
+          type: objectType.get(m.object) ?? '',
+          color: t?.color ?? '#888',
+          size: t?.size ?? 0.05,
+          at: from,
+          position: m.from.position,
+          level: m.from.level,
+          stamped: false,
+          heldBy: null,
+          ghost: true,
+        });
+        if (to) arrows.push({ from, to, id: m.object });
+      }
+    }
+    pieces = [...ghosts, ...pieces];
+  }
+  if (drag?.kind === 'piece') {
+    pieces = pieces.map((p) => (p.id === drag.piece.id && !p.ghost ? { ...p, at: drag.at, heldBy: 'you', position: null } : p));
+  }
+  const dropTarget = drag?.kind === 'piece' ? (nearestPosition(model.positions, drag.at, DROP_RADIUS)?.id ?? null) : null;
+  const severity = new Map<string, Severity>();
+  for (const p of model.positions) {
+    const w = worst(diagnosticsOf(s.diagnostics, 'position', p.id));
+    if (w) severity.set(p.id, w);
+  }
+
+  const tableAt = (e: { clientX: number; clientY: number }): Pt =>
+    svg.current ? pointerToTable(svg.current, e.clientX, e.clientY) : { x: 0, y: 0 };
+
+  const onBackgroundDown = (e: ReactPointerEvent<SVGSVGElement>) => {
+    if (drag) return;
+    if (mode === 'add') {
+      const at = snap(tableAt(e));
+      const id = freshId(
+        model.positions.map((p) => p.id),
+        'pos',
+      );
+      void s.edit([{ kind: 'add_position', id, x: at.x, y: at.y, z: null }]).then((ok) => ok && s.select({ kind: 'position', id }));
+    } else {
+      s.select(null);
+    }
+  };
+
+  /** Starts a drag: the SVG keeps the pointer, so the drag goes on outside the element. */
+  const startDrag = (e: ReactPointerEvent<SVGGElement>, what: { kind: 'position'; id: string } | { kind: 'piece'; piece: Piece }) => {
+    e.stopPropagation();
+    svg.current?.setPointerCapture(e.pointerId);
+    const at = tableAt(e);
+    setDrag({ ...what, pointer: e.pointerId, origin: at, at });
+  };
+  const startPositionDrag = (id: string, e: ReactPointerEvent<SVGGElement>) => {
+    if (mode !== 'goal') startDrag(e, { kind: 'position', id });
+  };
+  const startPieceDrag = (piece: Piece, e: ReactPointerEvent<SVGGElement>) => {
+    if (mode !== 'add') startDrag(e, { kind: 'piece', piece });
+  };
+
+  const onMove = (e: ReactPointerEvent<SVGSVGElement>) => {
+    if (!drag || e.pointerId !== drag.pointer) return;
+    const at = tableAt(e);
+    if (drag.kind === 'position') {
+      const p = model.positions.find((q) => q.id === drag.id);
+      // The position follows the pointer by the offset it was grabbed at.
+      if (p) setDrag({ ...drag, at: { x: p.x + at.x - drag.origin.x, y: p.y + at.y - drag.origin.y } });
+    } else {
+      setDrag({ ...drag, at });
+    }
+  };
+
+  const onUp = (e: ReactPointerEvent<SVGSVGElement>) => {
+    if (!drag || e.pointerId !== drag.pointer) return;
+    svg.current?.releasePointerCapture(e.pointerId);
+    const d = drag;
+    setDrag(null);
+    const end = tableAt(e);
+    const clicked = distance(end, d.origin) < CLICK_SLOP;
+    if (d.kind === 'position') {
+      s.select({ kind: 'position', id: d.id });
+      if (clicked) return;
+      const at = snap(d.at);
+      void s.edit([{ kind: 'move_position', id: d.id, x: at.x, y: at.y }]);
+      return;
+    }
+    const target = nearestPosition(model.positions, end, DROP_RADIUS);
+    if (clicked || !target) {
+      if (mode !== 'goal') s.select({ kind: 'object', id: d.piece.id });
+      return;
+    }
+    if (mode === 'goal') {
+      setGoal(moveObject(goal ?? base, d.piece.id, target.id));
+      setProposal(null);
+    } else if (target.id !== d.piece.position) {
+      void s.edit([{ kind: 'set_object', id: d.piece.id, type: null, at: target.id }]);
+      s.select({ kind: 'object', id: d.piece.id });
+    }
+  };
+
+  const propose = async () => {
+    if (!s.doc) return;
+    setBusy(true);
+    try {
+      const r = await api.derive(s.doc.text, toGoal(goal ?? base));
+      setProposal({ edits: r.edits, dropped: new Set() });
+      if (r.edits.length === 0) s.notify({ kind: 'info', text: 'Nothing to add: the operations already reach this goal.' });
+    } catch (e) {
+      s.notify({ kind: 'error', text: `No operations could be proposed: ${e instanceof ApiError ? e.message : String(e)}` });
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const apply = async () => {
+    if (!proposal) return;
+    const edits = keptEdits(proposal.edits, proposal.dropped);
+    const ops = edits.filter((e) => e.kind === 'add_operation').length;
+    const edges = edits.filter((e) => e.kind === 'add_edge').length;
+    const ok = await s.edit(edits);
+    if (ok) {
+      setProposal(null);
+      setGoal(null);
+      s.notify({ kind: 'info', text: `Added ${ops} operation${ops === 1 ? '' : 's'} and ${edges} edge${edges === 1 ? '' : 's'}.` });
+    }
+  };
+
+  const sel = s.selection;
+  const selectedPosition = sel?.kind === 'position' ? sel.id : null;
+
+  return (
+    <div className="workcell" data-testid="workcell">
+      <div className="cell-main">
+        <div className="cell-toolbar" role="toolbar">
+          <div className="segmented">
+            <button className={mode === 'select' ? 'active' : ''} data-testid="mode-select" onClick={() => setMode('select')}>
+              ✥ Arrange
+            </button>
+            <button className={mode === 'add' ? 'active' : ''} data-testid="mode-add-position" onClick={() => setMode('add')}>
+              + Add positions
+            </button>
+            <button
+              className={mode === 'goal' ? 'active' : ''}
+              data-testid="mode-goal"
+              onClick={() => {
+                setMode('goal');
+                setProposal(null);
+              }}
+            >
+              ◎ Goal state
+            </button>
+          </div>
+          <span className="muted hint">
+            {mode === 'select' && 'Drag positions to move them, objects to change where they lie at the start.'}
+            {mode === 'add' && 'Click on the table to add a position there.'}
+            {mode === 'goal' && 'Drag each object to where it must end up, then propose the operations.'}
+          </span>
+        </div>
+        <CellDrawing
+          ref={svg}
+          viewBox={viewBox}
+          positions={positions}
+          robots={model.robots}
+          pieces={pieces}
+          arrows={arrows}
+          selectedPosition={selectedPosition}
+          positionSeverity={severity}
+          dropTarget={dropTarget}
+          onPointerDown={onBackgroundDown}
+          onPointerMove={onMove}
+          onPointerUp={onUp}
+          onPositionPointerDown={startPositionDrag}
+          onPiecePointerDown={startPieceDrag}
+          cursor={mode === 'add' ? 'crosshair' : undefined}
+        />
+      </div>
+      <aside className="inspector" data-testid="cell-panel">
+        {mode === 'goal' ? (
+          <div className="form" data-testid="goal-panel">
+            <h3>Goal state</h3>
+            {moves.length === 0 ? (
+              <p className="muted">No object moved yet.</p>
+            ) : (
+              <ul className="moves" data-testid="goal-moves">
+                {moves.map((m) => (
+                  <li key={m.object} data-testid="goal-move" data-object={m.object}>
+                    <b>{m.object}</b>: {m.from.position} → {m.to.position}
+                    {m.to.level > 0 ? ` (level ${m.to.level})` : ''}
+                  </li>
+                ))}
+              </ul>
+            )}
+            <div className="row">
+              <button className="primary" data-testid="propose-operations" disabled={busy || moves.length === 0} onClick={() => void propose()}>
+                {busy ? 'Proposing…' : 'Propose operations'}
+              </button>
+              <button
+                data-testid="goal-reset"
+                disabled={!goal}
+                onClick={() => {
+                  setGoal(null);
+                  setProposal(null);
+                }}
+              >
+                Reset
+              </button>
+            </div>
+            {proposal && proposal.edits.length > 0 && (
+              <div className="proposal" data-testid="proposal">
+                <h4>Proposed</h4>
+                <ul>
+                  {proposal.edits.map((e, i) => (
+                    <li key={i} data-testid="proposal-item" data-kind={e.kind}>
+                      <label>
+                        <input
+                          type="checkbox"
+                          checked={!proposal.dropped.has(i)}
+                          onChange={(ev) => {
+                            const dropped = new Set(proposal.dropped);
+                            if (ev.target.checked) dropped.delete(i);
+                            else dropped.add(i);
+                            setProposal({ ...proposal, dropped });
+                          }}
+                        />{' '}
+                        {describeEdit(e)}
+                      </label>
+                    </li>
+                  ))}
+                </ul>
+                <button className="primary" data-testid="apply-proposal" onClick={() => void apply()}>
+                  Add to the model
+                </button>
+              </div>
+            )}
+          </div>
+        ) : sel?.kind === 'position' ? (
+          <>
+            <PositionForm id={sel.id} model={model} />
+            <div className="form">
+              <h4>Put an object here</h4>
+              {model.object_types.length === 0 && <p className="muted">Add an object type in the task editor first.</p>}
+              {model.object_types.map((t) => (
+                <button
+                  key={t.id}
+                  className="palette-item"
+                  data-testid={`cell-add-object-${t.id}`}
+                  onClick={() => {
+                    const id = freshId(
+                      model.objects.map((o) => o.id),
+                      t.id,
+                    );
+                    void s.edit([{ kind: 'add_object', id, type: t.id, at: sel.id }]);
+                  }}
+                >
+                  + <span className="block" style={{ background: t.color }} /> {t.id}
+                </button>
+              ))}
+            </div>
+          </>
+        ) : sel?.kind === 'object' ? (
+          <ObjectForm id={sel.id} model={model} />
+        ) : (
+          <>
+            <RobotForm model={model} />
+            <div className="form muted">
+              <p>
+                The table seen from behind the robot: x points up (away from the robot), y to the left. The grid is 10 cm; the dashed circle is the
+                robot's reach.
+              </p>
+              <p>{model.positions.length} positions, {model.objects.length} objects.</p>
+            </div>
+          </>
+        )}
+      </aside>
+    </div>
+  );
+}

@@ -1,0 +1,75 @@
+//! The top-down drawing convention: table metres (robot base frame) to SVG user units.
+// Seen from behind the robot, as in the examples' comments: x (away from the robot) points
+// up the screen and y (the robot's left) points left, so the drawing matches the table.
+
+export interface Pt {
+  x: number;
+  y: number;
+}
+
+/** SVG user units are millimetres: whole numbers in the DOM, and strokes of sensible width. */
+export const UNITS_PER_M = 1000;
+
+export function toSvg(p: Pt): Pt {
+  return { x: -p.y * UNITS_PER_M, y: -p.x * UNITS_PER_M };
+}
+
+export function fromSvg(p: Pt): Pt {
+  return { x: -p.y / UNITS_PER_M, y: -p.x / UNITS_PER_M };
+}
+
+export interface ViewBox {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/** A view box (SVG units) showing every point with a margin, at least `minSize` metres across. */
+export function viewBoxFor(points: readonly Pt[], marginM = 0.15, minSize = 0.6): ViewBox {
+  const all = points.length > 0 ? points : [{ x: 0, y: 0 }];
+  const s = all.map(toSvg);
+  let x0 = Math.min(...s.map((p) => p.x));
+  let x1 = Math.max(...s.map((p) => p.x));
+  let y0 = Math.min(...s.map((p) => p.y));
+  let y1 = Math.max(...s.map((p) => p.y));
+  const m = marginM * UNITS_PER_M;
+  const min = minSize * UNITS_PER_M;
+  const grow = (a: number, b: number): [number, number] => {
+    const w = b - a + 2 * m;
+    if (w >= min) return [a - m, b + m];
+    const c = (a + b) / 2;
+    return [c - min / 2, c + min / 2];
+  };
+  [x0, x1] = grow(x0, x1);
+  [y0, y1] = grow(y0, y1);
+  return { x: x0, y: y0, width: x1 - x0, height: y1 - y0 };
+}
+
+/** Coordinates rounded to 5 mm, which is finer than any real fixture and keeps files tidy. */
+export function snap(p: Pt, step = 0.005): Pt {
+  const r = (v: number) => Number((Math.round(v / step) * step).toFixed(3));
+  return { x: r(p.x), y: r(p.y) };
+}
+
+export function distance(a: Pt, b: Pt): number {
+  return Math.hypot(a.x - b.x, a.y - b.y);
+}
+
+/** The position nearest to a point, if one lies within `radius` metres. */
+export function nearestPosition<T extends Pt & { id: string }>(
+  positions: readonly T[],
+  p: Pt,
+  radius: number,
+): T | null {
+  let best: T | null = null;
+  let bestD = radius;
+  for (const q of positions) {
+    const d = distance(q, p);
+    if (d <= bestD) {
+      best = q;
+      bestD = d;
+    }
+  }
+  return best;
+}

@@ -1,0 +1,296 @@
+//! The task editor: palette, precedence graph and the inspector of the selected element.
+import {
+  applyEdgeChanges,
+  applyNodeChanges,
+  Background,
+  Controls,
+  MarkerType,
+  MiniMap,
+  ReactFlow,
+  ReactFlowProvider,
+  useReactFlow,
+  type Connection,
+  type EdgeChange,
+  type NodeChange,
+} from '@xyflow/react';
+import { useCallback, useEffect, useMemo, useRef, useState, type KeyboardEvent } from 'react';
+import type { Edit } from '../api/types';
+import { useStudio } from '../studio';
+import { pageElk } from './elk';
+import { Inspector } from './Inspector';
+import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
+import { reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
+import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
+import { Palette } from './Palette';
+import { drawingOf } from './positions';
+
+const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
+const defaultEdgeOptions = { markerEnd: { type: MarkerType.ArrowClosed, width: 18, height: 18 } };
+/** Fitting never zooms in past 1: a two-node graph stays at its natural size. */
+const FIT = { padding: 0.08, maxZoom: 1, duration: 0 };
+/** A minimap helps once the graph no longer fits the view, and costs too much on huge ones. */
+const MINIMAP_FROM = 30;
+const MINIMAP_UP_TO = 300;
+/** Above this many operations only the nodes in view are drawn. */
+const VISIBLE_ONLY_ABOVE = 120;
+
+function inField(target: EventTarget | null): boolean {
+  const el = target as HTMLElement | null;
+  return !!el && ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
+}
+
+export interface GraphApi {
+  /** Where a new node should go: near the centre of what the user is looking at. */
+  freeSpot: () => XY;
+  /** Records a position for an operation that is about to be added. */
+  reserve: (id: string, at: XY) => void;
+}
+
+function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
+  const s = useStudio();
+  const rf = useReactFlow<GraphNode, GraphEdge>();
+  const wrapper = useRef<HTMLDivElement>(null);
+  const drawing = useMemo(() => drawingOf(s.loadId), [s.loadId]);
+  const positions = drawing.positions;
+  const cache = useRef<DataCache>(new Map());
+  const [nodes, setNodes] = useState<GraphNode[]>([]);
+  const [edges, setEdges] = useState<GraphEdge[]>([]);
+  const [showConditions, setShowConditions] = useState(true);
+  const [layingOut, setLayingOut] = useState(false);
+  const [layoutTick, setLayoutTick] = useState(0);
+  const model = s.doc?.model ?? null;
+
+  const center = useCallback((): XY => {
+    const el = wrapper.current;
+    if (!el) return { x: 0, y: 0 };
+    const r = el.getBoundingClientRect();
+    return rf.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 });
+  }, [rf]);
+
+  const freeSpot = useCallback((): XY => placeNear(center(), positions.values()), [center, positions]);
+
+  useEffect(() => {
+    onApi({
+      freeSpot,
+      reserve: (id, at) => positions.set(id, at),
+    });
+  }, [onApi, freeSpot, positions]);
+
+  const runLayout = useCallback(
+    async (fit: boolean) => {
+      if (!model) return;
+      const input = { ops: model.operations, edges: model.edges };
+      setLayingOut(true);
+      try {
+        const laid = await layoutGraph(pageElk(), input);
+        for (const [id, p] of laid) positions.set(id, p);
+      } catch {
+        // elk could not lay the graph out (e.g. no workers): the quick layout stays.
+      } finally {
+        setLayingOut(false);
+      }
+      setLayoutTick((t) => t + 1);
+      if (fit) window.requestAnimationFrame(() => void rf.fitView(FIT));
+    },
+    [model, positions, rf],
+  );
+
+  // On a newly opened document: elk's layout when it is ready (the quick one is there at
+  // once). Coming back from another tab shows the drawing and the view as they were.
+  const hasModel = model !== null;
+  useEffect(() => {
+    if (!hasModel) return;
+    if (drawing.laidOut) {
+      if (drawing.viewport) void rf.setViewport(drawing.viewport);
+      return;
+    }
+    drawing.laidOut = true;
+    window.requestAnimationFrame(() => void rf.fitView(FIT));
+    void runLayout(true);
+    // Deliberately not on `model` or `runLayout`: an edit of the model is never laid out.
+  }, [drawing, hasModel]);
+  useEffect(
+    () => () => {
+      drawing.viewport = rf.getViewport();
+    },
+    [drawing, rf],
+  );
+
+  // Every change of the document rebuilds the nodes in the same render (not in an effect,
+  // which would paint the old graph first): operations without a place go near the middle
+  // of the view, and unchanged nodes keep their objects so React Flow redraws only the rest.
+  const sources = [model, s.doc, s.diagnostics, s.faultsByOp, layoutTick, showConditions] as const;
+  const [synced, setSynced] = useState<readonly unknown[] | null>(null);
+  if (model && s.doc && (synced === null || sources.some((v, i) => v !== synced[i]))) {
+    setSynced(sources);
+    if (positions.size === 0) {
+      for (const [id, p] of quickLayout({ ops: model.operations, edges: model.edges })) positions.set(id, p);
+    }
+    for (const op of model.operations) {
+      if (!positions.has(op.id)) positions.set(op.id, placeNear(center(), positions.values()));
+    }
+    const conditions = showConditions ? s.doc.conditions : {};
+    setNodes(reconcileNodes(nodes, model, s.diagnostics, conditions, s.faultsByOp, positions, cache.current, center()));
+    setEdges(reconcileEdges(edges, model, s.diagnostics));
+  }
+
+  // A selection made elsewhere (a diagnostic, a fault) selects its node and brings it into view.
+  const sel = s.selection;
+  const clicked = useRef<string | null>(null);
+  useEffect(() => {
+    if (!sel || sel.kind !== 'operation') return;
+    setNodes((ns) => ns.map((n) => (!!n.selected === (n.id === sel.id) ? n : { ...n, selected: n.id === sel.id })));
+    if (clicked.current === sel.id) return;
+    const p = positions.get(sel.id);
+    if (p) void rf.setCenter(p.x + OP_WIDTH / 2, p.y + OP_HEIGHT / 2, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
+  }, [sel, rf, positions]);
+
+  const onNodesChange = useCallback(
+    (changes: NodeChange<GraphNode>[]) => {
+      for (const c of changes) {
+        if (c.type === 'position' && c.position && !c.dragging) positions.set(c.id, c.position);
+      }
+      // Removal goes through the server (see onKeyDown), never straight into the view.
+      setNodes((ns) => applyNodeChanges(changes.filter((c) => c.type !== 'remove'), ns));
+    },
+    [positions],
+  );
+  const onNodeDragStop = useCallback(
+    (_: unknown, node: GraphNode, dragged: GraphNode[]) => {
+      for (const n of [node, ...dragged]) positions.set(n.id, n.position);
+      setLayoutTick((t) => t + 1);
+    },
+    [positions],
+  );
+  const onEdgesChange = useCallback((changes: EdgeChange<GraphEdge>[]) => {
+    setEdges((es) => applyEdgeChanges(changes.filter((c) => c.type !== 'remove'), es));
+  }, []);
+
+  const edit = s.edit;
+  const onConnect = useCallback(
+    (c: Connection) => {
+      if (!c.source || !c.target || c.source === START_ID || c.target === GOAL_ID) return;
+      void edit([{ kind: 'add_edge', from: c.source, to: c.target }]);
+    },
+    [edit],
+  );
+  const isValidConnection = useCallback(
+    (c: Connection | GraphEdge) =>
+      c.source !== c.target &&
+      c.source !== START_ID &&
+      c.target !== GOAL_ID &&
+      c.source !== GOAL_ID &&
+      c.target !== START_ID &&
+      !model?.edges.some((e) => e.from === c.source && e.to === c.target),
+    [model],
+  );
+
+  const deleteSelected = useCallback(() => {
+    const ops = nodes.filter((n) => n.selected && n.type === 'op').map((n) => n.id);
+    const gone = new Set(ops);
+    const edits: Edit[] = ops.map((id) => ({ kind: 'remove_operation', id }));
+    for (const e of edges) {
+      if (!e.selected || !e.data || e.data.implicit) continue;
+      if (gone.has(e.data.from) || gone.has(e.data.to)) continue;
+      edits.push({ kind: 'remove_edge', from: e.data.from, to: e.data.to });
+    }
+    if (edits.length === 0) return;
+    s.select(null);
+    void edit(edits);
+  }, [nodes, edges, edit, s]);
+
+  const onKeyDown = (e: KeyboardEvent) => {
+    if ((e.key === 'Delete' || e.key === 'Backspace') && !inField(e.target)) {
+      e.preventDefault();
+      deleteSelected();
+    }
+  };
+
+  const select = s.select;
+  const current = s.selection;
+  const onNodeClick = useCallback(
+    (_: unknown, n: GraphNode) => {
+      if (n.type !== 'op') return;
+      clicked.current = n.id;
+      if (current?.kind !== 'operation' || current.id !== n.id) select({ kind: 'operation', id: n.id });
+    },
+    [select, current],
+  );
+  const onEdgeClick = useCallback(
+    (_: unknown, e: GraphEdge) => {
+      if (!e.data || e.data.implicit) return;
+      select({ kind: 'edge', id: `${e.data.from}->${e.data.to}` });
+    },
+    [select],
+  );
+  const onPaneClick = useCallback(() => select(null), [select]);
+  const ops = model?.operations.length ?? 0;
+  const anySelected = nodes.some((n) => n.selected && n.type === 'op') || edges.some((e) => e.selected && !e.data?.implicit);
+
+  return (
+    <div className="graph-wrap" ref={wrapper} onKeyDown={onKeyDown} tabIndex={-1} data-testid="graph">
+      <div className="graph-toolbar">
+        <button data-testid="auto-layout" onClick={() => void runLayout(true)} disabled={layingOut}>
+          {layingOut ? 'Laying out…' : '⇄ Auto layout'}
+        </button>
+        <button data-testid="fit-view" onClick={() => void rf.fitView(FIT)}>
+          ⤢ Fit
+        </button>
+        <button data-testid="delete-selection" onClick={deleteSelected} disabled={!anySelected}>
+          ✕ Delete
+        </button>
+        <label className="toggle">
+          <input
+            type="checkbox"
+            data-testid="toggle-conditions"
+            checked={showConditions}
+            onChange={(e) => setShowConditions(e.target.checked)}
+          />
+          conditions
+        </label>
+      </div>
+      <ReactFlow<GraphNode, GraphEdge>
+        nodes={nodes}
+        edges={edges}
+        nodeTypes={nodeTypes}
+        defaultEdgeOptions={defaultEdgeOptions}
+        onNodesChange={onNodesChange}
+        onEdgesChange={onEdgesChange}
+        onNodeDragStop={onNodeDragStop}
+        onConnect={onConnect}
+        isValidConnection={isValidConnection}
+        onNodeClick={onNodeClick}
+        onEdgeClick={onEdgeClick}
+        onPaneClick={onPaneClick}
+        deleteKeyCode={null}
+        minZoom={0.05}
+        maxZoom={2}
+        onlyRenderVisibleElements={ops > VISIBLE_ONLY_ABOVE}
+        connectionRadius={30}
+        zoomOnDoubleClick={false}
+      >
+        <Background gap={24} />
+        <Controls showInteractive={false} />
+        {ops > MINIMAP_FROM && ops <= MINIMAP_UP_TO && <MiniMap pannable zoomable className="minimap" />}
+      </ReactFlow>
+    </div>
+  );
+}
+
+export function EditorView() {
+  const s = useStudio();
+  const graphApi = useRef<GraphApi | null>(null);
+  const onApi = useCallback((api: GraphApi) => {
+    graphApi.current = api;
+  }, []);
+  if (!s.doc) return null;
+  return (
+    <ReactFlowProvider>
+      <div className="editor" data-testid="editor">
+        <Palette graph={graphApi} />
+        <GraphCanvas onApi={onApi} />
+        <Inspector />
+      </div>
+    </ReactFlowProvider>
+  );
+}

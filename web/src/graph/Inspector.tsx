@@ -1,0 +1,445 @@
+//! The inspector: a form for the selected operation, edge, object, object type or position,
+//! the task's name and description, and the list of every diagnostic.
+import type { DiagnosticView, Edit, ModelView, OperationView } from '../api/types';
+import { diagnosticsOf, diagnosticsOfField, summary, targetOf } from '../model/diagnostics';
+import { useStudio, type Selection } from '../studio';
+import { CommitInput, Problems, useIdOptions } from '../ui/fields';
+import { templatesOf } from './Palette';
+
+const CAPABILITIES = ['', 'robot-preferred', 'human-preferred', '0', '0.5', '1', '2', '5', '10'];
+
+function setOp(id: string, params: [string, string][], extra: Partial<Record<'robot_duration_s' | 'human_duration_s' | 'capability', string>> = {}) {
+  return {
+    kind: 'set_operation' as const,
+    id,
+    params,
+    robot_duration_s: extra.robot_duration_s ?? null,
+    human_duration_s: extra.human_duration_s ?? null,
+    capability: extra.capability ?? null,
+  };
+}
+
+/** Deletes the selected element; the selection goes, since its element does. */
+function DeleteButton({ testid, label, edit }: { testid: string; label: string; edit: Edit }) {
+  const s = useStudio();
+  return (
+    <button
+      className="danger"
+      data-testid={testid}
+      onClick={() => {
+        s.select(null);
+        void s.edit([edit]);
+      }}
+    >
+      {label}
+    </button>
+  );
+}
+
+function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
+  const s = useStudio();
+  const template = templatesOf(s.workspace?.templates).find((t) => t.name === op.template);
+  const value = (name: string) => op.params.find(([n]) => n === name)?.[1] ?? '';
+  const field = (f: string) => diagnosticsOfField(s.diagnostics, 'operation', op.id, f);
+  const own = diagnosticsOf(s.diagnostics, 'operation', op.id);
+  const general = own.filter((d) => !targetOf(d)?.field);
+  const conditions = s.doc?.conditions[op.id];
+  const faults = s.faultsByOp.get(op.id) ?? [];
+  const preds = model.edges.filter((e) => e.to === op.id);
+  const succs = model.edges.filter((e) => e.from === op.id);
+  const others = model.operations.filter((o) => o.id !== op.id && !preds.some((e) => e.from === o.id));
+
+  const objectIds = model.objects.map((o) => o.id);
+  const positionIds = model.positions.map((q) => q.id);
+  const objectIndex = new Set(objectIds);
+  const positionIndex = new Set(positionIds);
+  const objectOptions = useIdOptions(objectIds);
+  const positionOptions = useIdOptions(positionIds);
+
+  const change = (name: string, v: string) => {
+    const params: [string, string][] = [[name, v]];
+    // Choosing the object of a move whose start is still open fills in where the object lies.
+    if (name === 'object' && template?.params.some((p) => p.name === 'from') && !value('from')) {
+      const at = model.objects.find((o) => o.id === v)?.at;
+      if (at) params.push(['from', at]);
+    }
+    void s.edit([setOp(op.id, params)]);
+  };
+
+  return (
+    <div className="form" data-testid="op-form" data-op={op.id}>
+      <h3>
+        Operation <code>{op.id}</code> <span className="muted">{op.template}</span>
+      </h3>
+      {template?.description && <p className="muted">{template.description}</p>}
+      {!template && <p className="problems error">Unknown template {op.template}.</p>}
+      {(template?.params ?? []).map((p) => {
+        const v = value(p.name);
+        const known = p.kind === 'object' ? objectIndex : positionIndex;
+        const unknown = v !== '' && !known.has(v);
+        return (
+          <label key={p.name} className={field(p.name).length > 0 ? 'field has-problem' : 'field'}>
+            <span className="label" title={p.help}>
+              {p.name}
+            </span>
+            <select data-testid={`param-${p.name}`} value={v} onChange={(e) => change(p.name, e.target.value)}>
+              <option value="">— choose {p.kind === 'object' ? 'an object' : 'a position'} —</option>
+              {unknown && <option value={v}>{v} (not in the model)</option>}
+              {p.kind === 'object' ? objectOptions : positionOptions}
+            </select>
+            <Problems list={field(p.name)} />
+          </label>
+        );
+      })}
+      <details className="hints">
+        <summary>Timing and capability hints</summary>
+        {(['robot', 'human'] as const).map((who) => {
+          const key = `${who}_duration_s` as const;
+          const v = op[key];
+          return (
+            <label className="field" key={who}>
+              <span className="label">{who} duration (s)</span>
+              <CommitInput
+                data-testid={`${who}-duration`}
+                inputMode="decimal"
+                placeholder={who === 'robot' ? "from the arm's travel" : 'nominal'}
+                value={v === null ? '' : String(v)}
+                onCommit={(text) => void s.edit([setOp(op.id, [], { [key]: text.trim() })])}
+              />
+              <Problems list={field(`${who}-duration-s`)} />
+            </label>
+          );
+        })}
+        <label className="field">
+          <span className="label">capability</span>
+          <select
+            data-testid="capability"
+            value={op.capability ?? ''}
+            onChange={(e) => void s.edit([setOp(op.id, [], { capability: e.target.value })])}
+          >
+            {[...new Set([...CAPABILITIES, op.capability ?? ''])].map((c) => (
+              <option key={c} value={c}>
+                {c === '' ? 'neutral (1)' : c}
+              </option>
+            ))}
+          </select>
+          <Problems list={field('capability')} />
+        </label>
+      </details>
+      <Problems list={general} testid="op-form-problem" />
+      {faults.length > 0 && (
+        <ul className="faults" data-testid="op-form-faults">
+          {faults.map((f, i) => (
+            <li key={i}>
+              ⚠ <b>{f.kind.replace(/_/g, ' ')}</b> at {f.t_s.toFixed(1)} s: {f.message}
+            </li>
+          ))}
+        </ul>
+      )}
+      <div className="conditions" data-testid="conditions">
+        <h4>Generated conditions</h4>
+        {conditions ? (
+          <>
+            <div>
+              <b>before</b>
+              <ul>
+                {conditions.pre.map((c, i) => (
+                  <li key={i}>{c}</li>
+                ))}
+              </ul>
+            </div>
+            <div>
+              <b>after</b>
+              <ul>
+                {conditions.post.map((c, i) => (
+                  <li key={i}>{c}</li>
+                ))}
+              </ul>
+            </div>
+          </>
+        ) : (
+          <p className="muted">Shown once the model has no errors that prevent them.</p>
+        )}
+      </div>
+      <div className="links">
+        <h4>Comes after</h4>
+        <ul>
+          {preds.map((e) => (
+            <li key={e.from}>
+              <button className="link" onClick={() => s.select({ kind: 'operation', id: e.from })}>
+                {e.from}
+              </button>
+              <button
+                className="small"
+                data-testid="remove-pred"
+                title="remove this edge"
+                onClick={() => void s.edit([{ kind: 'remove_edge', from: e.from, to: op.id }])}
+              >
+                ✕
+              </button>
+            </li>
+          ))}
+        </ul>
+        <select
+          data-testid="add-pred"
+          value=""
+          onChange={(e) => e.target.value && void s.edit([{ kind: 'add_edge', from: e.target.value, to: op.id }])}
+        >
+          <option value="">+ must come after…</option>
+          {others.map((o) => (
+            <option key={o.id} value={o.id}>
+              {o.id}
+            </option>
+          ))}
+        </select>
+        <h4>Comes before</h4>
+        <ul>
+          {succs.map((e) => (
+            <li key={e.to}>
+              <button className="link" onClick={() => s.select({ kind: 'operation', id: e.to })}>
+                {e.to}
+              </button>
+            </li>
+          ))}
+        </ul>
+      </div>
+      <DeleteButton testid="delete-op" label="Delete operation" edit={{ kind: 'remove_operation', id: op.id }} />
+    </div>
+  );
+}
+
+function EdgeForm({ id }: { id: string }) {
+  const s = useStudio();
+  const [from, to] = id.split('->');
+  return (
+    <div className="form" data-testid="edge-form">
+      <h3>Edge</h3>
+      <p>
+        <button className="link" onClick={() => s.select({ kind: 'operation', id: from })}>
+          {from}
+        </button>{' '}
+        must be finished before{' '}
+        <button className="link" onClick={() => s.select({ kind: 'operation', id: to })}>
+          {to}
+        </button>{' '}
+        may start.
+      </p>
+      <Problems list={diagnosticsOf(s.diagnostics, 'edge', id)} />
+      <DeleteButton testid="delete-edge" label="Delete edge" edit={{ kind: 'remove_edge', from, to }} />
+    </div>
+  );
+}
+
+export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
+  const s = useStudio();
+  const o = model.objects.find((x) => x.id === id);
+  const positionOptions = useIdOptions(model.positions.map((p) => p.id));
+  if (!o) return null;
+  const field = (f: string) => diagnosticsOfField(s.diagnostics, 'object', id, f);
+  const users = model.operations.filter((op) => op.params.some(([n, v]) => n === 'object' && v === id));
+  return (
+    <div className="form" data-testid="object-form" data-object={id}>
+      <h3>
+        Object <code>{id}</code>
+      </h3>
+      <label className="field">
+        <span className="label">type</span>
+        <select
+          data-testid="object-type"
+          value={o.type}
+          onChange={(e) => void s.edit([{ kind: 'set_object', id, type: e.target.value, at: null }])}
+        >
+          {!model.object_types.some((t) => t.id === o.type) && <option value={o.type}>{o.type} (not in the model)</option>}
+          {model.object_types.map((t) => (
+            <option key={t.id} value={t.id}>
+              {t.id}
+            </option>
+          ))}
+        </select>
+        <Problems list={field('type')} />
+      </label>
+      <label className="field">
+        <span className="label">lies at the start on</span>
+        <select
+          data-testid="object-at"
+          value={o.at}
+          onChange={(e) => void s.edit([{ kind: 'set_object', id, type: null, at: e.target.value }])}
+        >
+          {!model.positions.some((p) => p.id === o.at) && <option value={o.at}>{o.at} (not in the model)</option>}
+          {positionOptions}
+        </select>
+        <Problems list={field('at')} />
+      </label>
+      <Problems list={diagnosticsOf(s.diagnostics, 'object', id).filter((d) => !targetOf(d)?.field)} />
+      {users.length > 0 && (
+        <p className="muted">
+          Handled by{' '}
+          {users.map((u, i) => (
+            <span key={u.id}>
+              {i > 0 && ', '}
+              <button className="link" onClick={() => s.select({ kind: 'operation', id: u.id })}>
+                {u.id}
+              </button>
+            </span>
+          ))}
+        </p>
+      )}
+      <DeleteButton testid="delete-object" label="Delete object" edit={{ kind: 'remove_object', id }} />
+    </div>
+  );
+}
+
+function ObjectTypeForm({ id, model }: { id: string; model: ModelView }) {
+  const s = useStudio();
+  const t = model.object_types.find((x) => x.id === id);
+  if (!t) return null;
+  const field = (f: string) => diagnosticsOfField(s.diagnostics, 'object_type', id, f);
+  return (
+    <div className="form" data-testid="object-type-form">
+      <h3>
+        Object type <code>{id}</code>
+      </h3>
+      <label className="field">
+        <span className="label">colour of the top face</span>
+        <input
+          type="color"
+          data-testid="type-color"
+          value={/^#[0-9a-fA-F]{6}$/.test(t.color) ? t.color : '#000000'}
+          onChange={(e) => void s.edit([{ kind: 'set_object_type', id, color: e.target.value, size: null }])}
+        />
+        <Problems list={field('color')} />
+      </label>
+      <label className="field">
+        <span className="label">size (edge of the top face, m)</span>
+        <CommitInput
+          data-testid="type-size"
+          inputMode="decimal"
+          value={String(t.size)}
+          onCommit={(v) => {
+            const size = Number(v);
+            if (size > 0) void s.edit([{ kind: 'set_object_type', id, color: null, size }]);
+            else s.notify({ kind: 'error', text: 'The size must be a number of metres above 0.' });
+          }}
+        />
+        <Problems list={field('size')} />
+      </label>
+      <Problems list={diagnosticsOf(s.diagnostics, 'object_type', id).filter((d) => !targetOf(d)?.field)} />
+      <DeleteButton testid="delete-object-type" label="Delete type" edit={{ kind: 'remove_object_type', id }} />
+    </div>
+  );
+}
+
+export function PositionForm({ id, model }: { id: string; model: ModelView }) {
+  const s = useStudio();
+  const p = model.positions.find((x) => x.id === id);
+  if (!p) return null;
+  const here = model.objects.filter((o) => o.at === id);
+  const move = (x: number, y: number) => {
+    if (Number.isFinite(x) && Number.isFinite(y)) void s.edit([{ kind: 'move_position', id, x, y }]);
+    else s.notify({ kind: 'error', text: 'Coordinates are numbers of metres, e.g. 0.35.' });
+  };
+  return (
+    <div className="form" data-testid="position-form" data-position={id}>
+      <h3>
+        Position <code>{id}</code>
+      </h3>
+      <div className="row">
+        <label className="field">
+          <span className="label">x (m, away from the robot)</span>
+          <CommitInput data-testid="position-x" inputMode="decimal" value={String(p.x)} onCommit={(v) => move(Number(v), p.y)} />
+        </label>
+        <label className="field">
+          <span className="label">y (m, to its left)</span>
+          <CommitInput data-testid="position-y" inputMode="decimal" value={String(p.y)} onCommit={(v) => move(p.x, Number(v))} />
+        </label>
+      </div>
+      <Problems list={diagnosticsOf(s.diagnostics, 'position', id)} />
+      <p className="muted">
+        {here.length === 0 ? 'Nothing lies here at the start.' : `At the start: ${here.map((o) => o.id).join(' under ')}.`}
+      </p>
+      <DeleteButton testid="delete-position" label="Delete position" edit={{ kind: 'remove_position', id }} />
+    </div>
+  );
+}
+
+function TaskForm({ model }: { model: ModelView }) {
+  const s = useStudio();
+  return (
+    <div className="form" data-testid="task-form">
+      <h3>Task</h3>
+      <label className="field">
+        <span className="label">name</span>
+        <CommitInput
+          data-testid="task-name"
+          value={model.name}
+          onCommit={(v) => v.trim() && void s.edit([{ kind: 'set_task', name: v.trim(), description: null }])}
+        />
+      </label>
+      <label className="field">
+        <span className="label">description</span>
+        <CommitInput
+          data-testid="task-description"
+          value={model.description ?? ''}
+          onCommit={(v) => void s.edit([{ kind: 'set_task', name: null, description: v.trim() }])}
+        />
+      </label>
+      <p className="muted">
+        {model.operations.length} operations, {model.edges.length} edges, {model.objects.length} objects,{' '}
+        {model.positions.length} positions.
+      </p>
+    </div>
+  );
+}
+
+function selectionOf(d: DiagnosticView): Selection | null {
+  const t = targetOf(d);
+  if (!t || t.kind === 'task') return null;
+  return { kind: t.kind, id: t.id, field: t.field };
+}
+
+export function DiagnosticsList() {
+  const s = useStudio();
+  const list = s.doc?.diagnostics ?? [];
+  return (
+    <div className="diagnostics" data-testid="diagnostics-list">
+      <h3>
+        Problems <span className="muted">({summary(list)})</span>
+      </h3>
+      <ul>
+        {list.map((d, i) => {
+          const sel = selectionOf(d);
+          return (
+            <li key={i} className={d.severity} data-testid="diagnostic" data-code={d.code}>
+              <button className="link" disabled={!sel} onClick={() => sel && s.select(sel)} title={`line ${d.line}, column ${d.column}`}>
+                <b>{d.code}</b> {d.message}
+              </button>
+              {d.help && <div className="help">{d.help}</div>}
+            </li>
+          );
+        })}
+      </ul>
+    </div>
+  );
+}
+
+export function Inspector() {
+  const s = useStudio();
+  const model = s.doc?.model;
+  const sel = s.selection;
+  let body = null;
+  if (model && sel) {
+    if (sel.kind === 'operation') {
+      const op = model.operations.find((o) => o.id === sel.id);
+      if (op) body = <OperationForm op={op} model={model} />;
+    } else if (sel.kind === 'edge') body = <EdgeForm id={sel.id} />;
+    else if (sel.kind === 'object') body = <ObjectForm id={sel.id} model={model} />;
+    else if (sel.kind === 'object_type') body = <ObjectTypeForm id={sel.id} model={model} />;
+    else if (sel.kind === 'position') body = <PositionForm id={sel.id} model={model} />;
+  }
+  return (
+    <aside className="inspector" data-testid="inspector">
+      {body ?? (model ? <TaskForm model={model} /> : null)}
+      <DiagnosticsList />
+    </aside>
+  );
+}

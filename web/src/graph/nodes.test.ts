@@ -1,0 +1,110 @@
+//! Tests that the graph's nodes and edges are rebuilt per edit with unchanged objects reused.
+import { describe, expect, it } from 'vitest';
+import type { DiagnosticView, ModelView } from '../api/types';
+import { indexDiagnostics } from '../model/diagnostics';
+import { palletizing } from '../test/fixtures';
+import { GOAL_ID, START_ID } from './layout';
+import { IMPLICIT_EDGES_UP_TO, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode, type OpNode } from './nodes';
+
+const none = indexDiagnostics([]);
+const at = { x: 0, y: 0 };
+
+function build(model: ModelView, prev: GraphNode[], cache: DataCache, diags = none, positions = new Map()) {
+  return reconcileNodes(prev, model, diags, {}, new Map(), positions, cache, at);
+}
+
+/** The palletizing model with lid-1 moved to another pallet place, as an edit would return it. */
+function edited(): ModelView {
+  const m: ModelView = JSON.parse(JSON.stringify(palletizing));
+  m.operations.find((o) => o.id === 'lid-1')!.params[2][1] = 'pallet-2';
+  return m;
+}
+
+describe('node reconciliation', () => {
+  it('has start, every operation, and goal', () => {
+    const nodes = build(palletizing, [], new Map());
+    expect(nodes.map((n) => n.id)).toEqual([START_ID, ...palletizing.operations.map((o) => o.id), GOAL_ID]);
+    const lid = nodes.find((n) => n.id === 'lid-1') as OpNode;
+    expect(lid.data.object).toEqual({ id: 'lid-1', type: 'lid', color: '#f0f0f0' });
+    expect(lid.data.params.map((p) => p.value)).toEqual(['lid-in-1', 'pallet-1']);
+  });
+
+  it('reuses every node object except the edited one', () => {
+    const cache: DataCache = new Map();
+    const first = build(JSON.parse(JSON.stringify(palletizing)), [], cache);
+    const second = build(edited(), first, cache);
+    const changed = second.filter((n, i) => n !== first[i]).map((n) => n.id);
+    expect(changed).toEqual(['lid-1']);
+  });
+
+  it('rebuilds a node whose diagnostics changed and keeps its selection', () => {
+    const cache: DataCache = new Map();
+    const first = build(palletizing, [], cache).map((n) => (n.id === 'bottle-1' ? { ...n, selected: true } : n));
+    const d: DiagnosticView = {
+      severity: 'warning',
+      code: 'W301',
+      message: 'out of reach',
+      help: null,
+      line: 1,
+      column: 1,
+      path: '',
+      target: { kind: 'operation', id: 'bottle-1', field: 'to' },
+      related: [],
+    };
+    const second = build(palletizing, first, cache, indexDiagnostics([d]));
+    const node = second.find((n) => n.id === 'bottle-1') as OpNode;
+    expect(node).not.toBe(first.find((n) => n.id === 'bottle-1'));
+    expect(node.selected).toBe(true);
+    expect(node.data.severity).toBe('warning');
+    expect(second.filter((n, i) => n !== first[i]).map((n) => n.id)).toEqual(['bottle-1']);
+  });
+
+  it('moves nodes to their recorded positions and forgets removed operations', () => {
+    const cache: DataCache = new Map();
+    const first = build(palletizing, [], cache);
+    const positions = new Map([['lid-2', { x: 500, y: 40 }]]);
+    const smaller = { ...palletizing, operations: palletizing.operations.filter((o) => o.id !== 'lid-4') };
+    const second = build(smaller, first, cache, none, positions);
+    expect(second.find((n) => n.id === 'lid-2')!.position).toEqual({ x: 500, y: 40 });
+    expect(second.some((n) => n.id === 'lid-4')).toBe(false);
+    expect(cache.has('lid-4')).toBe(false);
+  });
+});
+
+describe('edge reconciliation', () => {
+  it('draws model edges and the implicit start and goal edges', () => {
+    const edges = reconcileEdges([], palletizing, none);
+    const model = edges.filter((e) => !e.data!.implicit).map((e) => `${e.source}>${e.target}`);
+    expect(model).toEqual(['bottle-1>lid-1', 'bottle-2>lid-2', 'bottle-3>lid-3', 'bottle-4>lid-4']);
+    const implicit = edges.filter((e) => e.data!.implicit);
+    expect(implicit.filter((e) => e.source === START_ID).map((e) => e.target)).toEqual([
+      'bottle-1',
+      'bottle-2',
+      'bottle-3',
+      'bottle-4',
+    ]);
+    expect(implicit.every((e) => e.selectable === false && e.deletable === false)).toBe(true);
+  });
+
+  it('reuses unchanged edges, draws a duplicate once and skips edges to unknown operations', () => {
+    const first = reconcileEdges([], palletizing, none);
+    const again = reconcileEdges(first, palletizing, none);
+    expect(again).toBe(first);
+    const odd = { ...palletizing, edges: [...palletizing.edges, palletizing.edges[0], { from: 'nope', to: 'lid-1' }] };
+    const drawn: GraphEdge[] = reconcileEdges([], odd, none);
+    expect(drawn.filter((e) => e.id === 'edge:bottle-1->lid-1')).toHaveLength(1);
+    expect(drawn.some((e) => e.source === 'nope')).toBe(false);
+  });
+});
+
+describe('large graphs', () => {
+  it('draws no implicit edges above the limit', () => {
+    const ops = Array.from({ length: IMPLICIT_EDGES_UP_TO + 1 }, (_, i) => ({
+      ...palletizing.operations[0],
+      id: `op-${i}`,
+    }));
+    const big = { ...palletizing, operations: ops, edges: [{ from: 'op-0', to: 'op-1' }] };
+    const edges = reconcileEdges([], big, none);
+    expect(edges.map((e) => e.id)).toEqual(['edge:op-0->op-1']);
+  });
+});

@@ -1,0 +1,253 @@
+//! The precedence graph as React Flow nodes and edges, rebuilt per edit but reusing every
+//! node and edge object whose content did not change, so React redraws only what changed.
+import type { Edge, Node } from '@xyflow/react';
+import type { DiagnosticView, Fault, ModelView, OpConditions, OperationView, Severity } from '../api/types';
+import { diagnosticsOf, worst, type DiagnosticIndex } from '../model/diagnostics';
+import { GOAL_ID, START_ID, terminalPositions, type XY } from './layout';
+
+export interface OpParam {
+  name: string;
+  value: string;
+  /** The value names nothing of the model (a typo, or an id since removed). */
+  unknown: boolean;
+}
+
+export interface OpData extends Record<string, unknown> {
+  id: string;
+  template: string;
+  /** The object the operation handles, drawn as a block in its type's colour. */
+  object: { id: string; type: string | null; color: string | null } | null;
+  params: OpParam[];
+  conditions: OpConditions | null;
+  severity: Severity | null;
+  problems: string[];
+  faults: string[];
+  hints: string[];
+}
+
+export interface TerminalData extends Record<string, unknown> {
+  label: string;
+  role: 'start' | 'goal';
+}
+
+export type OpNode = Node<OpData, 'op'>;
+export type TerminalNode = Node<TerminalData, 'terminal'>;
+export type GraphNode = OpNode | TerminalNode;
+
+/** Lookups shared by all operations of one document. */
+export interface ModelLookups {
+  objectType: Map<string, string>;
+  typeColor: Map<string, string>;
+  positions: Set<string>;
+}
+
+export function lookups(model: ModelView): ModelLookups {
+  return {
+    objectType: new Map(model.objects.map((o) => [o.id, o.type] as const)),
+    typeColor: new Map(model.object_types.map((t) => [t.id, t.color] as const)),
+    positions: new Set(model.positions.map((p) => p.id)),
+  };
+}
+
+function shortProblem(d: DiagnosticView): string {
+  return `${d.code} ${d.message}`;
+}
+
+export function opData(
+  op: OperationView,
+  l: ModelLookups,
+  conditions: OpConditions | undefined,
+  diagnostics: readonly DiagnosticView[],
+  faults: readonly Fault[] | undefined,
+): OpData {
+  const objectId = op.params.find(([n]) => n === 'object')?.[1] ?? null;
+  const type = objectId ? (l.objectType.get(objectId) ?? null) : null;
+  const hints: string[] = [];
+  if (op.robot_duration_s !== null) hints.push(`robot ${op.robot_duration_s} s`);
+  if (op.human_duration_s !== null) hints.push(`human ${op.human_duration_s} s`);
+  if (op.capability !== null) hints.push(op.capability);
+  return {
+    id: op.id,
+    template: op.template,
+    object: objectId ? { id: objectId, type, color: type ? (l.typeColor.get(type) ?? null) : null } : null,
+    params: op.params
+      .filter(([n]) => n !== 'object')
+      .map(([name, value]) => ({ name, value, unknown: !l.positions.has(value) && !l.objectType.has(value) })),
+    conditions: conditions ?? null,
+    severity: worst(diagnostics),
+    problems: diagnostics.map(shortProblem),
+    faults: (faults ?? []).map((f) => `${f.kind.replace(/_/g, ' ')} at ${f.t_s.toFixed(1)} s: ${f.message}`),
+    hints,
+  };
+}
+
+/** Node data by operation id with a content signature, kept between edits. */
+export type DataCache = Map<string, { sig: string; data: OpData }>;
+
+/** The data object of an operation: the cached one when its content is the same. */
+export function cachedData(cache: DataCache, data: OpData): OpData {
+  const sig = JSON.stringify(data);
+  const hit = cache.get(data.id);
+  if (hit && hit.sig === sig) return hit.data;
+  cache.set(data.id, { sig, data });
+  return data;
+}
+
+/**
+ * The nodes of a document. A node keeps its object (selection, measured size and all)
+ * when its data and position are unchanged; operations without a position go to `fallback`.
+ */
+export function reconcileNodes(
+  prev: readonly GraphNode[],
+  model: ModelView,
+  index: DiagnosticIndex,
+  conditions: Readonly<Record<string, OpConditions>>,
+  faultsByOp: ReadonlyMap<string, Fault[]>,
+  positions: ReadonlyMap<string, XY>,
+  cache: DataCache,
+  fallback: XY,
+): GraphNode[] {
+  const l = lookups(model);
+  const before = new Map(prev.map((n) => [n.id, n] as const));
+  const place = (id: string): XY => positions.get(id) ?? before.get(id)?.position ?? fallback;
+  const ops: GraphNode[] = [];
+  const seen = new Set<string>();
+  for (const op of model.operations) {
+    // A duplicate id (E101) would make two nodes with one key; the first one is drawn.
+    if (seen.has(op.id)) continue;
+    seen.add(op.id);
+    const data = cachedData(
+      cache,
+      opData(op, l, conditions[op.id], diagnosticsOf(index, 'operation', op.id), faultsByOp.get(op.id)),
+    );
+    const p = place(op.id);
+    const old = before.get(op.id) as OpNode | undefined;
+    if (old && old.data === data && old.position.x === p.x && old.position.y === p.y) {
+      ops.push(old);
+    } else {
+      ops.push({ ...(old ?? {}), id: op.id, type: 'op', position: p, data } as OpNode);
+    }
+  }
+  for (const id of cache.keys()) if (!seen.has(id)) cache.delete(id);
+  // Start and goal are never placed by hand: they stay left and right of the operations.
+  const ends = terminalPositions(ops.map((n) => n.position));
+  const terminal = (id: string, role: 'start' | 'goal', p: XY): TerminalNode => {
+    const old = before.get(id) as TerminalNode | undefined;
+    if (old && old.position.x === p.x && old.position.y === p.y) return old;
+    return {
+      ...(old ?? {}),
+      id,
+      type: 'terminal',
+      position: p,
+      data: { label: role, role },
+      deletable: false,
+      draggable: false,
+    } as TerminalNode;
+  };
+  return [terminal(START_ID, 'start', ends.start), ...ops, terminal(GOAL_ID, 'goal', ends.goal)];
+}
+
+export function edgeId(from: string, to: string): string {
+  return `edge:${from}->${to}`;
+}
+
+export interface EdgeData extends Record<string, unknown> {
+  from: string;
+  to: string;
+  implicit: boolean;
+  severity: Severity | null;
+}
+
+export type GraphEdge = Edge<EdgeData>;
+
+/**
+ * Above this many operations the implicit start and goal edges are not drawn: hundreds of
+ * dashed lines into two nodes say nothing, and each drawn edge costs time on every edit.
+ */
+export const IMPLICIT_EDGES_UP_TO = 150;
+
+/**
+ * The model's edges, then the implicit start and goal edges; unchanged edges are reused,
+ * and an unchanged list is the previous array itself, so React Flow has nothing to do.
+ */
+export function reconcileEdges(prev: readonly GraphEdge[], model: ModelView, index: DiagnosticIndex): GraphEdge[] {
+  const next = buildEdges(prev, model, index);
+  if (next.length === prev.length && next.every((e, i) => e === prev[i])) return prev as GraphEdge[];
+  return next;
+}
+
+function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: DiagnosticIndex): GraphEdge[] {
+  const before = new Map(prev.map((e) => [e.id, e] as const));
+  const ops = new Set(model.operations.map((o) => o.id));
+  const hasPred = new Set<string>();
+  const hasSucc = new Set<string>();
+  const out: GraphEdge[] = [];
+  const ids = new Set<string>();
+  const keep = (e: GraphEdge): GraphEdge => {
+    const old = before.get(e.id);
+    if (
+      old &&
+      old.source === e.source &&
+      old.target === e.target &&
+      old.data?.severity === e.data?.severity &&
+      old.data?.implicit === e.data?.implicit
+    ) {
+      return old;
+    }
+    return old ? { ...old, ...e } : e;
+  };
+  for (const e of model.edges) {
+    if (!ops.has(e.from) || !ops.has(e.to)) continue;
+    hasSucc.add(e.from);
+    hasPred.add(e.to);
+    const id = edgeId(e.from, e.to);
+    // A duplicate edge (W206) is one arrow: its warning still marks it.
+    if (ids.has(id)) continue;
+    ids.add(id);
+    const severity = worst(diagnosticsOf(index, 'edge', `${e.from}->${e.to}`));
+    out.push(
+      keep({
+        id,
+        source: e.from,
+        target: e.to,
+        type: 'default',
+        className: severity ? `model-edge ${severity}` : 'model-edge',
+        data: { from: e.from, to: e.to, implicit: false, severity },
+      }),
+    );
+  }
+  if (model.operations.length > IMPLICIT_EDGES_UP_TO) return out;
+  for (const op of model.operations) {
+    if (!hasPred.has(op.id) && !ids.has(`s:${op.id}`)) {
+      ids.add(`s:${op.id}`);
+      out.push(
+        keep({
+          id: `s:${op.id}`,
+          source: START_ID,
+          target: op.id,
+          className: 'implicit-edge',
+          selectable: false,
+          deletable: false,
+          focusable: false,
+          data: { from: START_ID, to: op.id, implicit: true, severity: null },
+        }),
+      );
+    }
+    if (!hasSucc.has(op.id) && !ids.has(`g:${op.id}`)) {
+      ids.add(`g:${op.id}`);
+      out.push(
+        keep({
+          id: `g:${op.id}`,
+          source: op.id,
+          target: GOAL_ID,
+          className: 'implicit-edge',
+          selectable: false,
+          deletable: false,
+          focusable: false,
+          data: { from: op.id, to: GOAL_ID, implicit: true, severity: null },
+        }),
+      );
+    }
+  }
+  return out;
+}

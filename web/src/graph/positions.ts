@@ -1,0 +1,22 @@
+//! The drawing of the precedence graph per opened document: node positions, whether elk has
+//! laid it out, and the view. The task format has no place for a drawing, so it lives in the
+//! browser while the page is open, and survives switching to another tab and back.
+import type { Viewport } from '@xyflow/react';
+import type { XY } from './layout';
+
+export interface Drawing {
+  positions: Map<string, XY>;
+  /** elk's layout was asked for (once per opened document; later only on demand). */
+  laidOut: boolean;
+  viewport: Viewport | null;
+}
+
+let current: { loadId: number; drawing: Drawing } | null = null;
+
+/** The drawing of one opened document (`loadId` counts the documents opened). */
+export function drawingOf(loadId: number): Drawing {
+  if (!current || current.loadId !== loadId) {
+    current = { loadId, drawing: { positions: new Map(), laidOut: false, viewport: null } };
+  }
+  return current.drawing;
+}

@@ -1,0 +1,173 @@
+//! The live monitor: a run as it happens over a WebSocket, each operation's state and who
+//! has it, and the event log beside it.
+import { useCallback, useEffect, useRef, useState } from 'react';
+import { api, ApiError } from '../api/client';
+import type { LiveRunInfo, OpStateKind } from '../api/types';
+import { applyLive, emptyLive, STATE_LABEL, type LiveState } from './state';
+import { describeEvent } from '../sim/describe';
+import { useStudio } from '../studio';
+import { CountField } from '../ui/fields';
+
+export function LiveView() {
+  const s = useStudio();
+  const [runs, setRuns] = useState<LiveRunInfo[]>([]);
+  const [following, setFollowing] = useState<string | null>(() => new URLSearchParams(window.location.hash.split('?')[1] ?? '').get('run'));
+  const [live, setLive] = useState<LiveState>(emptyLive);
+  const [status, setStatus] = useState<string>('');
+  const [humans, setHumans] = useState(1);
+  const [strategy, setStrategy] = useState('memory');
+  const [speed, setSpeed] = useState(2);
+  const logRef = useRef<HTMLOListElement>(null);
+
+  const refresh = useCallback(async () => {
+    try {
+      const list = await api.liveRuns();
+      setRuns(list);
+      return list;
+    } catch (e) {
+      setStatus(`The live runs cannot be listed: ${e instanceof ApiError ? e.message : String(e)}`);
+      return [];
+    }
+  }, []);
+
+  useEffect(() => {
+    void refresh().then((list) => {
+      // A monitor-only server has one run: follow it straight away.
+      if (!following && s.workspace && !s.workspace.has_files) {
+        const r = list.find((x) => x.state === 'running') ?? list[0];
+        if (r) setFollowing(r.id);
+      }
+    });
+    const id = window.setInterval(() => void refresh(), 3000);
+    return () => window.clearInterval(id);
+  }, [refresh, following, s.workspace]);
+
+  useEffect(() => {
+    if (!following) return;
+    setLive(emptyLive());
+    setStatus('connecting…');
+    const close = api.follow(
+      following,
+      (m) => {
+        setStatus(m.type === 'end' ? 'finished' : 'live');
+        setLive((cur) => applyLive(cur, m));
+      },
+      (reason) => setStatus(reason ? `disconnected: ${reason}` : 'finished'),
+    );
+    return close;
+  }, [following]);
+
+  useEffect(() => {
+    const el = logRef.current;
+    if (el) el.scrollTop = el.scrollHeight;
+  }, [live.log.length]);
+
+  const start = async () => {
+    if (!s.doc) return;
+    try {
+      const { id } = await api.startLive({ text: s.doc.text, humans, robots: 1, strategy, seed: 1, scenario: null }, speed);
+      setFollowing(id);
+      void refresh();
+    } catch (e) {
+      s.notify({ kind: 'error', text: `The live run did not start: ${e instanceof ApiError ? e.message : String(e)}` });
+    }
+  };
+
+  const counts = new Map<OpStateKind, number>();
+  for (const o of live.ops.values()) counts.set(o.state, (counts.get(o.state) ?? 0) + 1);
+
+  return (
+    <div className="live" data-testid="live">
+      <div className="live-bar">
+        {s.doc && s.workspace?.has_files !== false && (
+          <form
+            className="sim-form"
+            onSubmit={(e) => {
+              e.preventDefault();
+              void start();
+            }}
+          >
+            <CountField label="humans" testid="live-humans" max={20} value={humans} onChange={setHumans} />
+            <label>
+              strategy
+              <select data-testid="live-strategy" value={strategy} onChange={(e) => setStrategy(e.target.value)}>
+                {(s.workspace?.strategies ?? ['memory', 'paper', 'oracle']).map((v) => (
+                  <option key={v}>{v}</option>
+                ))}
+              </select>
+            </label>
+            <label>
+              speed
+              <select data-testid="live-speed" value={speed} onChange={(e) => setSpeed(Number(e.target.value))}>
+                {[1, 2, 5, 10].map((v) => (
+                  <option key={v} value={v}>
+                    {v}×
+                  </option>
+                ))}
+              </select>
+            </label>
+            <button className="primary" type="submit" data-testid="live-start" disabled={!s.doc.valid}>
+              ▶ Run {s.doc.model?.name ?? ''} live
+            </button>
+          </form>
+        )}
+        <label>
+          follow
+          <select data-testid="live-runs" value={following ?? ''} onChange={(e) => setFollowing(e.target.value || null)}>
+            <option value="">— choose a run —</option>
+            {runs.map((r) => (
+              <option key={r.id} value={r.id}>
+                {r.task} · {r.id} · {r.state} ({r.sent}/{r.events})
+              </option>
+            ))}
+          </select>
+        </label>
+        <span className="muted" data-testid="live-status">
+          {status}
+        </span>
+      </div>
+      {following ? (
+        <div className="live-body">
+          <section className="live-ops">
+            <h3>
+              {live.task || 'run'}{' '}
+              <span className="muted">
+                {[...counts.entries()].map(([k, n]) => `${n} ${STATE_LABEL[k]}`).join(' · ')}
+              </span>
+            </h3>
+            <ul className="op-states" data-testid="live-ops">
+              {live.order.map((id) => {
+                const o = live.ops.get(id);
+                if (!o) return null;
+                return (
+                  <li key={id} className={`op-state ${o.state}`} data-testid="live-op" data-op={id} data-state={o.state}>
+                    <span className="op-id">{id}</span>
+                    <span className="state">{STATE_LABEL[o.state]}</span>
+                    <span className="by">{o.by ? `by ${o.by}` : o.i2.length ? `I2: ${o.i2.join(', ')}` : o.i1.length ? `I1: ${o.i1.join(', ')}` : ''}</span>
+                  </li>
+                );
+              })}
+            </ul>
+            {live.report && (
+              <p className={live.report.completed ? 'goal-ok' : 'goal-bad'} data-testid="live-end">
+                {live.report.completed ? `Completed in ${live.report.makespan_s.toFixed(1)} s.` : `Ended at ${live.report.makespan_s.toFixed(1)} s without completing.`}
+              </p>
+            )}
+          </section>
+          <section className="live-log">
+            <h3>Events</h3>
+            <ol ref={logRef} data-testid="live-log">
+              {live.log.map((e, i) => (
+                <li key={i} className={`ev ${e.kind}`}>
+                  <span className="muted">{e.t.toFixed(2)} s</span> {describeEvent(e)}
+                </li>
+              ))}
+            </ol>
+          </section>
+        </div>
+      ) : (
+        <p className="muted pad">Start a live run of the open model, or follow a running one.</p>
+      )}
+    </div>
+  );
+}

@@ -1,0 +1,271 @@
+//! The studio's shared state: the workspace, the open model's history, edits, saving, selection.
+import { createContext, useCallback, useContext, useEffect, useMemo, useRef, useState, type ReactNode } from 'react';
+import { api, ApiError } from './api/client';
+import type { Document, Edit, Fault, SimResult, TargetKind, Workspace } from './api/types';
+import { indexDiagnostics, summary, type DiagnosticIndex } from './model/diagnostics';
+import * as H from './model/history';
+
+export interface Selection {
+  kind: TargetKind;
+  id: string;
+  field?: string | null;
+}
+
+export type Notice = { kind: 'error' | 'info'; text: string } | null;
+
+export interface Confirm {
+  title: string;
+  body: string;
+  confirm: string;
+  onConfirm: () => void;
+}
+
+export interface Studio {
+  workspace: Workspace | null;
+  refreshWorkspace: () => Promise<void>;
+  doc: Document | null;
+  path: string | null;
+  diagnostics: DiagnosticIndex;
+  dirty: boolean;
+  canUndo: boolean;
+  canRedo: boolean;
+  /** Applies edits on the server; resolves false (and shows why) when they did not apply. */
+  edit: (edits: Edit[]) => Promise<boolean>;
+  undo: () => void;
+  redo: () => void;
+  save: () => Promise<void>;
+  open: (path: string) => Promise<void>;
+  create: (path: string, from: 'empty' | 'palletizing') => Promise<void>;
+  selection: Selection | null;
+  select: (s: Selection | null) => void;
+  notice: Notice;
+  notify: (n: Notice) => void;
+  confirm: Confirm | null;
+  ask: (c: Confirm | null) => void;
+  /** The last simulation of this model, whose faults are shown on the operations. */
+  sim: SimResult | null;
+  setSim: (r: SimResult | null) => void;
+  faultsByOp: ReadonlyMap<string, Fault[]>;
+  /** Increases on every change of the document, for views that cache per document. */
+  version: number;
+  /** Increases whenever another document is opened (not on edits). */
+  loadId: number;
+}
+
+const StudioContext = createContext<Studio | null>(null);
+
+export function useStudio(): Studio {
+  const s = useContext(StudioContext);
+  if (!s) throw new Error('useStudio outside <StudioProvider>');
+  return s;
+}
+
+function message(e: unknown): string {
+  if (e instanceof ApiError) return e.message;
+  return e instanceof Error ? e.message : String(e);
+}
+
+/** Keeps `?file=` (and any token) in the address bar, so a reload reopens the model. */
+function rememberPath(path: string | null) {
+  const url = new URL(window.location.href);
+  if (path) url.searchParams.set('file', path);
+  else url.searchParams.delete('file');
+  window.history.replaceState(null, '', url.toString());
+}
+
+export function StudioProvider({ children }: { children: ReactNode }) {
+  const [workspace, setWorkspace] = useState<Workspace | null>(null);
+  const [history, setHistory] = useState<H.History<Document> | null>(null);
+  const [path, setPath] = useState<string | null>(null);
+  const [savedText, setSavedText] = useState<string | null>(null);
+  const [selection, setSelection] = useState<Selection | null>(null);
+  const [notice, setNotice] = useState<Notice>(null);
+  const [confirm, setConfirm] = useState<Confirm | null>(null);
+  const [sim, setSim] = useState<SimResult | null>(null);
+  const [version, setVersion] = useState(0);
+  const [loadId, setLoadId] = useState(0);
+  // Edits are applied one after another on the newest text, whatever the order of clicks.
+  const queue = useRef<Promise<unknown>>(Promise.resolve());
+  const latest = useRef<H.History<Document> | null>(null);
+  latest.current = history;
+
+  const doc = history?.present ?? null;
+  const diagnostics = useMemo(() => indexDiagnostics(doc?.diagnostics ?? []), [doc]);
+
+  const refreshWorkspace = useCallback(async () => {
+    try {
+      setWorkspace(await api.workspace());
+    } catch (e) {
+      setNotice({ kind: 'error', text: `The workspace cannot be listed: ${message(e)}` });
+    }
+  }, []);
+
+  const load = useCallback((d: Document, p: string | null) => {
+    setHistory(H.start(d));
+    setPath(p);
+    setSavedText(d.text);
+    setSelection(null);
+    setSim(null);
+    setVersion((v) => v + 1);
+    setLoadId((v) => v + 1);
+    rememberPath(p);
+  }, []);
+
+  const open = useCallback(
+    async (p: string) => {
+      try {
+        load(await api.open(p), p);
+        setNotice(null);
+      } catch (e) {
+        setNotice({ kind: 'error', text: `${p} cannot be opened: ${message(e)}` });
+      }
+    },
+    [load],
+  );
+
+  const create = useCallback(
+    async (p: string, from: 'empty' | 'palletizing') => {
+      try {
+        const d = await api.create(p, from);
+        load(d, d.path ?? p);
+        setNotice({ kind: 'info', text: `${p} created.` });
+        void refreshWorkspace();
+      } catch (e) {
+        setNotice({ kind: 'error', text: `${p} cannot be created: ${message(e)}` });
+      }
+    },
+    [load, refreshWorkspace],
+  );
+
+  const edit = useCallback((edits: Edit[]): Promise<boolean> => {
+    if (edits.length === 0) return Promise.resolve(true);
+    const run = async (): Promise<boolean> => {
+      const h = latest.current;
+      if (!h) return false;
+      try {
+        const next = await api.edit(h.present.text, edits);
+        const updated = H.push(h, next);
+        latest.current = updated;
+        setHistory(updated);
+        setVersion((v) => v + 1);
+        return true;
+      } catch (e) {
+        setNotice({ kind: 'error', text: `That change could not be made: ${message(e)}` });
+        return false;
+      }
+    };
+    const p = queue.current.then(run, run);
+    queue.current = p;
+    return p;
+  }, []);
+
+  /** Moves through the history (undo or redo); a step past either end changes nothing. */
+  const step = useCallback((move: (h: H.History<Document>) => H.History<Document>) => {
+    const h = latest.current;
+    if (!h) return;
+    const next = move(h);
+    if (next === h) return;
+    latest.current = next;
+    setHistory(next);
+    setVersion((v) => v + 1);
+  }, []);
+  const undo = useCallback(() => step(H.undo), [step]);
+  const redo = useCallback(() => step(H.redo), [step]);
+
+  const save = useCallback(async () => {
+    const h = latest.current;
+    if (!h || !path) return;
+    const text = h.present.text;
+    const write = async (allowInvalid: boolean) => {
+      try {
+        const saved = await api.save(path, text, allowInvalid);
+        setSavedText(text);
+        const cur = latest.current;
+        // The server re-checked the same text; keep its analysis without an undo step.
+        if (cur && cur.present.text === text) {
+          const updated = H.replace(cur, saved.document);
+          latest.current = updated;
+          setHistory(updated);
+        }
+        setNotice({
+          kind: 'info',
+          text: `Saved ${saved.path}${saved.backup ? ` (previous version kept as ${saved.backup})` : ''}.`,
+        });
+        void refreshWorkspace();
+      } catch (e) {
+        if (e instanceof ApiError && e.code === 'invalid_model' && !allowInvalid) {
+          const errors = h.present.diagnostics.filter((d) => d.severity === 'error');
+          const first = errors[0];
+          setConfirm({
+            title: 'Save a model with errors?',
+            body:
+              `${path} has ${summary(errors)}` +
+              (first ? ` (the first, line ${first.line}: ${first.message})` : '') +
+              '. flexteam check and the robot will refuse the saved file until they are fixed.',
+            confirm: 'Save with errors',
+            onConfirm: () => void write(true),
+          });
+          return;
+        }
+        setNotice({ kind: 'error', text: `${path} was not saved: ${message(e)}` });
+      }
+    };
+    await write(false);
+  }, [path, refreshWorkspace]);
+
+  useEffect(() => {
+    void refreshWorkspace();
+    const file = new URLSearchParams(window.location.search).get('file');
+    if (file) void open(file);
+  }, [refreshWorkspace, open]);
+
+  const dirty = doc !== null && savedText !== null && doc.text !== savedText;
+  useEffect(() => {
+    if (!dirty) return;
+    const warn = (e: BeforeUnloadEvent) => {
+      e.preventDefault();
+    };
+    window.addEventListener('beforeunload', warn);
+    return () => window.removeEventListener('beforeunload', warn);
+  }, [dirty]);
+
+  const faultsByOp = useMemo(() => {
+    const m = new Map<string, Fault[]>();
+    for (const f of sim?.faults ?? []) {
+      if (!f.op) continue;
+      const l = m.get(f.op);
+      if (l) l.push(f);
+      else m.set(f.op, [f]);
+    }
+    return m;
+  }, [sim]);
+
+  const value: Studio = {
+    workspace,
+    refreshWorkspace,
+    doc,
+    path,
+    diagnostics,
+    dirty,
+    canUndo: history ? H.canUndo(history) : false,
+    canRedo: history ? H.canRedo(history) : false,
+    edit,
+    undo,
+    redo,
+    save,
+    open,
+    create,
+    selection,
+    select: setSelection,
+    notice,
+    notify: setNotice,
+    confirm,
+    ask: setConfirm,
+    sim,
+    setSim,
+    faultsByOp,
+    version,
+    loadId,
+  };
+  return <StudioContext.Provider value={value}>{children}</StudioContext.Provider>;
+}

@@ -1,0 +1,43 @@
+//! A modal confirmation dialog (used for saving a model with errors, discarding changes).
+import { useEffect, useRef, type ReactNode } from 'react';
+
+export function Dialog(props: {
+  title: string;
+  children: ReactNode;
+  confirmLabel: string;
+  onConfirm: () => void;
+  onCancel: () => void;
+}) {
+  const ok = useRef<HTMLButtonElement>(null);
+  useEffect(() => {
+    ok.current?.focus();
+    const onKey = (e: KeyboardEvent) => {
+      if (e.key === 'Escape') props.onCancel();
+    };
+    window.addEventListener('keydown', onKey);
+    return () => window.removeEventListener('keydown', onKey);
+  }, [props]);
+  return (
+    <div className="dialog-backdrop" onPointerDown={props.onCancel}>
+      <div
+        className="dialog"
+        role="dialog"
+        aria-modal="true"
+        aria-label={props.title}
+        data-testid="dialog"
+        onPointerDown={(e) => e.stopPropagation()}
+      >
+        <h2>{props.title}</h2>
+        <div className="dialog-body">{props.children}</div>
+        <div className="dialog-buttons">
+          <button data-testid="dialog-cancel" onClick={props.onCancel}>
+            Cancel
+          </button>
+          <button ref={ok} className="primary" data-testid="dialog-confirm" onClick={props.onConfirm}>
+            {props.confirmLabel}
+          </button>
+        </div>
+      </div>
+    </div>
+  );
+}

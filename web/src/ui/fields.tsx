@@ -1,0 +1,84 @@
+//! Small form controls: a text field that commits on Enter or leaving it, and the problem
+//! messages shown under a field.
+import { useEffect, useMemo, useState, type InputHTMLAttributes, type ReactElement } from 'react';
+import type { DiagnosticView } from '../api/types';
+
+export function CommitInput(
+  props: { value: string; onCommit: (v: string) => void } & Omit<InputHTMLAttributes<HTMLInputElement>, 'value' | 'onChange'>,
+) {
+  const { value, onCommit, ...rest } = props;
+  const [text, setText] = useState(value);
+  useEffect(() => setText(value), [value]);
+  const commit = () => {
+    if (text !== value) onCommit(text);
+  };
+  return (
+    <input
+      {...rest}
+      value={text}
+      onChange={(e) => setText(e.target.value)}
+      onBlur={commit}
+      onKeyDown={(e) => {
+        if (e.key === 'Enter') {
+          e.preventDefault();
+          commit();
+        } else if (e.key === 'Escape') {
+          setText(value);
+        }
+      }}
+    />
+  );
+}
+
+export function Problems({ list, testid = 'field-problem' }: { list: readonly DiagnosticView[]; testid?: string }) {
+  if (list.length === 0) return null;
+  return (
+    <ul className="problems">
+      {list.map((d, i) => (
+        <li key={i} className={d.severity} data-testid={testid} data-code={d.code}>
+          <b>{d.code}</b> {d.message}
+          {d.help && <div className="help">{d.help}</div>}
+        </li>
+      ))}
+    </ul>
+  );
+}
+
+/**
+ * The `<option>`s of a drop-down of ids, rebuilt only when the ids change: on a large model
+ * an edit re-renders the form, and a thousand fresh options would cost more than the edit.
+ */
+export function useIdOptions(ids: readonly string[]): ReactElement[] {
+  const key = ids.join('\n');
+  return useMemo(() => ids.map((id) => <option key={id} value={id}>{id}</option>), [key]);
+}
+
+/** A labelled whole-number field (team sizes, seeds); what is typed is kept within its range. */
+export function CountField(props: {
+  label: string;
+  testid: string;
+  value: number;
+  onChange: (n: number) => void;
+  max?: number;
+  disabled?: boolean;
+}) {
+  const max = props.max ?? Number.MAX_SAFE_INTEGER;
+  return (
+    <label>
+      {props.label}
+      <input
+        type="number"
+        min={0}
+        max={props.max}
+        step={1}
+        data-testid={props.testid}
+        value={props.value}
+        disabled={props.disabled}
+        onChange={(e) => {
+          const n = Math.floor(Number(e.target.value));
+          props.onChange(Number.isFinite(n) ? Math.min(max, Math.max(0, n)) : 0);
+        }}
+      />
+    </label>
+  );
+}
