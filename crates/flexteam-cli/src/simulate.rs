@@ -103,7 +103,24 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
                 }
             }
         }
-        None => Scenario::team(args.humans, args.robots),
+        None => {
+            // Published task times run to thousands of seconds: with the hints, the default
+            // limits grow with them, as in `bench --imported`, so that a long operation is
+            // not taken for a stall.
+            let mut s = Scenario::team(args.humans, args.robots);
+            let hints: Vec<f64> = model
+                .task
+                .operations
+                .iter()
+                .flat_map(|o| [o.robot_duration_s, o.human_duration_s])
+                .flatten()
+                .collect();
+            if !hints.is_empty() {
+                (s.stall_after_s, s.max_time_s) =
+                    flexteam_bench::imported::limits(&hints, s.stall_after_s, s.max_time_s);
+            }
+            s
+        }
     };
     if args.runs > 1 && (args.trace.is_some() || args.images.is_some() || args.report.is_some()) {
         bail!(

@@ -224,6 +224,10 @@ pub struct Memory {
     /// Per position: the states it goes through in a correct execution, and how far along
     /// them it is known to be (see [`Memory::track`]).
     chain: Vec<Vec<crate::evidence::Step>>,
+    /// Someone else works in the cell: a hand was seen, or an operation was found done or
+    /// begun that this robot did not do. Until then a look-alike state cannot have been
+    /// brought by anyone but this robot, which knows what it did ([`Memory::unresolved`]).
+    others_seen: bool,
     anchor: Vec<usize>,
     /// Per operation: its last state at each of its places.
     last_step: Vec<Vec<(usize, usize)>>,
@@ -386,6 +390,7 @@ impl Memory {
             given_up: vec![false; n],
             given_up_at: vec![0.0; n],
             anchor: vec![0; chain.len()],
+            others_seen: false,
             chain,
             last_step,
             started: vec![false; n],
@@ -442,6 +447,9 @@ impl Memory {
     fn complete(&mut self, op: usize, how: How, t: f64, work: &mut Vec<usize>) {
         if self.progress.is_completed(op) {
             return;
+        }
+        if how == How::Observed {
+            self.others_seen = true;
         }
         let added = self.progress.complete(&self.plan, op, how, t);
         self.completed_at[op] = t;
@@ -529,6 +537,7 @@ impl Memory {
             };
             if obs == Observation::Unknown {
                 self.hand_at[p] = Some(t);
+                self.others_seen = true;
             }
             implied.extend(self.track(p, &obs));
             self.world.observe(p, obs, t);
@@ -540,6 +549,7 @@ impl Memory {
                 self.complete_with_ancestors(x, How::Observed, t, &mut work);
             } else {
                 self.started[x] = true;
+                self.others_seen = true;
                 if self.started_at[x].is_none() {
                     self.started_at[x] = Some(t);
                     self.begun.push(x);
@@ -638,9 +648,8 @@ impl Memory {
         self.reachable[op] && !self.given_up[op] && !self.started[op]
     }
 
-    /// Whether a position is worth an image now: its belief is stale and no hand was seen
-    /// there just now (it would show the hand again).
-    /// When a position becomes due (for the wait).
+    /// When a position becomes due for another look (its belief stale, and no hand seen
+    /// there just now: it would show the hand again), for the wait.
     fn due_at(&self, p: usize, now: f64) -> f64 {
         let stale = self.world.stale_at(p, now);
         let hand = self.hand_at[p].map_or(now, |h| h + self.cfg.hand_backoff_s);
@@ -710,6 +719,76 @@ impl Memory {
                 .iter()
                 .zip(&self.pre_at[op])
                 .all(|(c, p)| p.is_some_and(|p| self.verifies(op, p, c, now)))
+            && self.unresolved(op, now).is_empty()
+    }
+
+    /// Where to look to tell `op`'s preconditions from a later state that looks the same.
+    ///
+    /// A position can show the same thing twice in a correct execution: a part waits at a
+    /// station to be stamped, is stamped and taken away, and the next part of the same type
+    /// waits there. Seeing "a part, not stamped" then does not prove that `op` (stamping the
+    /// first part) is still to do: the robot that took it for so once stamped the second
+    /// part as the first one's operation, and the second one's operation was never done
+    /// under its name (regression `a_repeated_state_is_not_taken_for_an_earlier_one`).
+    /// So for each such position, one of the operations that lead from `op`'s state to
+    /// its look-alike must be seen not done elsewhere: a precondition of it still holding
+    /// at another of its places, or a postcondition there still false, in the current
+    /// sweep. Returns those other places when no such sighting exists yet (empty: none
+    /// needed, or found).
+    fn unresolved(&self, op: usize, now: f64) -> Vec<usize> {
+        let mut look = Vec::new();
+        if !self.others_seen {
+            return look;
+        }
+        for &p in self.pre_at[op].iter().flatten() {
+            let steps = &self.chain[p];
+            // The state `op` needs at `p` is the one right before its first effect there.
+            let Some(first) = steps.iter().position(|s| s.op == Some(op)) else {
+                continue;
+            };
+            let Some(i) = first.checked_sub(1) else {
+                continue;
+            };
+            let Some(j) = (first..steps.len()).find(|&j| steps[j].top == steps[i].top) else {
+                continue;
+            };
+            let between: Vec<usize> = steps[first..=j].iter().filter_map(|s| s.op).collect();
+            let mut places = Vec::new();
+            let proven = between.iter().any(|&w| {
+                let info = &self.plan.ops[w];
+                let pre = info
+                    .pre
+                    .iter()
+                    .zip(&self.pre_at[w])
+                    .map(|(c, q)| (c, q, true));
+                let post = info
+                    .post
+                    .iter()
+                    .zip(&self.post_at[w])
+                    .map(|(c, q)| (c, q, false));
+                pre.chain(post).any(|(c, &q, holds)| {
+                    let Some(q) = q.filter(|&q| q != p) else {
+                        return false;
+                    };
+                    places.push(q);
+                    self.world.belief(q).is_some_and(|b| {
+                        b.source == Source::Image
+                            && self.sweep_start.is_some_and(|s| b.t >= s)
+                            && self.world.is_fresh(q, now)
+                            && b.seen.fulfils(c) == holds
+                            && b.seen != Observation::Unknown
+                    })
+                })
+            });
+            if !proven {
+                for q in places {
+                    if !look.contains(&q) {
+                        look.push(q);
+                    }
+                }
+            }
+        }
+        look
     }
 
     /// Positions whose beliefs do not yet verify `op`, the grasp position last.
@@ -722,6 +801,11 @@ impl Memory {
             };
             if Some(p) != grasp && !out.contains(&p) && !self.verifies(op, p, c, now) {
                 out.push(p);
+            }
+        }
+        for q in self.unresolved(op, now) {
+            if Some(q) != grasp && !out.contains(&q) {
+                out.push(q);
             }
         }
         out.extend(grasp);

@@ -1,15 +1,20 @@
-//! Shared by the simulator's integration tests: an example model prepared as a cell.
+//! Shared by the simulator's integration tests: an example model, loaded and prepared as a cell.
 
-use flexteam_model::Registry;
+use flexteam_model::{Registry, ValidModel};
 use flexteam_sim::Cell;
 
-/// `examples/<name>`, loaded (it must be valid) and prepared.
-pub fn cell(name: &str) -> Cell {
+/// `examples/<name>`, loaded (it must be valid).
+#[allow(dead_code)] // not every test binary that includes this module uses both
+pub fn model(name: &str) -> ValidModel {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples")
         .join(name);
     let xml = std::fs::read_to_string(path).expect("example");
-    let registry = Registry::default();
-    let model = flexteam_model::load(&xml, &registry).expect("valid");
-    Cell::new(&model, &registry).expect("cell")
+    flexteam_model::load(&xml, &Registry::default()).expect("valid")
+}
+
+/// `examples/<name>`, loaded and prepared.
+#[allow(dead_code)]
+pub fn cell(name: &str) -> Cell {
+    Cell::new(&model(name), &Registry::default()).expect("cell")
 }
