@@ -23,8 +23,8 @@ pub struct ImportArgs {
     /// Replace OUTPUT if it exists.
     #[arg(long, requires = "output")]
     force: bool,
-    /// Leave out the robot-duration-s / human-duration-s hints (until `check` knows them,
-    /// only a model without them passes `flexteam check`).
+    /// Leave out the robot-duration-s / human-duration-s hints: the simulator then times
+    /// every operation by its distances, as for a model written by hand.
     #[arg(long)]
     no_durations: bool,
     /// Seconds per time unit of the file: SALBP and PSPLIB task times are abstract units.
@@ -91,9 +91,9 @@ fn model_text(args: &ImportArgs, registry: &Registry) -> Result<Result<String, u
     if args.no_durations {
         return Ok(Ok(plain));
     }
-    Ok(Ok(
-        hints::with_durations(&task, &durations).context("cannot write the duration hints")?
-    ))
+    Ok(Ok(flexteam_model::write::to_xml(&hints::with_durations(
+        task, &durations,
+    ))))
 }
 
 pub fn run(args: ImportArgs, registry: &Registry) -> Result<u8> {

@@ -7,7 +7,6 @@
 
 use crate::{INVALID, files, render, stderr, stdout};
 use anyhow::Result;
-use flexteam_import::hints;
 use flexteam_model::{Diagnostic, Registry, Task};
 use flexteam_schedule::{CriticalPath, Problem, Schedule};
 use std::io::IsTerminal;
@@ -58,43 +57,22 @@ pub(crate) struct Analysis {
 pub(crate) enum Failure {
     /// The model itself is invalid.
     Invalid(Vec<Diagnostic>),
-    /// A duration hint is not a duration (or the hints do not match the operations).
-    Hint(hints::HintError),
+    /// Something the model reader refused other than an invalid model, or a scheduling
+    /// error that a valid model cannot cause: reported, not trusted.
+    Internal(String),
 }
 
 /// Reads the model (hints included), and measures it for `agents` equal agents.
 pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<Analysis, Failure> {
-    // TEMPORARY until the model crate reads duration hints: take them from the text with
-    // roxmltree, then hand the model reader the text without them. Stripping keeps every
-    // line break, so diagnostics keep their line numbers.
-    let hints = hints::read(src);
-    let model = flexteam_model::load(&hints::strip(src), registry).map_err(|e| match e {
+    let model = flexteam_model::load(src, registry).map_err(|e| match e {
         flexteam_model::Error::Invalid(d) => Failure::Invalid(d),
-        // `load` refuses only invalid models; anything else is reported, not trusted.
-        other => Failure::Hint(hints::HintError {
-            line: 0,
-            column: 0,
-            message: other.to_string(),
-        }),
+        other => Failure::Internal(other.to_string()),
     })?;
-    let hints = hints.map_err(Failure::Hint)?;
     let task = model.task;
-    if hints.len() != task.operations.len()
-        || hints
-            .iter()
-            .zip(&task.operations)
-            .any(|(h, o)| h.id != o.id)
-    {
-        return Err(Failure::Hint(hints::HintError {
-            line: 0,
-            column: 0,
-            message: "the duration hints do not line up with the operations".into(),
-        }));
-    }
-    let (durations, sources): (Vec<f64>, Vec<Source>) = hints
+    let (durations, sources): (Vec<f64>, Vec<Source>) = task
+        .operations
         .iter()
-        .zip(&task.operations)
-        .map(|(h, op)| match (h.robot_s, h.human_s) {
+        .map(|op| match (op.robot_duration_s, op.human_duration_s) {
             (Some(r), _) => (r, Source::RobotHint),
             (None, Some(h)) => (h, Source::HumanHint),
             (None, None) => (estimate(&task, op), Source::Estimate),
@@ -108,13 +86,7 @@ pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<A
         .collect();
     // A valid model is acyclic with finite durations; these errors cannot happen after
     // `load`, but are reported rather than trusted.
-    let internal = |e: flexteam_schedule::ScheduleError| {
-        Failure::Hint(hints::HintError {
-            line: 0,
-            column: 0,
-            message: e.to_string(),
-        })
-    };
+    let internal = |e: flexteam_schedule::ScheduleError| Failure::Internal(e.to_string());
     let problem = Problem::new(durations.clone(), &edges).map_err(internal)?;
     let schedule = problem.list_schedule(agents).map_err(internal)?;
     Ok(Analysis {
@@ -161,7 +133,7 @@ pub fn run(args: ScheduleArgs, registry: &Registry) -> Result<u8> {
             ));
             return Ok(INVALID);
         }
-        Err(Failure::Hint(e)) => {
+        Err(Failure::Internal(e)) => {
             stderr(&format!("error: {name}: {e}\n"));
             return Ok(INVALID);
         }
@@ -342,6 +314,7 @@ fn json(a: &Analysis) -> serde_json::Value {
 #[allow(clippy::print_stderr)]
 mod tests {
     use super::*;
+    use flexteam_import::hints;
     use flexteam_import::{Format, ImportOptions, import};
     use std::collections::HashMap;
     use std::path::Path;
@@ -372,7 +345,7 @@ mod tests {
         };
         let (task, d) = import(format, &data, &options).expect("import");
         if durations {
-            hints::with_durations(&task, &d).expect("hints")
+            flexteam_model::write::to_xml(&hints::with_durations(task, &d))
         } else {
             flexteam_model::write::to_xml(&task)
         }
@@ -523,19 +496,19 @@ mod tests {
         let human_only = src.replacen("robot-duration-s=\"1.0\" ", "", 1);
         assert_eq!(analysis(&human_only, 1).sources[0], Source::HumanHint);
 
+        // A bad hint is the model's own diagnostic, at its line.
         let bad = src.replacen("robot-duration-s=\"5.0\"", "robot-duration-s=\"-5\"", 1);
         match analyse(&bad, &Registry::default(), 1) {
-            Err(Failure::Hint(e)) => {
+            Err(Failure::Invalid(d)) => {
                 let line = src
                     .lines()
                     .position(|l| l.contains("robot-duration-s=\"5.0\""))
                     .expect("line")
                     + 1;
-                assert_eq!(e.line as usize, line);
                 assert!(
-                    e.to_string()
-                        .contains("`robot-duration-s` of operation `task-2`"),
-                    "{e}"
+                    d.iter()
+                        .any(|d| d.line == line && d.message.contains("robot-duration-s")),
+                    "{d:#?}"
                 );
             }
             other => panic!("not refused: {other:?}"),

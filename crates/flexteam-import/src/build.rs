@@ -157,8 +157,7 @@ pub fn to_task(graph: &Graph, options: &ImportOptions) -> (Task, Vec<Option<f64>
                 param("from", format!("feeder-{k}")),
                 param("to", format!("fixture-{k}")),
             ],
-            // Set from the returned durations by `hints::with_durations`, which
-            // predates these fields; see its doc.
+            // Set from the returned durations by `hints::with_durations`.
             robot_duration_s: None,
             human_duration_s: None,
             capability: None,

@@ -69,8 +69,8 @@ pub fn import(
 ///
 /// - an error's line lies inside the input (or is its last line);
 /// - an accepted graph is well-formed (times per task, edges in range, no loops, no repeats);
-/// - its model passes `check` with no diagnostic at all, and the duration hints written
-///   into it read back as the durations, and strip back to the canonical XML.
+/// - its model passes `check` with no diagnostic at all, and with the duration hints set
+///   it loads, without warnings, with each operation's durations.
 pub fn fuzz_all(data: &[u8]) {
     let registry = flexteam_model::Registry::default();
     // An upper bound on the line numbers an error may carry.
@@ -106,20 +106,17 @@ fn check_graph(graph: &Graph, registry: &flexteam_model::Registry) {
         "imported model does not pass check: {:?}",
         report.diagnostics
     );
-    let with = hints::with_durations(&task, &durations);
-    assert!(with.is_ok(), "hints not written: {with:?}");
-    let with = with.unwrap_or_default();
-    let read = hints::read(&with);
-    assert!(read.is_ok(), "hints not read back: {read:?}");
-    let read = read.unwrap_or_default();
-    assert_eq!(read.len(), n);
-    for (h, d) in read.iter().zip(&durations) {
-        assert_eq!(h.robot_s, *d);
-        assert_eq!(h.human_s, *d);
-    }
-    assert_eq!(
-        hints::strip(&with),
-        plain,
-        "stripping the hints changed the model"
+    let hinted = flexteam_model::write::to_xml(&hints::with_durations(task, &durations));
+    let model = flexteam_model::load(&hinted, registry);
+    assert!(
+        model.is_ok(),
+        "the model with hints does not load: {model:?}"
     );
+    if let Ok(model) = model {
+        assert!(model.warnings.is_empty(), "{:?}", model.warnings);
+        for (op, d) in model.task.operations.iter().zip(&durations) {
+            assert_eq!(op.robot_duration_s, *d);
+            assert_eq!(op.human_duration_s, *d);
+        }
+    }
 }

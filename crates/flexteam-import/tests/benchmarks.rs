@@ -248,28 +248,22 @@ fn scholl_has_297_tasks_and_imports_and_checks() {
     eprintln!("SCHOLL.IN2: import {imported:?}, import + check {total:?}");
 }
 
-/// The hints written into the XML read back as the file's times, and stripping them gives
-/// back the model without hints exactly.
+/// The hints written into the XML read back, through the model reader, as the file's times.
 #[test]
 fn duration_hints_round_trip_on_every_file() {
     let Some(dir) = bench_dir() else { return };
+    let registry = Registry::default();
     for (path, format) in files(&dir) {
         let data = std::fs::read(&path).expect("read");
         let (task, durations) = import(format, &data, &options(&path, true)).expect("import");
-        let with = hints::with_durations(&task, &durations).expect("hints written");
-        let read = hints::read(&with).expect("hints read");
+        let with = flexteam_model::write::to_xml(&hints::with_durations(task, &durations));
+        let read = flexteam_model::load(&with, &registry).expect("loads");
         let want = expected(&path, format).times;
-        assert_eq!(read.len(), want.len());
-        for ((h, op), t) in read.iter().zip(&task.operations).zip(&want) {
-            assert_eq!(h.id, op.id);
-            assert_eq!(h.robot_s, Some(*t as f64));
-            assert_eq!(h.human_s, Some(*t as f64));
+        assert_eq!(read.task.operations.len(), want.len());
+        for (op, t) in read.task.operations.iter().zip(&want) {
+            assert_eq!(op.robot_duration_s, Some(*t as f64), "{}", path.display());
+            assert_eq!(op.human_duration_s, Some(*t as f64), "{}", path.display());
         }
-        let (plain_task, _) = import(format, &data, &options(&path, true)).expect("import");
-        assert_eq!(
-            hints::strip(&with),
-            flexteam_model::write::to_xml(&plain_task)
-        );
     }
 }
 
@@ -280,7 +274,7 @@ fn models_with_duration_hints_pass_check() {
     for (path, format) in files(&dir) {
         let data = std::fs::read(&path).expect("read");
         let (task, durations) = import(format, &data, &options(&path, true)).expect("import");
-        let with = hints::with_durations(&task, &durations).expect("hints written");
+        let with = flexteam_model::write::to_xml(&hints::with_durations(task, &durations));
         let report = flexteam_model::check_source(&with, &registry);
         assert!(
             report.is_valid() && report.diagnostics.is_empty(),

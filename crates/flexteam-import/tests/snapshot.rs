@@ -24,6 +24,6 @@ fn mertens_import() {
         ..ImportOptions::default()
     };
     let (task, durations) = import(Format::Salbp, &data, &options).expect("import");
-    let xml = hints::with_durations(&task, &durations).expect("hints");
+    let xml = flexteam_model::write::to_xml(&hints::with_durations(task, &durations));
     insta::assert_snapshot!(xml);
 }

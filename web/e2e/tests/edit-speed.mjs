@@ -74,13 +74,15 @@ export default async function editSpeed(ctx) {
 
   // Everything is in view after the layout: all 500 nodes are drawn, the hardest case.
   // The node edited is one drawn wholly inside the graph, where a user can click it.
-  const id = await page.evaluate(() => {
+  // The view is fitted to the layout once the nodes stand at their places: wait for it.
+  const found = await page.waitForFunction(() => {
     const area = document.querySelector('[data-testid="graph"]').getBoundingClientRect();
     const inside = (r) => r.left > area.left + 10 && r.right < area.right - 10 && r.top > area.top + 60 && r.bottom < area.bottom - 10;
     const nodes = [...document.querySelectorAll('[data-testid="op-node"]')].filter((n) => inside(n.getBoundingClientRect()));
     const bottle = nodes.find((n) => n.dataset.op.startsWith('bottle-'));
     return (bottle ?? nodes[0])?.dataset.op ?? null;
-  });
+  }, null, { timeout: 30_000 }).catch(() => null);
+  const id = found ? await found.jsonValue() : null;
   assert(id, 'an operation node is in view');
   const node = page.locator(`${byTestId('op-node')}[data-op="${id}"]`);
   await node.click();

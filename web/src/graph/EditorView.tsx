@@ -76,6 +76,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     });
   }, [onApi, freeSpot, positions]);
 
+  // Set by a layout that should end with the view fitted to it (see the effect below).
+  const fitPending = useRef(false);
   const runLayout = useCallback(
     async (fit: boolean) => {
       if (!model) return;
@@ -89,11 +91,25 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       } finally {
         setLayingOut(false);
       }
+      if (fit) fitPending.current = true;
       setLayoutTick((t) => t + 1);
-      if (fit) window.requestAnimationFrame(() => void rf.fitView(FIT));
     },
-    [model, positions, rf],
+    [model, positions],
   );
+
+  // Fit the view to a new layout only once the nodes stand at their new places: fitting
+  // in the same frame as the layout fitted the old places (or nodes not measured yet) and
+  // left a large graph out of view. A second fit covers nodes measured late.
+  useEffect(() => {
+    if (!fitPending.current) return;
+    fitPending.current = false;
+    const frame = window.requestAnimationFrame(() => void rf.fitView(FIT));
+    const late = window.setTimeout(() => void rf.fitView(FIT), 300);
+    return () => {
+      window.cancelAnimationFrame(frame);
+      window.clearTimeout(late);
+    };
+  }, [layoutTick, rf]);
 
   // On a newly opened document: elk's layout when it is ready (the quick one is there at
   // once). Coming back from another tab shows the drawing and the view as they were.
