@@ -13,6 +13,7 @@
 
 use crate::plan::Point;
 use crate::port::Observation;
+use crate::views::Fov;
 use flexteam_model::Condition;
 use rustc_hash::FxHashMap as HashMap;
 
@@ -238,18 +239,16 @@ impl WorldModel {
         }
     }
 
-    /// The positions inside the rectangle of half extents `half_x`, `half_y` around `at`
-    /// (edges included, with the same tolerance as [`crate::views::Fov::covers`]), by index.
-    pub fn within(&self, at: Point, half_x: f64, half_y: f64) -> Vec<usize> {
-        let inside =
-            |q: Point| (q.x - at.x).abs() <= half_x + 1e-9 && (q.y - at.y).abs() <= half_y + 1e-9;
+    /// The positions an image taken from `at` shows ([`Fov::covers`]), by index.
+    pub fn within(&self, at: Point, fov: &Fov) -> Vec<usize> {
         let mut out: Vec<usize> = Vec::new();
         if at.x.is_finite() && at.y.is_finite() {
-            self.cells.near(at, half_x + 1e-9, half_y + 1e-9, |p| {
-                if inside(self.points[p]) {
-                    out.push(p);
-                }
-            });
+            self.cells
+                .near(at, fov.half_x + 1e-9, fov.half_y + 1e-9, |p| {
+                    if fov.covers(at, self.points[p]) {
+                        out.push(p);
+                    }
+                });
         }
         out.sort_unstable();
         out
@@ -649,8 +648,12 @@ mod tests {
                     (q.x - at.x).abs() <= hx + 1e-9 && (q.y - at.y).abs() <= hy + 1e-9
                 })
                 .collect();
+            let fov = Fov {
+                half_x: hx,
+                half_y: hy,
+            };
             assert_eq!(
-                w.within(at, hx, hy),
+                w.within(at, &fov),
                 scan,
                 "around ({cx}, {cy}) ±({hx}, {hy})"
             );

@@ -136,15 +136,7 @@ pub fn simulate(
     seed: u64,
     options: &RunOptions,
 ) -> Result<RunResult, SimError> {
-    scenario.validate()?;
-    check_prefers(cell, scenario)?;
-    options
-        .render
-        .validate()
-        .map_err(|e| SimError::Perception(e.to_string()))?;
-    let mut sim = Sim::new(cell, scenario, strategy, seed, options);
-    sim.run()?;
-    Ok(sim.finish())
+    run_with(cell, scenario, strategy, seed, options, None).map(|(run, _)| run)
 }
 
 /// How long the coordination agents took to decide, over a run ([`simulate_timed`]).
@@ -167,6 +159,17 @@ pub fn simulate_timed(
     options: &RunOptions,
     clock: fn() -> std::time::Duration,
 ) -> Result<(RunResult, DecisionTiming), SimError> {
+    run_with(cell, scenario, strategy, seed, options, Some(clock))
+}
+
+fn run_with(
+    cell: &Cell,
+    scenario: &Scenario,
+    strategy: Strategy,
+    seed: u64,
+    options: &RunOptions,
+    clock: Option<fn() -> std::time::Duration>,
+) -> Result<(RunResult, DecisionTiming), SimError> {
     scenario.validate()?;
     check_prefers(cell, scenario)?;
     options
@@ -174,7 +177,7 @@ pub fn simulate_timed(
         .validate()
         .map_err(|e| SimError::Perception(e.to_string()))?;
     let mut sim = Sim::new(cell, scenario, strategy, seed, options);
-    sim.clock = Some(clock);
+    sim.clock = clock;
     sim.run()?;
     let timing = sim.timing;
     Ok((sim.finish(), timing))

@@ -905,7 +905,7 @@ impl Memory {
     fn sensor_op(&self, pose: Point) -> SensorOp {
         let positions = self
             .world
-            .within(pose, self.cfg.fov.half_x, self.cfg.fov.half_y)
+            .within(pose, &self.cfg.fov)
             .into_iter()
             .map(|p| self.world.id(p).to_string())
             .collect();
@@ -961,7 +961,6 @@ impl Memory {
                         self.cfg.begun_done_after_s.max(3.0 * d)
                     });
                 self.started_at[o].is_some_and(|s| now - s >= after)
-                    && !self.progress.is_completed(o)
             })
             .collect();
         if !overdue.is_empty() {
