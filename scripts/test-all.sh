@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of the project: the Rust workspace, the web app's unit tests, and the
 # studio's end-to-end tests in headless Chromium. Installs what a fresh machine lacks
-# (Debian's chromium, the web app's npm packages) first.
+# (Debian's chromium, the web app's npm packages, PyPI's eclipse-zenoh) first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,6 +17,14 @@ fi
 
 echo "== npm ci (web/)"
 (cd web && npm ci --no-audit --no-fund --loglevel=error)
+
+# The Python hardware agent's test (crates/flexteam-cli/tests/python_agent.rs) needs PyPI's
+# Zenoh bindings, in the release the Rust crates use; here it must run, not be skipped.
+if ! python3 -c "import zenoh" 2>/dev/null; then
+    echo "== installing PyPI's eclipse-zenoh for the Python agent's test"
+    python3 -m pip install --quiet 'eclipse-zenoh==1.10.2'
+fi
+export FLEXTEAM_REQUIRE_PYTHON=1
 
 echo "== cargo test --workspace --locked"
 cargo test --workspace --locked

@@ -26,10 +26,10 @@ export function tempDir(prefix, ctx = null) {
   return dir;
 }
 
-/** Runs the flexteam binary to completion: { status, stdout, stderr }. */
-export function flexteam(args) {
-  const r = spawnSync(BIN, args, { encoding: 'utf8' });
-  if (r.error) throw new Failure(`cannot run ${BIN}: ${r.error.message}`);
+/** Runs the flexteam binary to completion (killed after `timeoutMs`, if given): { status, stdout, stderr }. */
+export function flexteam(args, timeoutMs = undefined) {
+  const r = spawnSync(BIN, args, { encoding: 'utf8', timeout: timeoutMs, killSignal: 'SIGKILL' });
+  if (r.error) throw new Failure(`cannot run ${BIN} ${args[0] ?? ''}: ${r.error.message}`);
   return { status: r.status, stdout: r.stdout, stderr: r.stderr };
 }
 
@@ -170,9 +170,9 @@ export async function apiGet(base, apiPath) {
   return r.json();
 }
 
-/** A studio on `workspace` and a browser on its page, both cleaned up after the test. */
-export async function session(ctx, workspace, { file, view, width, height, init } = {}) {
-  const studio = await startStudio(workspace);
+/** A studio on `workspace` (with more `args`) and a browser on its page, both cleaned up after the test. */
+export async function session(ctx, workspace, { file, view, width, height, init, args = [] } = {}) {
+  const studio = await startStudio(workspace, args);
   ctx.cleanups.push(studio.stop);
   const browser = await openBrowser({ width, height });
   ctx.cleanups.push(browser.close);

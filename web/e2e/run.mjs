@@ -6,12 +6,14 @@ import buildModel from './tests/build-model.mjs';
 import simulatePalletizing from './tests/simulate-palletizing.mjs';
 import goalState from './tests/goal-state.mjs';
 import editSpeed from './tests/edit-speed.mjs';
+import runsPage from './tests/runs-page.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
   ['simulate-palletizing', simulatePalletizing],
   ['goal-state', goalState],
   ['edit-speed', editSpeed],
+  ['runs-page', runsPage],
 ];
 const TIMEOUT_MS = 180_000;
 

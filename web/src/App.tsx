@@ -7,15 +7,17 @@ import { WorkcellView } from './cell/WorkcellView';
 import { SimulationView } from './sim/SimulationView';
 import { LiveView } from './live/LiveView';
 import { FilesView } from './files/FilesView';
+import { RunsView } from './runs/RunsView';
 import { Dialog } from './ui/Dialog';
 
-export type ViewName = 'editor' | 'workcell' | 'simulation' | 'live' | 'files';
+export type ViewName = 'editor' | 'workcell' | 'simulation' | 'live' | 'runs' | 'files';
 
 const VIEWS: { name: ViewName; label: string; needsModel: boolean }[] = [
   { name: 'editor', label: 'Task editor', needsModel: true },
   { name: 'workcell', label: 'Workcell', needsModel: true },
   { name: 'simulation', label: 'Simulation', needsModel: true },
   { name: 'live', label: 'Live monitor', needsModel: false },
+  { name: 'runs', label: 'Runs', needsModel: false },
   { name: 'files', label: 'Files', needsModel: false },
 ];
 
@@ -142,6 +144,7 @@ export function App() {
         {shown === 'workcell' && <WorkcellView />}
         {shown === 'simulation' && <SimulationView onShowOp={() => go('editor')} />}
         {shown === 'live' && <LiveView />}
+        {shown === 'runs' && <RunsView />}
         {shown === 'files' && <FilesView onOpened={() => go('editor')} />}
       </main>
       {s.confirm && (

@@ -60,6 +60,11 @@ pub struct BenchArgs {
     /// coordination step. --markdown writes docs/scale.md's table.
     #[arg(long, value_name = "LIST", value_parser = scale::parse_sizes, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds"])]
     scale: Option<scale::Sizes>,
+    /// Instead of the tables: the coordination round trip and claim over Zenoh on loopback
+    /// with these numbers of robots (comma-separated, e.g. 1,2,4,8), and the overhead as a
+    /// share of robot time. --markdown writes docs/zenoh.md's table.
+    #[arg(long, value_name = "LIST", value_parser = crate::zenoh_bench::parse_robots, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds", "scale"])]
+    zenoh: Option<crate::zenoh_bench::RobotCounts>,
     /// One size of --scale, run in a process of its own (internal).
     #[arg(long, value_name = "N", hide = true)]
     scale_child: Option<usize>,
@@ -173,6 +178,9 @@ pub fn run(args: BenchArgs, registry: &Registry) -> Result<u8> {
         return scale::child(n, args.scale_humans, registry);
     }
     check_outputs(&args)?;
+    if let Some(robots) = &args.zenoh {
+        return crate::zenoh_bench::run(&robots.0, args.markdown.as_deref(), args.force, registry);
+    }
     if let Some(sizes) = &args.scale {
         return scale::run(&sizes.0, args.json, args.markdown.as_deref(), args.force);
     }
@@ -346,10 +354,10 @@ fn push_jobs(
 
 /// Refuses to start when an output would be replaced without `--force`, or could not be written.
 fn check_outputs(args: &BenchArgs) -> Result<()> {
-    if let (Some(a), Some(b)) = (&args.report, &args.markdown) {
-        if a == b {
-            bail!("--report and --markdown name the same file {}", a.display());
-        }
+    if let (Some(a), Some(b)) = (&args.report, &args.markdown)
+        && a == b
+    {
+        bail!("--report and --markdown name the same file {}", a.display());
     }
     for path in [&args.report, &args.markdown].into_iter().flatten() {
         if path.exists() && !args.force {
@@ -358,14 +366,14 @@ fn check_outputs(args: &BenchArgs) -> Result<()> {
                 path.display()
             );
         }
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if !dir.is_dir() {
-                bail!(
-                    "cannot write {}: the folder {} does not exist",
-                    path.display(),
-                    dir.display()
-                );
-            }
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
+            && !dir.is_dir()
+        {
+            bail!(
+                "cannot write {}: the folder {} does not exist",
+                path.display(),
+                dir.display()
+            );
         }
     }
     Ok(())

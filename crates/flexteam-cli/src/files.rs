@@ -58,3 +58,25 @@ pub fn write_new(path: &Path, contents: &[u8], force: bool) -> Result<()> {
     }
     write_atomic(path, contents)
 }
+
+/// Opens a new file for writing as it goes (a trace written line by line while a run
+/// lasts), refusing to replace an existing one unless `force`.
+pub fn create_output(path: &Path, force: bool) -> Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true);
+    if force {
+        options.create(true).truncate(true);
+    } else {
+        options.create_new(true);
+    }
+    options.open(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            anyhow::anyhow!(
+                "{} already exists; choose another name, or add --force to replace it",
+                path.display()
+            )
+        } else {
+            anyhow::anyhow!("cannot create {}: {e}", path.display())
+        }
+    })
+}

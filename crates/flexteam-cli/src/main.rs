@@ -1,16 +1,21 @@
 //! `flexteam`: the command line of the flexteam task-model tools.
 
+mod agent;
 mod bench;
+mod control;
+mod execution;
 mod export;
 mod files;
 mod import;
 mod parallel;
 mod render;
 mod replay;
+mod run_monitor;
 mod scale;
 mod schedule;
 mod simulate;
 mod studio;
+mod zenoh_bench;
 
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
@@ -84,6 +89,12 @@ enum Command {
     Schedule(schedule::ScheduleArgs),
     /// Compare strategies on the same seeds, per task and team size (and imported graphs against scheduling bounds).
     Bench(bench::BenchArgs),
+    /// Execute the task for real with the cell's robots and people (by default a virtual cell on loopback), journaled.
+    Run(execution::RunArgs),
+    /// Start one agent of a cell as its own process (virtual cell, hardware, perception, coordinator).
+    Agent(agent::AgentArgs),
+    /// Pause, resume or stop a running team, or hand it an edited model.
+    Control(control::ControlArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -190,6 +201,9 @@ fn run(cli: Cli) -> Result<u8> {
         Command::Import(args) => import::run(args, &registry),
         Command::Schedule(args) => schedule::run(args, &registry),
         Command::Bench(args) => bench::run(args, &registry),
+        Command::Run(args) => execution::run(args),
+        Command::Agent(args) => agent::run(args),
+        Command::Control(args) => control::run(args),
         Command::Conditions {
             file,
             output,

@@ -85,7 +85,7 @@ pub fn parse_sizes(list: &str) -> Result<Sizes, String> {
         let n: usize = item.parse().map_err(|_| {
             format!("`{item}` is not a number of operations (example: --scale 1000,10000,100000)")
         })?;
-        if n < 2 || n % 2 != 0 || n > MAX_OPS {
+        if n < 2 || !n.is_multiple_of(2) || n > MAX_OPS {
             return Err(format!(
                 "{n}: the generated task has two operations a bottle, so give an even number from 2 to {MAX_OPS}"
             ));

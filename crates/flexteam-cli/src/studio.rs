@@ -24,6 +24,9 @@ pub struct StudioArgs {
     /// Open the printed URL in the default browser.
     #[arg(long)]
     open_browser: bool,
+    /// The run journal whose runs the Runs page lists and replays (only read, never created); default: $XDG_DATA_HOME/flexteam/runs.sqlite, where `flexteam run` writes.
+    #[arg(long, value_name = "FILE")]
+    journal: Option<PathBuf>,
 }
 
 /// The examples shipped inside the binary, so an installed `flexteam` needs no checkout.
@@ -94,13 +97,27 @@ pub fn run(args: StudioArgs) -> Result<u8> {
         .map_err(|e| anyhow::anyhow!("{e}"))
         .with_context(|| format!("cannot serve {}", dir.display()))?;
     let root = workspace.root().to_path_buf();
-    let state = flexteam_studio::AppState::new(Some(workspace), token.clone());
+    // Without a data folder there is no default journal; the studio still edits files.
+    let journal = match args.journal {
+        Some(p) => Some(p),
+        None => data_dir().ok().map(|d| d.join("runs.sqlite")),
+    };
+    let state = match &journal {
+        Some(j) => {
+            flexteam_studio::AppState::with_journal(Some(workspace), token.clone(), j.clone())
+        }
+        None => flexteam_studio::AppState::new(Some(workspace), token.clone()),
+    };
     runtime()?.block_on(async move {
         let server = Server::bind(addr, state).await?;
         let url = page_url(server.addr, token.as_deref(), file.as_deref(), None);
         stdout(&format!("flexteam studio: {url}\n"))?;
+        let runs = journal
+            .as_ref()
+            .map(|j| format!(" and the runs of {}", j.display()))
+            .unwrap_or_default();
         stderr(&format!(
-            "serving the workspace {}; press Ctrl-C to stop\n",
+            "serving the workspace {}{runs}; press Ctrl-C to stop\n",
             root.display()
         ));
         warn_if_placeholder();
@@ -117,10 +134,10 @@ pub fn parse_bind(text: &str) -> Result<SocketAddr> {
     if let Ok(a) = text.parse::<SocketAddr>() {
         return Ok(a);
     }
-    if let Some(port) = text.strip_prefix("localhost:") {
-        if let Ok(port) = port.parse::<u16>() {
-            return Ok(SocketAddr::from(([127, 0, 0, 1], port)));
-        }
+    if let Some(port) = text.strip_prefix("localhost:")
+        && let Ok(port) = port.parse::<u16>()
+    {
+        return Ok(SocketAddr::from(([127, 0, 0, 1], port)));
     }
     bail!(
         "--bind {text}: give an address and a port, such as 127.0.0.1:7878 (port 0 picks a free one)"
@@ -247,8 +264,9 @@ fn open_browser(url: &str) {
     }
 }
 
-/// The per-user workspace folder (created if missing).
-fn default_workspace() -> Result<PathBuf> {
+/// The per-user data folder, `$XDG_DATA_HOME/flexteam` (else `~/.local/share/flexteam`):
+/// the studio's workspace and the run journal live there.
+pub(crate) fn data_dir() -> Result<PathBuf> {
     let env = |k: &str| {
         std::env::var_os(k)
             .map(PathBuf::from)
@@ -262,10 +280,15 @@ fn default_workspace() -> Result<PathBuf> {
         home.join(".local/share")
     } else {
         bail!(
-            "cannot find a folder for your workspace (neither XDG_DATA_HOME nor HOME is set); give one: flexteam studio DIR"
+            "cannot find a folder for your data (neither XDG_DATA_HOME nor HOME is set); give one explicitly (flexteam studio DIR, flexteam run --journal FILE)"
         );
     };
-    let dir = base.join("flexteam").join("workspace");
+    Ok(base.join("flexteam"))
+}
+
+/// The per-user workspace folder (created if missing).
+fn default_workspace() -> Result<PathBuf> {
+    let dir = data_dir()?.join("workspace");
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create the workspace {}", dir.display()))?;
     Ok(dir)

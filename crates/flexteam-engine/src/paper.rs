@@ -210,7 +210,8 @@ impl Coordinator for Paper {
                         Outcome::Done => {
                             self.progress.complete(&self.plan, op, How::Executed, t);
                         }
-                        Outcome::Failed(_) => self.progress.defer(op, t),
+                        // Another agent is on it (it was quicker, or claimed it): in progress.
+                        Outcome::Failed(_) | Outcome::Yielded(_) => self.progress.defer(op, t),
                     }
                 }
                 (State::Finished, _) => {}

@@ -76,6 +76,9 @@ pub enum Outcome {
     Done,
     /// E.g. "nothing to grasp": a human was quicker.
     Failed(String),
+    /// Not started: another robot of the team had claimed the operation first (its id).
+    /// Nothing moved, so it is no failure; the operation is that robot's now.
+    Yielded(String),
 }
 
 /// The answer to the last command, with the time it arrived (seconds, any fixed origin).

@@ -5,7 +5,7 @@ use crate::memory::Memory;
 use crate::oracle::Oracle;
 use crate::paper::Paper;
 use crate::plan::{Plan, RobotSpec};
-use crate::port::{Command, Feedback, Note};
+use crate::port::{Command, Feedback, Note, Observation};
 use std::sync::Arc;
 
 /// A coordination agent for one robot: a sans-IO state machine.
@@ -19,6 +19,17 @@ pub trait Coordinator: std::fmt::Debug + Send {
     /// What the agent decided since the last call (completions, deferrals), in order.
     fn take_notes(&mut self) -> Vec<Note>;
     fn is_finished(&self) -> bool;
+    /// What another robot of the team saw, at cell time `t` (its images, shared). A
+    /// strategy with a world model learns from it; a shared sighting never verifies a
+    /// dispatch, which needs this robot's own image. The driver calls it between
+    /// commands, right before [`Coordinator::next`]. The default ignores it, as the
+    /// memoryless paper does.
+    fn share(&mut self, _seen: Vec<(String, Observation)>, _t: f64) {}
+    /// Another robot has claimed `op` (`claimed`), or released its claim. The driver
+    /// calls it between commands. The default ignores it: the claim protocol still keeps
+    /// the robots apart, by answering a dispatch of a claimed operation with
+    /// [`crate::Outcome::Yielded`].
+    fn claimed_by_other(&mut self, _op: usize, _claimed: bool, _t: f64) {}
 }
 
 /// The strategies by name.

@@ -84,6 +84,9 @@ pub enum Source {
     Image,
     /// The robot's own operation put the world so (it placed or stamped it itself).
     Own,
+    /// Another robot's image, shared: as good for choosing what to do, never enough to
+    /// dispatch on.
+    Shared,
 }
 
 /// What the robot believes lies at one position.
@@ -295,6 +298,22 @@ impl WorldModel {
                 seen,
                 t,
                 source: Source::Image,
+            });
+        }
+    }
+
+    /// Another robot's sighting: kept unless this robot knows something newer.
+    pub fn observe_shared(&mut self, p: usize, seen: Observation, t: f64) {
+        if p >= self.len() {
+            return;
+        }
+        if seen == Observation::Unknown {
+            self.mark_activity(p, t);
+        } else if self.beliefs[p].as_ref().is_none_or(|b| b.t <= t) {
+            self.beliefs[p] = Some(Belief {
+                seen,
+                t,
+                source: Source::Shared,
             });
         }
     }

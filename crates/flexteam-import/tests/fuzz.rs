@@ -31,10 +31,9 @@ fn seeds() -> Vec<Vec<u8>> {
                 if matches!(
                     p.extension().and_then(|x| x.to_str()),
                     Some("IN2" | "alb" | "sm")
-                ) {
-                    if let Ok(bytes) = std::fs::read(&p) {
-                        seeds.push(bytes);
-                    }
+                ) && let Ok(bytes) = std::fs::read(&p)
+                {
+                    seeds.push(bytes);
                 }
             }
         }

@@ -206,10 +206,10 @@ pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result
             edges.insert((move_of[above], i));
         }
         let (to, goal_h) = target[m.object];
-        if goal_h > 0 {
-            if let Some(&below) = move_of.get(named_positions[to].stack[goal_h - 1].as_str()) {
-                edges.insert((below, i));
-            }
+        if goal_h > 0
+            && let Some(&below) = move_of.get(named_positions[to].stack[goal_h - 1].as_str())
+        {
+            edges.insert((below, i));
         }
     }
     for (p, g) in &named_positions {

@@ -22,11 +22,11 @@ impl Precedence {
         let mut succ = vec![Vec::new(); n];
         let mut pred = vec![Vec::new(); n];
         for e in &task.edges {
-            if let (Some(&a), Some(&b)) = (index.get(e.from.as_str()), index.get(e.to.as_str())) {
-                if !succ[a].contains(&b) {
-                    succ[a].push(b);
-                    pred[b].push(a);
-                }
+            if let (Some(&a), Some(&b)) = (index.get(e.from.as_str()), index.get(e.to.as_str()))
+                && !succ[a].contains(&b)
+            {
+                succ[a].push(b);
+                pred[b].push(a);
             }
         }
         Precedence { succ, pred }

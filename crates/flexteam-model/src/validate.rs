@@ -262,17 +262,17 @@ impl<'a> Checker<'a> {
                             &positions,
                         );
                     }
-                    if let Condition::ObjectAt { object_type, .. } = cond {
-                        if !types.contains(object_type.as_str()) {
-                            self.unknown(
-                                Code::UnknownObjectType,
-                                "object type",
-                                object_type,
-                                span,
-                                path::attr(&p(), "type"),
-                                &types,
-                            );
-                        }
+                    if let Condition::ObjectAt { object_type, .. } = cond
+                        && !types.contains(object_type.as_str())
+                    {
+                        self.unknown(
+                            Code::UnknownObjectType,
+                            "object type",
+                            object_type,
+                            span,
+                            path::attr(&p(), "type"),
+                            &types,
+                        );
                     }
                 }
             }
@@ -451,11 +451,11 @@ impl<'a> Checker<'a> {
             note(o.at.as_str(), &o.id);
         }
         for op in &t.operations {
-            if let Some(template) = self.registry.get(&op.template) {
-                if template.params().iter().all(|p| op.param(p.name).is_some()) {
-                    for e in template.effects(op) {
-                        note(e.position(), e.object());
-                    }
+            if let Some(template) = self.registry.get(&op.template)
+                && template.params().iter().all(|p| op.param(p.name).is_some())
+            {
+                for e in template.effects(op) {
+                    note(e.position(), e.object());
                 }
             }
         }
@@ -582,28 +582,28 @@ impl<'a> Checker<'a> {
                     Effect::Take { object, from } if *object == obj.id => Some(*from),
                     _ => None,
                 });
-                if let Some(from) = from {
-                    if from != at {
-                        self.misplaced.insert((i, from));
-                        let why = match at_from {
-                            None => format!("`{}` initially lies at `{at}`", obj.id),
-                            Some(p) => format!("`{}` put it at `{at}`", t.operations[p].id),
-                        };
-                        self.push(
-                            Diagnostic::new(
-                                Code::ObjectFlow,
-                                op.loc.attr("from"),
-                                path::attr(&path::operation(&op.id), "from"),
-                                format!(
-                                    "operation `{}` picks `{}` at `{from}`, but {why}",
-                                    op.id, obj.id
-                                ),
-                            )
-                            .with_help(format!(
-                                "pick it at `{at}`, or fix the operation that moves it there"
-                            )),
-                        );
-                    }
+                if let Some(from) = from
+                    && from != at
+                {
+                    self.misplaced.insert((i, from));
+                    let why = match at_from {
+                        None => format!("`{}` initially lies at `{at}`", obj.id),
+                        Some(p) => format!("`{}` put it at `{at}`", t.operations[p].id),
+                    };
+                    self.push(
+                        Diagnostic::new(
+                            Code::ObjectFlow,
+                            op.loc.attr("from"),
+                            path::attr(&path::operation(&op.id), "from"),
+                            format!(
+                                "operation `{}` picks `{}` at `{from}`, but {why}",
+                                op.id, obj.id
+                            ),
+                        )
+                        .with_help(format!(
+                            "pick it at `{at}`, or fix the operation that moves it there"
+                        )),
+                    );
                 }
                 if let Some(to) = world.effects[i].iter().find_map(|e| match e {
                     Effect::Put { object, to } if *object == obj.id => Some(*to),
@@ -728,10 +728,11 @@ impl<'a> Checker<'a> {
                 match e {
                     Effect::Take { object, from } => {
                         let stack = world.stack_before(i, from);
-                        if let Some(k) = stack.iter().position(|o| o == object) {
-                            if k + 1 != stack.len() {
-                                let top = stack[stack.len() - 1];
-                                self.push(
+                        if let Some(k) = stack.iter().position(|o| o == object)
+                            && k + 1 != stack.len()
+                        {
+                            let top = stack[stack.len() - 1];
+                            self.push(
                                     Diagnostic::new(
                                         Code::CoveredPick,
                                         op.loc.attr("object"),
@@ -740,7 +741,6 @@ impl<'a> Checker<'a> {
                                     )
                                     .with_help(format!("first move `{top}` away, and order that operation before `{}`", op.id)),
                                 );
-                            }
                         }
                     }
                     Effect::Process { object, at, .. } => {
@@ -975,14 +975,13 @@ impl<'a> World<'a> {
         let mut last: Option<usize> = None;
         for (x, effects) in self.effects.iter().enumerate() {
             for e in effects {
-                if let Effect::Put { object: o, to } = e {
-                    if *o == object
-                        && reach.reaches(x, op)
-                        && last.is_none_or(|l| reach.rank(l) < reach.rank(x))
-                    {
-                        last = Some(x);
-                        place = Some(*to);
-                    }
+                if let Effect::Put { object: o, to } = e
+                    && *o == object
+                    && reach.reaches(x, op)
+                    && last.is_none_or(|l| reach.rank(l) < reach.rank(x))
+                {
+                    last = Some(x);
+                    place = Some(*to);
                 }
             }
         }

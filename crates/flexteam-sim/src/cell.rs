@@ -154,10 +154,10 @@ impl Cell {
         }
         for (o, op) in cell.plan.ops.iter().enumerate() {
             for c in op.pre.iter().chain(&op.post) {
-                if let Some(&p) = index.get(c.position()) {
-                    if !cell.ops_at[p].contains(&o) {
-                        cell.ops_at[p].push(o);
-                    }
+                if let Some(&p) = index.get(c.position())
+                    && !cell.ops_at[p].contains(&o)
+                {
+                    cell.ops_at[p].push(o);
                 }
             }
         }

@@ -14,6 +14,9 @@ pub enum SimError {
     Perception(String),
     /// The coordination agent broke its protocol: a bug, reported instead of a panic.
     Engine(String),
+    /// A virtual cell refused a call from its controller (an unknown robot, a robot still
+    /// busy, an operation not in the plan, a time that is not a number); nothing changed.
+    Command(String),
 }
 
 impl fmt::Display for SimError {
@@ -23,6 +26,7 @@ impl fmt::Display for SimError {
             SimError::Model(why) => write!(f, "cannot simulate this task: {why}"),
             SimError::Perception(why) => write!(f, "cannot set up the camera: {why}"),
             SimError::Engine(why) => write!(f, "coordination agent failed: {why}"),
+            SimError::Command(why) => write!(f, "command refused: {why}"),
         }
     }
 }

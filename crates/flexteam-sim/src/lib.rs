@@ -4,7 +4,9 @@
 //! cell); every sensor operation renders an image with `flexteam-render` and has it
 //! classified by `flexteam-perception`, which is given only the image and the camera
 //! pose. Humans are cooperative equal partners who act on the true state. The library
-//! does no file IO: it returns the report, the trace lines and the images.
+//! does no file IO: it returns the report, the trace lines and the images. A
+//! [`VirtualCell`] is the same world with the robots controlled from outside, one command
+//! at a time.
 //!
 //! ```text
 //! let cell = Cell::new(&model, &registry)?;            // once per task
@@ -17,6 +19,7 @@ pub mod report;
 mod run;
 pub mod scenario;
 pub mod trace;
+pub mod virtual_cell;
 
 pub use cell::{Cell, NEAR_HUMAN_M};
 pub use error::SimError;
@@ -27,3 +30,4 @@ pub use run::{
     simulate_timed,
 };
 pub use scenario::{Break, HumanConfig, RobotConfig, Scenario};
+pub use virtual_cell::{Answer, RobotAction, VirtualCell};

@@ -1,4 +1,4 @@
-//! One simulated run: a deterministic discrete-event loop over robots (driven by their coordination agents) and cooperative humans.
+//! One simulated run: a deterministic discrete-event loop over robots (driven by their coordination agents, or from outside by a virtual cell) and cooperative humans.
 //!
 //! Time is whole milliseconds; events at the same millisecond run in the order they were
 //! scheduled, and every random draw comes from one seeded ChaCha stream in that order, so
@@ -9,6 +9,7 @@ use crate::cell::{Cell, EffectKind, NEAR_HUMAN_M};
 use crate::report::{DoneBy, RobotTime, RunReport};
 use crate::scenario::{HumanConfig, RobotConfig, Scenario};
 use crate::trace::{Camera, Event, SeenAt, Trace, seconds};
+use crate::virtual_cell::Answer;
 use flexteam_engine::{
     Command, Coordinator, Feedback, How, Note, Observation, Outcome, Point, RobotSpec, SensorOp,
     Strategy,
@@ -170,17 +171,22 @@ fn run_with(
     options: &RunOptions,
     clock: Option<fn() -> std::time::Duration>,
 ) -> Result<(RunResult, DecisionTiming), SimError> {
+    check(cell, scenario, options)?;
+    let mut sim = Sim::new(cell, scenario, Some(strategy), seed, options);
+    sim.clock = clock;
+    sim.run()?;
+    let timing = sim.timing;
+    Ok((sim.finish(), timing))
+}
+
+/// What a run refuses before it starts, whoever drives its robots.
+fn check(cell: &Cell, scenario: &Scenario, options: &RunOptions) -> Result<(), SimError> {
     scenario.validate()?;
     check_prefers(cell, scenario)?;
     options
         .render
         .validate()
-        .map_err(|e| SimError::Perception(e.to_string()))?;
-    let mut sim = Sim::new(cell, scenario, strategy, seed, options);
-    sim.clock = clock;
-    sim.run()?;
-    let timing = sim.timing;
-    Ok((sim.finish(), timing))
+        .map_err(|e| SimError::Perception(e.to_string()))
 }
 
 fn check_prefers(cell: &Cell, scenario: &Scenario) -> Result<(), SimError> {
@@ -199,7 +205,7 @@ fn check_prefers(cell: &Cell, scenario: &Scenario) -> Result<(), SimError> {
     Ok(())
 }
 
-fn ms(seconds: f64) -> u64 {
+pub(crate) fn ms(seconds: f64) -> u64 {
     if seconds.is_finite() && seconds > 0.0 {
         (seconds * 1000.0).round() as u64
     } else {
@@ -259,7 +265,9 @@ enum Activity {
 #[derive(Debug)]
 struct Robot {
     cfg: RobotConfig,
-    agent: Box<dyn Coordinator>,
+    /// `None`: controlled from outside ([`crate::VirtualCell`]), one command at a time;
+    /// what the agent would be fed goes to [`Sim::outbox`] instead.
+    agent: Option<Box<dyn Coordinator>>,
     arm: Point,
     token: u64,
     activity: Activity,
@@ -295,10 +303,11 @@ struct Human {
     breaks_pending: VecDeque<u64>,
 }
 
-struct Sim<'c> {
+pub(crate) struct Sim<'c> {
     cell: &'c Cell,
     scenario: &'c Scenario,
-    strategy: Strategy,
+    /// The strategy's name, or `external` for a virtual cell.
+    strategy_name: &'static str,
     seed: u64,
     options: RunOptions,
     world: World,
@@ -339,13 +348,16 @@ struct Sim<'c> {
     /// Set by [`simulate_timed`] only.
     clock: Option<fn() -> std::time::Duration>,
     timing: DecisionTiming,
+    /// Answers to external robots, in the order their actions ended.
+    outbox: Vec<Answer>,
 }
 
 impl<'c> Sim<'c> {
+    /// `strategy: None` leaves every robot to be controlled from outside.
     fn new(
         cell: &'c Cell,
         scenario: &'c Scenario,
-        strategy: Strategy,
+        strategy: Option<Strategy>,
         seed: u64,
         options: &RunOptions,
     ) -> Sim<'c> {
@@ -355,7 +367,7 @@ impl<'c> Sim<'c> {
             .map(|cfg| {
                 let spec = RobotSpec::from_task(&cell.task, &cfg.id);
                 Robot {
-                    agent: strategy.coordinator(cell.plan.clone(), spec.clone()),
+                    agent: strategy.map(|s| s.coordinator(cell.plan.clone(), spec.clone())),
                     arm: spec.base,
                     cfg: cfg.clone(),
                     token: 0,
@@ -388,7 +400,7 @@ impl<'c> Sim<'c> {
         let mut sim = Sim {
             cell,
             scenario,
-            strategy,
+            strategy_name: strategy.map_or("external", Strategy::name),
             seed,
             options: *options,
             world: World::initial(&cell.task),
@@ -422,6 +434,7 @@ impl<'c> Sim<'c> {
             end: None,
             clock: None,
             timing: DecisionTiming::default(),
+            outbox: Vec::new(),
         };
         for op in 0..n {
             sim.refresh(op);
@@ -524,34 +537,8 @@ impl<'c> Sim<'c> {
     // ---- the loop -------------------------------------------------------------------
 
     fn run(&mut self) -> Result<(), SimError> {
-        let cell = self.cell;
+        self.begin();
         let scenario = self.scenario;
-        self.trace.push(
-            0,
-            Event::Start {
-                task: &cell.plan.task,
-                strategy: self.strategy.name(),
-                seed: self.seed,
-            },
-        );
-        for (h, cfg) in scenario.humans.iter().enumerate() {
-            self.schedule(ms(cfg.join_s), Ev::HumanJoin(h));
-            for b in &cfg.breaks {
-                self.schedule(
-                    ms(b.at_s),
-                    Ev::HumanBreak {
-                        human: h,
-                        for_ms: ms(b.for_s),
-                    },
-                );
-            }
-            if let Some(l) = cfg.leave_s {
-                self.schedule(ms(l), Ev::HumanLeave(h));
-            }
-        }
-        for r in 0..self.robots.len() {
-            self.schedule(0, Ev::RobotStart(r));
-        }
         let stall = ms(scenario.stall_after_s);
         let max = ms(scenario.max_time_s);
         loop {
@@ -576,11 +563,46 @@ impl<'c> Sim<'c> {
             self.count_near_human(next.t);
             self.now = next.t;
             self.handle(next.ev)?;
-            self.settle()?;
+            self.settle();
         }
         let (completed, stalled) = self.end.unwrap_or((false, false));
         self.trace.push(self.now, Event::End { completed, stalled });
         Ok(())
+    }
+
+    /// Writes `start` and queues the scenario's comings and goings and the start of every
+    /// robot that has a coordinator.
+    fn begin(&mut self) {
+        let cell = self.cell;
+        let scenario = self.scenario;
+        self.trace.push(
+            0,
+            Event::Start {
+                task: &cell.plan.task,
+                strategy: self.strategy_name,
+                seed: self.seed,
+            },
+        );
+        for (h, cfg) in scenario.humans.iter().enumerate() {
+            self.schedule(ms(cfg.join_s), Ev::HumanJoin(h));
+            for b in &cfg.breaks {
+                self.schedule(
+                    ms(b.at_s),
+                    Ev::HumanBreak {
+                        human: h,
+                        for_ms: ms(b.for_s),
+                    },
+                );
+            }
+            if let Some(l) = cfg.leave_s {
+                self.schedule(ms(l), Ev::HumanLeave(h));
+            }
+        }
+        for r in 0..self.robots.len() {
+            if self.robots[r].agent.is_some() {
+                self.schedule(0, Ev::RobotStart(r));
+            }
+        }
     }
 
     /// Adds the time until `until` to every robot whose arm is within [`NEAR_HUMAN_M`] of
@@ -610,9 +632,11 @@ impl<'c> Sim<'c> {
         }
     }
 
-    fn is_complete(&self) -> bool {
+    /// Every operation done, nobody mid-operation and every coordinator finished (an
+    /// external robot never says so, and is not waited for).
+    pub(crate) fn is_complete(&self) -> bool {
         self.n_done == self.done.len()
-            && self.robots.iter().all(|r| r.finished)
+            && self.robots.iter().all(|r| r.finished || r.agent.is_none())
             && !self
                 .humans
                 .iter()
@@ -621,7 +645,7 @@ impl<'c> Sim<'c> {
 
     /// After an event: idle humans look for work and waiting robots look again, until
     /// nobody reacts any more at this instant.
-    fn settle(&mut self) -> Result<(), SimError> {
+    fn settle(&mut self) {
         while self.dirty {
             self.dirty = false;
             for h in 0..self.humans.len() {
@@ -637,7 +661,6 @@ impl<'c> Sim<'c> {
                 }
             }
         }
-        Ok(())
     }
 
     fn handle(&mut self, ev: Ev) -> Result<(), SimError> {
@@ -697,13 +720,20 @@ impl<'c> Sim<'c> {
     // ---- robots ----------------------------------------------------------------------
 
     /// Gives a robot's agent its feedback and carries out commands until one takes time.
+    /// An external robot's feedback goes to the outbox instead, to wait for its command.
     fn robot_feedback(&mut self, r: usize, mut feedback: Option<Feedback>) -> Result<(), SimError> {
         for _ in 0..MAX_INSTANT_COMMANDS {
+            let Some(agent) = self.robots[r].agent.as_mut() else {
+                if let Some(answer) = feedback.and_then(|f| self.answer(r, f)) {
+                    self.outbox.push(answer);
+                }
+                return Ok(());
+            };
             let cmd = match self.clock {
-                None => self.robots[r].agent.next(feedback.take())?,
+                None => agent.next(feedback.take())?,
                 Some(clock) => {
                     let start = clock();
-                    let cmd = self.robots[r].agent.next(feedback.take());
+                    let cmd = agent.next(feedback.take());
                     self.timing.total += clock().saturating_sub(start);
                     self.timing.decisions += 1;
                     cmd?
@@ -731,7 +761,10 @@ impl<'c> Sim<'c> {
 
     fn robot_notes(&mut self, r: usize) {
         let agent = self.agent_name(r);
-        for note in self.robots[r].agent.take_notes() {
+        let Some(coordinator) = self.robots[r].agent.as_mut() else {
+            return;
+        };
+        for note in coordinator.take_notes() {
             if let Note::GaveUp {
                 t,
                 op,
@@ -909,6 +942,19 @@ impl<'c> Sim<'c> {
                         self.robots[r].executing_ms += span;
                         self.claim(op, None);
                         self.mark_done(op, Some(r));
+                        if self.robots[r].agent.is_none() {
+                            // Where a coordinator notes it done (the trace checker wants
+                            // every executed operation completed); an external robot
+                            // cannot tell, but the simulator saw it.
+                            self.trace.push(
+                                self.now,
+                                Event::Complete {
+                                    agent: self.agent_name(r),
+                                    op: self.op_id(op),
+                                    how: How::Executed.as_str(),
+                                },
+                            );
+                        }
                         self.robot_feedback(
                             r,
                             Some(Feedback::Executed {
@@ -1155,6 +1201,150 @@ impl<'c> Sim<'c> {
         scene
     }
 
+    // ---- robots controlled from outside (the virtual cell) ---------------------------
+
+    /// A run whose robots all wait for commands from outside, begun: `start` is written
+    /// and the humans' comings and goings are queued.
+    pub(crate) fn external(
+        cell: &'c Cell,
+        scenario: &'c Scenario,
+        seed: u64,
+        options: &RunOptions,
+    ) -> Result<Sim<'c>, SimError> {
+        check(cell, scenario, options)?;
+        let mut sim = Sim::new(cell, scenario, None, seed, options);
+        sim.begin();
+        sim.drop_stale();
+        Ok(sim)
+    }
+
+    /// What an external robot is told instead of its coordinator being fed `feedback`.
+    fn answer(&self, r: usize, feedback: Feedback) -> Option<Answer> {
+        Some(match feedback {
+            Feedback::Seen { t, seen } => Answer::Seen {
+                robot: r,
+                t,
+                // The arm went to the camera pose for this capture, and nothing rendered
+                // into the buffer since.
+                camera: self.robots[r].arm,
+                image: self.buffer.clone(),
+                seen,
+            },
+            Feedback::Executed { t, op, outcome } => Answer::Executed {
+                robot: r,
+                t,
+                op,
+                outcome,
+            },
+            Feedback::Woke { t } => Answer::Woke { robot: r, t },
+            // Only a coordinator's `Peek` is answered with the truth: an external robot
+            // has no way to ask.
+            Feedback::Truth { .. } => return None,
+        })
+    }
+
+    /// Handles the earliest scheduled event if it is due by `until`, and says whether
+    /// there was one. After an event that ended an external robot's action the instant's
+    /// settling waits (in `dirty`) for the robot's next command or the next step: in
+    /// [`Sim::run`] a coordinator's next command also comes before it.
+    pub(crate) fn step_external(&mut self, until: u64) -> Result<bool, SimError> {
+        self.settle();
+        self.drop_stale();
+        match self.queue.peek() {
+            Some(next) if next.t <= until => {}
+            _ => return Ok(false),
+        }
+        let Some(next) = self.queue.pop() else {
+            return Ok(false);
+        };
+        self.count_near_human(next.t);
+        self.now = next.t;
+        let answered = self.outbox.len();
+        self.handle(next.ev)?;
+        if self.outbox.len() == answered {
+            self.settle();
+        }
+        self.drop_stale();
+        Ok(true)
+    }
+
+    /// Every event due by `until`, settling after each; then the clock stands at `until`.
+    pub(crate) fn advance_external(&mut self, until: u64) -> Result<(), SimError> {
+        while self.step_external(until)? {}
+        self.settle();
+        self.drop_stale();
+        self.count_near_human(until);
+        self.now = self.now.max(until);
+        Ok(())
+    }
+
+    /// Starts an external robot's command now (checked by the caller: the robot is idle,
+    /// the command is valid), then settles as after a coordinator's command.
+    pub(crate) fn command_external(&mut self, r: usize, cmd: Command) {
+        self.robot_command(r, cmd);
+        self.settle();
+        self.drop_stale();
+    }
+
+    /// Drops the events at the head of the queue that nothing reacts to any more (a woken
+    /// robot's old deadline, a left human's step), so that the next event is a real one.
+    /// Handling them would only move the clock: the near-human time they split adds up the
+    /// same.
+    fn drop_stale(&mut self) {
+        while let Some(next) = self.queue.peek() {
+            let stale = match next.ev {
+                Ev::RobotDone { robot, token } => self.robots[robot].token != token,
+                Ev::HumanStep { human, token } => self.humans[human].token != token,
+                _ => false,
+            };
+            if !stale {
+                break;
+            }
+            self.queue.pop();
+        }
+    }
+
+    pub(crate) fn now_ms(&self) -> u64 {
+        self.now
+    }
+
+    pub(crate) fn next_event_ms(&self) -> Option<u64> {
+        self.queue.peek().map(|next| next.t)
+    }
+
+    pub(crate) fn robot_busy(&self, r: usize) -> bool {
+        self.robots
+            .get(r)
+            .is_some_and(|robot| !matches!(robot.activity, Activity::Idle))
+    }
+
+    /// Operations done in the simulator's truth, of all.
+    pub(crate) fn progress(&self) -> (usize, usize) {
+        (self.n_done, self.done.len())
+    }
+
+    pub(crate) fn take_answers(&mut self) -> Vec<Answer> {
+        std::mem::take(&mut self.outbox)
+    }
+
+    pub(crate) fn trace_lines(&self) -> &[String] {
+        self.trace.lines()
+    }
+
+    /// Ends an external run now: settles the instant, writes `end` (stalled: no progress
+    /// for the scenario's `stall_after_s`) and makes the report.
+    pub(crate) fn finish_external(mut self) -> RunResult {
+        self.settle();
+        let completed = self.is_complete();
+        let stall_at = self
+            .last_progress
+            .saturating_add(ms(self.scenario.stall_after_s));
+        let stalled = !completed && self.now >= stall_at;
+        self.end = Some((completed, stalled));
+        self.trace.push(self.now, Event::End { completed, stalled });
+        self.finish()
+    }
+
     // ---- humans ----------------------------------------------------------------------
 
     fn duration(&mut self, h: usize, base_s: f64) -> u64 {
@@ -1348,7 +1538,7 @@ impl<'c> Sim<'c> {
         }
         let report = RunReport {
             task: self.cell.plan.task.clone(),
-            strategy: self.strategy.name().to_string(),
+            strategy: self.strategy_name.to_string(),
             seed: self.seed,
             robots: self.robots.len(),
             humans: self.humans.len(),

@@ -265,13 +265,13 @@ impl Scenario {
                     h.id, h.join_s
                 ));
             }
-            if let Some(l) = h.leave_s {
-                if !non_negative(l) || l < h.join_s {
-                    return bad(format!(
-                        "human `{}`: `leave_s` ({l}) must not be before `join_s` ({})",
-                        h.id, h.join_s
-                    ));
-                }
+            if let Some(l) = h.leave_s
+                && (!non_negative(l) || l < h.join_s)
+            {
+                return bad(format!(
+                    "human `{}`: `leave_s` ({l}) must not be before `join_s` ({})",
+                    h.id, h.join_s
+                ));
             }
             for b in &h.breaks {
                 if !non_negative(b.at_s) || !non_negative(b.for_s) {

@@ -127,6 +127,11 @@ impl Trace {
         self.lines.len()
     }
 
+    /// The lines written so far, in order (none when disabled).
+    pub fn lines(&self) -> &[String] {
+        &self.lines
+    }
+
     pub fn is_empty(&self) -> bool {
         self.lines.is_empty()
     }

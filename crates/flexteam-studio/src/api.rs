@@ -707,9 +707,49 @@ pub struct LiveRunInfo {
     pub task: String,
     pub speed: f64,
     pub state: LiveRunState,
-    /// Events streamed so far, and in all.
+    /// Events streamed so far, and in all (for a real run: so far).
     pub sent: usize,
     pub events: usize,
+    /// A real run fed event by event (`flexteam run --monitor`), not a paced simulation.
+    pub real: bool,
+    /// The run takes `POST /api/live/{id}/control` (a real run whose process listens, until
+    /// it is finished).
+    pub controls: bool,
+}
+
+/// `POST /api/live/{id}/control`: an operator's command to a real run, as `flexteam control`
+/// gives it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "LiveControlRequest.ts")]
+pub struct LiveControlRequest {
+    pub command: LiveCommand,
+    /// For `reload`: the workspace's model (`*.xml`) to continue with. Without it, the run's
+    /// own task file is read again from disk (the monitor of `flexteam run --monitor`).
+    #[serde(default)]
+    #[ts(optional = nullable)]
+    pub file: Option<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[ts(export_to = "LiveCommand.ts")]
+pub enum LiveCommand {
+    /// Finish the current motion, then wait.
+    Pause,
+    Resume,
+    /// End the run; the journal records it as stopped.
+    Stop,
+    /// Continue with an edited model: what is done stays done.
+    Reload,
+}
+
+/// The command was handed to the run's process; the run's events say when the robots obey.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "LiveControlSent.ts")]
+pub struct LiveControlSent {
+    pub command: LiveCommand,
+    /// For `reload`: the name the run continues under; `null` otherwise.
+    pub task: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS, ToSchema)]
@@ -721,7 +761,9 @@ pub enum LiveRunState {
 }
 
 /// One WebSocket message of a live run: `hello` first (every operation's state), then one
-/// `event` per trace event (with the operations whose state it changed), then `end`.
+/// `event` per trace event (with the operations whose state it changed), then `end`. A
+/// real run (`flexteam run --monitor`) sends `run_event`s instead of `event`s, and
+/// `run_end` instead of `end`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 #[ts(export_to = "LiveMessage.ts")]
@@ -737,6 +779,16 @@ pub enum LiveMessage {
     },
     End {
         report: RunReportView,
+    },
+    RunEvent {
+        event: RunEventView,
+        ops: Vec<OpState>,
+    },
+    /// Every robot finished or stopped, or the run's process ended first.
+    RunEnd {
+        /// `null`: the process stopped feeding before its robots said they were done.
+        status: Option<RunStatus>,
+        message: String,
     },
 }
 
@@ -769,6 +821,118 @@ pub enum OpStateKind {
     /// An agent is doing it now.
     Executing,
     Done,
+}
+
+// ---- past runs: the journal of `flexteam run` -------------------------------------------
+
+/// One run of `flexteam run`, as `GET /api/runs` lists it (`flexteam_journal::RunSummary`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "RunInfo.ts")]
+pub struct RunInfo {
+    /// The run's id in its journal, for `GET /api/runs/{id}`; never reused.
+    pub id: i64,
+    /// The name of the task model in force (the last one reloaded, if any).
+    pub task: String,
+    /// The task version: a hash of its XML text.
+    pub task_digest: String,
+    pub cell: String,
+    /// The robots of the team, in the order the run was started with.
+    pub robots: Vec<String>,
+    pub strategy: String,
+    pub status: RunStatus,
+    /// Wall-clock start and end, milliseconds since the Unix epoch; no end while running
+    /// (or when its coordinator crashed and the run was never resumed).
+    pub started_unix_ms: i64,
+    pub ended_unix_ms: Option<i64>,
+    /// Events recorded, the journal's own included.
+    pub events: u64,
+    pub ops_done: u64,
+    pub ops_total: u64,
+    /// How many times a coordinator continued it (`flexteam run --resume`).
+    pub resumes: u32,
+}
+
+/// Where a run stands (`flexteam_journal::RunStatus`); a `running` run whose coordinator
+/// crashed is continued by `flexteam run --resume`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[ts(export_to = "RunStatus.ts")]
+pub enum RunStatus {
+    Running,
+    Completed,
+    Stopped,
+    Failed,
+}
+
+/// `GET /api/runs/{id}`: a run with everything the studio shows of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "RunDetail.ts")]
+pub struct RunDetail {
+    pub run: RunInfo,
+    /// The task model's XML the run was begun (or last reloaded) with.
+    pub task_xml: String,
+    /// Every operation's last recorded state, in the model's order.
+    pub ops: Vec<RunOp>,
+    /// Every recorded event, in order.
+    pub events: Vec<RunEventView>,
+    /// A virtual cell's physical trace, in the simulator's trace format; empty for a real cell.
+    pub trace: Vec<TraceEvent>,
+    /// The workcell to draw the trace in; `null` without a trace, or when the task model no
+    /// longer loads (`problems` says why).
+    pub cell: Option<CellView>,
+    /// The agents of the trace: the run's robots, then the people the trace names.
+    pub agents: Vec<AgentView>,
+    /// Task operations per agent, from the trace.
+    pub gantt: Vec<GanttBar>,
+    /// Failed dispatches (from the trace) and operations given up (from the events).
+    pub faults: Vec<Fault>,
+    /// Trace lines that could not be read, and why the trace cannot be drawn, in words.
+    pub problems: Vec<String>,
+}
+
+/// An operation of a run as its coordinator last recorded it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "RunOp.ts")]
+pub struct RunOp {
+    pub op: String,
+    pub state: RunOpState,
+    /// The agent it is with, if any.
+    pub by: Option<String>,
+    /// Run time of its last change, seconds.
+    pub t_s: f64,
+}
+
+/// An operation's state as the journal records it (`flexteam_journal::OpState`):
+/// `in_progress` is with another agent and not yet seen executing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[ts(export_to = "RunOpState.ts")]
+pub enum RunOpState {
+    Waiting,
+    Candidate,
+    InProgress,
+    Executing,
+    Done,
+}
+
+/// One event of a real run: recorded in the journal, or streamed by `flexteam run --monitor`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "RunEventView.ts")]
+pub struct RunEventView {
+    /// 1, 2, 3, .. within the run.
+    pub seq: u64,
+    /// Run time, seconds.
+    pub t: f64,
+    /// The robot it is about; `null` for the journal's own events (a resume, a reload).
+    pub robot: Option<String>,
+    /// `started`, `sensed`, `dispatched`, `yielded`, `executed`, `failed`, `completed`,
+    /// `deferred`, `retried`, `gave_up`, `lost`, `paused`, `resumed`, `reloaded`,
+    /// `finished` or `stopped`.
+    pub kind: String,
+    /// The operation it concerns, if any.
+    pub op: Option<String>,
+    /// What happened, in words (without the robot's name).
+    pub text: String,
 }
 
 // ---- errors ---------------------------------------------------------------------------

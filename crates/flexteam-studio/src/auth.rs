@@ -100,12 +100,12 @@ fn same(a: &str, b: &str) -> bool {
 /// (tests, scripts) are on this machine anyway.
 fn loopback_only(headers: &HeaderMap) -> Result<(), ApiError> {
     let host = headers.get(header::HOST).and_then(|v| v.to_str().ok());
-    if let Some(h) = host {
-        if !is_loopback(h) {
-            return Err(ApiError::unauthorized(format!(
-                "requests must be addressed to 127.0.0.1 or localhost, not `{h}`; to serve other machines, start the studio with --token"
-            )));
-        }
+    if let Some(h) = host
+        && !is_loopback(h)
+    {
+        return Err(ApiError::unauthorized(format!(
+            "requests must be addressed to 127.0.0.1 or localhost, not `{h}`; to serve other machines, start the studio with --token"
+        )));
     }
     let origin = headers.get(header::ORIGIN).and_then(|v| v.to_str().ok());
     if let Some(o) = origin {

@@ -1,15 +1,16 @@
 //! flexteam-studio: the studio's HTTP server, `app(state) -> axum::Router`: a JSON API over the same library calls as the `flexteam` CLI, the live-run WebSocket and the embedded web app.
 //!
 //! ```text
-//! let state = AppState::new(Some(Workspace::open(dir)?), token);
+//! let state = AppState::with_journal(Some(Workspace::open(dir)?), token, runs_sqlite);
 //! axum::serve(listener, flexteam_studio::app(state)).await?;
 //! ```
 //!
 //! Invariants: the API never re-implements a check or a simulation (it calls
 //! `flexteam_model::check_source`, `edit::apply`, `derive::from_goal`, `load`,
 //! `flexteam_sim::simulate` and `flexteam_report::timeline_from_trace`); every failure is
-//! an [`ApiError`]; no request reads or writes outside the workspace folder; a save never
-//! loses the previous version; with a token, no request is answered without it.
+//! an [`ApiError`]; no request reads or writes outside the workspace folder (but for
+//! reading the run journal it was given, never creating it); a save never loses the previous
+//! version; with a token, no request is answered without it.
 
 pub mod api;
 mod assets;
@@ -20,6 +21,7 @@ pub mod live;
 pub mod openapi;
 pub mod opstate;
 mod routes;
+pub mod runs;
 pub mod simulate;
 mod wire;
 pub mod workspace;
@@ -32,6 +34,7 @@ pub use workspace::Workspace;
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use flexteam_model::Registry;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The largest request body (and file) the studio accepts: far above any task model a
@@ -39,7 +42,7 @@ use std::sync::Arc;
 pub const MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 
 /// What every handler shares: the workspace (none for a monitor-only server), the token,
-/// the templates and the live runs.
+/// the templates, the live runs and the run journal to list past runs from.
 #[derive(Debug, Clone)]
 pub struct AppState {
     inner: Arc<Inner>,
@@ -51,20 +54,46 @@ struct Inner {
     token: Option<String>,
     registry: Registry,
     live: live::LiveRuns,
+    journal: Option<PathBuf>,
 }
 
 impl AppState {
     /// `workspace: None` serves only the live monitor (`flexteam simulate --monitor`);
     /// `token: Some` makes every request carry it.
     pub fn new(workspace: Option<Workspace>, token: Option<String>) -> AppState {
+        AppState::build(workspace, token, None)
+    }
+
+    /// As [`AppState::new`], and lists and replays the runs of the journal at `journal`
+    /// (`flexteam run`'s SQLite file). The file is only read; while it does not exist there
+    /// are no runs.
+    pub fn with_journal(
+        workspace: Option<Workspace>,
+        token: Option<String>,
+        journal: PathBuf,
+    ) -> AppState {
+        AppState::build(workspace, token, Some(journal))
+    }
+
+    fn build(
+        workspace: Option<Workspace>,
+        token: Option<String>,
+        journal: Option<PathBuf>,
+    ) -> AppState {
         AppState {
             inner: Arc::new(Inner {
                 workspace,
                 token: token.filter(|t| !t.is_empty()),
                 registry: Registry::default(),
                 live: live::LiveRuns::default(),
+                journal,
             }),
         }
+    }
+
+    /// The run journal's path, when one was given.
+    pub fn journal(&self) -> Option<&Path> {
+        self.inner.journal.as_deref()
     }
 
     pub fn workspace(&self) -> Option<&Workspace> {

@@ -8,7 +8,7 @@ use utoipa::OpenApi;
 #[openapi(
     info(
         title = "flexteam studio",
-        description = "The studio's JSON API: files of the workspace, model analysis and structured edits, goal-state derivation, simulation and live runs. Errors are `ErrorBody`. With a token, send `Authorization: Bearer <token>` (or `?token=` on the WebSocket). The WebSocket `/api/live/{id}/ws` sends `LiveMessage` texts.",
+        description = "The studio's JSON API: files of the workspace, model analysis and structured edits, goal-state derivation, simulation, live runs and the past runs of `flexteam run`. Errors are `ErrorBody`. With a token, send `Authorization: Bearer <token>` (or `?token=` on the WebSocket). The WebSocket `/api/live/{id}/ws` sends `LiveMessage` texts.",
     ),
     paths(
         routes::workspace,
@@ -22,13 +22,17 @@ use utoipa::OpenApi;
         routes::live_start,
         routes::live_list,
         routes::live_ws,
+        routes::live_control,
+        routes::runs_list,
+        routes::run_detail,
     ),
     components(schemas(api::LiveMessage, api::ErrorCode)),
     tags(
         (name = "files", description = "The workspace folder's models and scenarios"),
         (name = "models", description = "Checking and editing a model's text"),
         (name = "simulation", description = "Simulated runs"),
-        (name = "live", description = "Runs paced by the wall clock, streamed over a WebSocket"),
+        (name = "live", description = "Runs paced by the wall clock, or real runs as they happen, streamed over a WebSocket"),
+        (name = "runs", description = "Past runs of `flexteam run`, read from its journal"),
     )
 )]
 struct ApiDoc;

@@ -1,4 +1,4 @@
-//! Each operation's state as the live monitor shows it, derived from the trace events and the coordinators' notes alone.
+//! Each operation's state as the live monitor shows it, derived from the trace events and the coordinators' notes alone (or, for a real run, from its `RunEvent`s).
 //!
 //! Every robot's view is replayed the way `flexteam_engine::progress::Progress` keeps it:
 //! I1 starts as the operations without predecessors; a `Completed` note completes an
@@ -8,9 +8,14 @@
 //! human from its first `pick` or `stamp` to its `complete` or `fail`. The state shown is
 //! the strongest that holds: executing, done, assumed in progress (some robot's I2),
 //! candidate (some robot's I1), waiting.
+//!
+//! A real run's events say both: `dispatched`, `executed`, `failed` and `yielded` are what
+//! the robot does, `completed`, `deferred`, `gave_up` and `retried` its coordinator's
+//! notes, so a real run and a simulated one show alike.
 
 use crate::api::{OpState, OpStateKind};
 use flexteam_engine::{Note, Plan};
+use flexteam_protocol::{EventKind, RunEvent};
 use flexteam_trace::{Body, Event, How};
 use std::collections::HashMap;
 
@@ -122,57 +127,127 @@ impl Tracker {
         out
     }
 
+    /// A trace event: what an agent physically does.
     pub fn apply_event(&mut self, e: &Event) {
-        let op_of = |op: &str| self.index.get(op).copied();
         match &e.body {
-            Body::Dispatch { agent, op } => {
-                if let Some(i) = op_of(op) {
-                    self.executing[i] = Some(agent.clone());
-                }
-            }
+            Body::Dispatch { agent, op } => self.start(agent, op),
+            // A human starts with its first physical step (a robot already dispatched).
             Body::Pick { agent, op, .. } | Body::Stamp { agent, op, .. } => {
-                // A human starts with its first physical step (a robot already dispatched).
-                if let Some(i) = op_of(op) {
-                    if self.executing[i].is_none() {
-                        self.executing[i] = Some(agent.clone());
-                    }
-                }
+                self.step(agent, op);
             }
-            Body::Fail { agent, op, .. } => {
-                if let Some(i) = op_of(op) {
-                    if self.executing[i].as_ref() == Some(agent) {
-                        self.executing[i] = None;
-                    }
-                }
-            }
-            Body::Complete { agent, op, how } => {
-                let Some(i) = op_of(op) else { return };
-                match how {
-                    How::Executed => {
-                        if self.executing[i].as_ref() == Some(agent) {
-                            self.executing[i] = None;
-                        }
-                        self.done[i] = Some(Some(agent.clone()));
-                    }
-                    How::Observed => {
-                        if self.done[i].is_none() {
-                            self.done[i] = Some(None);
-                        }
-                    }
-                }
-            }
+            Body::Fail { agent, op, .. } => self.stop(agent, op),
+            Body::Complete { agent, op, how } => match how {
+                How::Executed => self.executed(agent, op),
+                How::Observed => self.observed(op),
+            },
             _ => {}
         }
     }
 
+    /// A coordinator's note about its own robot's view (I1, I2, completions).
     pub fn apply_note(&mut self, agent: &str, note: &Note) {
-        let Some(&r) = self.robot_index.get(agent) else {
+        let id = |op: usize| self.ids.get(op).cloned();
+        let (change, op) = match note {
+            Note::Completed { op, .. } => (ViewChange::Complete, id(*op)),
+            Note::Deferred { op, .. } | Note::GaveUp { op, .. } => (ViewChange::Defer, id(*op)),
+            Note::Retried { op, .. } => (ViewChange::Retry, id(*op)),
+        };
+        if let Some(op) = op {
+            self.view(agent, &op, change);
+        }
+    }
+
+    /// An event of a real run (`flexteam run`), which carries both what the robot does and
+    /// what its coordinator decided: one robot's words for both the trace and the notes.
+    pub fn apply_run_event(&mut self, e: &RunEvent) {
+        let robot = e.robot.as_str();
+        match &e.event {
+            EventKind::Dispatched { op } => self.start(robot, op),
+            EventKind::Executed { op } => self.executed(robot, op),
+            EventKind::Failed { op, .. } => self.stop(robot, op),
+            EventKind::Completed { op, how } => {
+                if how == "executed" {
+                    self.executed(robot, op);
+                } else {
+                    self.observed(op);
+                }
+                self.view(robot, op, ViewChange::Complete);
+            }
+            EventKind::Deferred { op } | EventKind::GaveUp { op, .. } => {
+                self.view(robot, op, ViewChange::Defer);
+            }
+            EventKind::Retried { op } => self.view(robot, op, ViewChange::Retry),
+            // Another robot claimed it first; that robot's own `dispatched` says so, and
+            // this one's coordinator notes the deferral.
+            EventKind::Yielded { op, .. } => self.stop(robot, op),
+            // A lost hardware agent still has the operation in flight: it stays executing.
+            EventKind::Started { .. }
+            | EventKind::Sensed { .. }
+            | EventKind::Lost { .. }
+            | EventKind::Paused
+            | EventKind::Resumed
+            | EventKind::Reloaded { .. }
+            | EventKind::Finished
+            | EventKind::Stopped => {}
+        }
+    }
+
+    fn index_of(&self, op: &str) -> Option<usize> {
+        self.index.get(op).copied()
+    }
+
+    /// `agent` begins executing `op` (a robot's dispatch).
+    fn start(&mut self, agent: &str, op: &str) {
+        if let Some(i) = self.index_of(op) {
+            self.executing[i] = Some(agent.to_string());
+        }
+    }
+
+    /// A physical step of `op` by `agent`: it executes `op` unless someone already does.
+    fn step(&mut self, agent: &str, op: &str) {
+        if let Some(i) = self.index_of(op)
+            && self.executing[i].is_none()
+        {
+            self.executing[i] = Some(agent.to_string());
+        }
+    }
+
+    /// `agent` no longer executes `op` (it failed, or left it to another).
+    fn stop(&mut self, agent: &str, op: &str) {
+        if let Some(i) = self.index_of(op)
+            && self.executing[i].as_deref() == Some(agent)
+        {
+            self.executing[i] = None;
+        }
+    }
+
+    /// `agent` carried `op` out.
+    fn executed(&mut self, agent: &str, op: &str) {
+        if let Some(i) = self.index_of(op) {
+            if self.executing[i].as_deref() == Some(agent) {
+                self.executing[i] = None;
+            }
+            self.done[i] = Some(Some(agent.to_string()));
+        }
+    }
+
+    /// A robot saw `op` done; who did it stays as known.
+    fn observed(&mut self, op: &str) {
+        if let Some(i) = self.index_of(op)
+            && self.done[i].is_none()
+        {
+            self.done[i] = Some(None);
+        }
+    }
+
+    /// Changes robot `agent`'s view of `op` as `engine::progress::Progress` does.
+    fn view(&mut self, agent: &str, op: &str, change: ViewChange) {
+        let (Some(&r), Some(op)) = (self.robot_index.get(agent), self.index_of(op)) else {
             return;
         };
-        let n = self.ids.len();
         let view = &mut self.views[r];
-        match *note {
-            Note::Completed { op, .. } if op < n => {
+        match change {
+            ViewChange::Complete => {
                 if view.completed[op] {
                     return;
                 }
@@ -186,15 +261,25 @@ impl Tracker {
                     }
                 }
             }
-            Note::Deferred { op, .. } | Note::GaveUp { op, .. } if op < n => {
+            ViewChange::Defer => {
                 view.i1[op] = false;
                 view.i2[op] = true;
             }
-            Note::Retried { op, .. } if op < n => {
+            ViewChange::Retry => {
                 view.i2[op] = false;
                 view.i1[op] = true;
             }
-            _ => {}
         }
     }
+}
+
+/// What a note does to one robot's view.
+#[derive(Debug, Clone, Copy)]
+enum ViewChange {
+    /// Done: out of I1 and I2, and each successor whose predecessors are all done into I1.
+    Complete,
+    /// Into I2: assumed in progress by another agent.
+    Defer,
+    /// Out of I2, back into I1.
+    Retry,
 }

@@ -1,11 +1,12 @@
-//! The endpoints: each a few lines over `document`, `workspace`, `simulate` and `live`, with the file work and the computing moved off the async threads.
+//! The endpoints: each a few lines over `document`, `workspace`, `simulate`, `live` and `runs`, with the file work and the computing moved off the async threads.
 
 use crate::api::{
     AnalyzeRequest, DeriveRequest, DeriveResponse, Document, EditRequest, EditView, ErrorBody,
-    LiveRequest, LiveRunInfo, LiveStarted, NewFile, ParamInfo, ParamKind, SaveRequest, Saved,
-    SimRequest, SimResult, Starter, TemplateInfo, Workspace,
+    LiveCommand, LiveControlRequest, LiveControlSent, LiveRequest, LiveRunInfo, LiveStarted,
+    NewFile, ParamInfo, ParamKind, RunDetail, RunInfo, SaveRequest, Saved, SimRequest, SimResult,
+    Starter, TemplateInfo, Workspace,
 };
-use crate::{ApiError, AppState, assets, document, live, openapi, simulate};
+use crate::{ApiError, AppState, assets, document, live, openapi, runs, simulate};
 use axum::Json;
 use axum::Router;
 use axum::extract::rejection::{JsonRejection, PathRejection};
@@ -27,6 +28,9 @@ pub fn router() -> Router<AppState> {
         .route("/api/simulate", post(simulate_run))
         .route("/api/live", post(live_start).get(live_list))
         .route("/api/live/{id}/ws", get(live_ws))
+        .route("/api/live/{id}/control", post(live_control))
+        .route("/api/runs", get(runs_list))
+        .route("/api/runs/{id}", get(run_detail))
         .route("/api/openapi.json", get(openapi_json))
         .route("/api", any(no_such_endpoint))
         .route("/api/{*rest}", any(no_such_endpoint))
@@ -343,9 +347,7 @@ pub async fn live_ws(
     ws: Result<WebSocketUpgrade, axum::extract::ws::rejection::WebSocketUpgradeRejection>,
 ) -> Result<Response, ApiError> {
     let Path(id) = id?;
-    let run = state.live().get(&id).ok_or_else(|| {
-        ApiError::not_found(format!("no live run `{id}` (it may have ended long ago)"))
-    })?;
+    let run = live_run(&state, &id)?;
     let ws = ws.map_err(|e| {
         ApiError::bad_request(format!(
             "{}: connect with a WebSocket client",
@@ -353,6 +355,123 @@ pub async fn live_ws(
         ))
     })?;
     Ok(ws.on_upgrade(move |socket| stream(socket, run)))
+}
+
+fn live_run(state: &AppState, id: &str) -> Result<std::sync::Arc<live::LiveRun>, ApiError> {
+    state.live().get(id).ok_or_else(|| {
+        ApiError::not_found(format!("no live run `{id}` (it may have ended long ago)"))
+    })
+}
+
+#[utoipa::path(post, path = "/api/live/{id}/control", tag = "live", request_body = LiveControlRequest,
+    params(("id" = String, Path, description = "A real run's, from `GET /api/live`")),
+    responses((status = 200, body = LiveControlSent), (status = 400, body = ErrorBody),
+        (status = 404, body = ErrorBody),
+        (status = 409, body = ErrorBody, description = "A simulated run, or a finished one: no controls"),
+        (status = 422, body = ErrorBody, description = "The model to reload is invalid; nothing was sent")))]
+pub async fn live_control(
+    State(state): State<AppState>,
+    id: Result<Path<String>, PathRejection>,
+    body: Result<Json<LiveControlRequest>, JsonRejection>,
+) -> Result<Json<LiveControlSent>, ApiError> {
+    let Path(id) = id?;
+    let Json(req) = body?;
+    let run = live_run(&state, &id)?;
+    // Before any file is read: a run without controls is refused as such.
+    run.check_controllable()?;
+    let request = match req.command {
+        LiveCommand::Pause => live::ControlRequest::Pause,
+        LiveCommand::Resume => live::ControlRequest::Resume,
+        LiveCommand::Stop => live::ControlRequest::Stop,
+        LiveCommand::Reload => {
+            let state = state.clone();
+            let run = run.clone();
+            let (name, xml) = blocking(move || reload_source(&state, &run, req.file)).await?;
+            live::ControlRequest::Reload { name, xml }
+        }
+    };
+    let task = match &request {
+        live::ControlRequest::Reload { name, .. } => Some(name.clone()),
+        _ => None,
+    };
+    run.control(request)?;
+    Ok(Json(LiveControlSent {
+        command: req.command,
+        task,
+    }))
+}
+
+/// The model a `reload` continues with, checked: a workspace file, or the run's own task
+/// file read again. An invalid one is refused with its errors and never reaches the run.
+fn reload_source(
+    state: &AppState,
+    run: &live::LiveRun,
+    file: Option<String>,
+) -> Result<(String, String), ApiError> {
+    let (name, text) = match file {
+        Some(path) => {
+            let ws = state.files()?;
+            let file = ws.resolve(&path)?;
+            if file.kind != crate::api::FileKind::Model {
+                return Err(ApiError::bad_request(format!(
+                    "`{}` is a scenario; a run continues with a task model (`*.xml`)",
+                    file.rel
+                )));
+            }
+            let text = ws.read(&file)?;
+            (file.rel, text)
+        }
+        None => {
+            let path = run.task_file().ok_or_else(|| {
+                ApiError::bad_request(
+                    "this run has no task file to read again: choose a model of the workspace (`file`)",
+                )
+            })?;
+            let text = std::fs::read_to_string(&path).map_err(|e| ApiError::io(&run.task, &e))?;
+            // The name the run was started under, as `flexteam control reload` would give it.
+            (run.task.clone(), text)
+        }
+    };
+    let report = flexteam_model::check_source(&text, state.registry());
+    if !report.is_valid() {
+        let errors: Vec<String> = report
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| format!("line {}: {}", d.line, d.message))
+            .collect();
+        let said = if errors.is_empty() {
+            "it cannot be read as a task model".to_string()
+        } else {
+            errors.join("; ")
+        };
+        return Err(ApiError::invalid_model(format!(
+            "`{name}` is not a valid model, so the run keeps its own; nothing was sent. {said}"
+        )));
+    }
+    Ok((name, text))
+}
+
+#[utoipa::path(get, path = "/api/runs", tag = "runs",
+    responses((status = 200, body = Vec<RunInfo>, description = "Newest first; empty while there is no run journal"),
+        (status = 500, body = ErrorBody)))]
+pub async fn runs_list(State(state): State<AppState>) -> Result<Json<Vec<RunInfo>>, ApiError> {
+    let journal = state.journal().map(std::path::Path::to_path_buf);
+    blocking(move || runs::list(journal.as_deref()).map(Json)).await
+}
+
+#[utoipa::path(get, path = "/api/runs/{id}", tag = "runs",
+    params(("id" = i64, Path, description = "From `GET /api/runs`")),
+    responses((status = 200, body = RunDetail), (status = 400, body = ErrorBody),
+        (status = 404, body = ErrorBody), (status = 500, body = ErrorBody)))]
+pub async fn run_detail(
+    State(state): State<AppState>,
+    id: Result<Path<String>, PathRejection>,
+) -> Result<Json<RunDetail>, ApiError> {
+    let Path(id) = id?;
+    let journal = state.journal().map(std::path::Path::to_path_buf);
+    let registry = state.registry().clone();
+    blocking(move || runs::detail(journal.as_deref(), &id, &registry).map(Json)).await
 }
 
 /// Sends the run's messages as they come, until `end` or the client leaves.

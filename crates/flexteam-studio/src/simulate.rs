@@ -121,39 +121,61 @@ pub fn agents(scenario: &Scenario) -> Vec<AgentView> {
 }
 
 pub fn sim_result(ran: &Ran, registry: &Registry) -> SimResult {
-    let task = &ran.prepared.model.task;
-    let camera = &ran.prepared.cell.camera;
-    let timeline = flexteam_report::timeline_from_trace(&ran.events);
     SimResult {
         report: (&ran.result.report).into(),
         trace: ran.events.iter().cloned().map(TraceEvent::from).collect(),
-        cell: CellView {
-            positions: document::positions(task),
-            robots: document::robots(task),
-            object_types: document::object_types(task),
-            objects: document::objects(task),
-            initial: document::initial_stacks(task),
-            goal: document::goal_stacks(task, registry),
-            camera: CameraView {
-                width_m: f64::from(camera.width()) * camera.metres_per_pixel(),
-                height_m: f64::from(camera.height()) * camera.metres_per_pixel(),
-            },
-        },
+        cell: cell_view(&ran.prepared.model, &ran.prepared.cell, registry),
         agents: agents(&ran.prepared.scenario),
-        gantt: timeline
-            .activities
-            .iter()
-            .filter(|a| a.kind.is_task())
-            .map(|a| GanttBar {
-                agent: a.agent.clone(),
-                op: a.label.clone(),
-                start_s: a.start,
-                end_s: a.end,
-                failed: a.failed,
-            })
-            .collect(),
+        gantt: gantt(&ran.events),
         faults: faults(ran),
     }
+}
+
+/// The workcell of a model as the replay draws it.
+pub fn cell_view(model: &ValidModel, cell: &Cell, registry: &Registry) -> CellView {
+    let task = &model.task;
+    let camera = &cell.camera;
+    CellView {
+        positions: document::positions(task),
+        robots: document::robots(task),
+        object_types: document::object_types(task),
+        objects: document::objects(task),
+        initial: document::initial_stacks(task),
+        goal: document::goal_stacks(task, registry),
+        camera: CameraView {
+            width_m: f64::from(camera.width()) * camera.metres_per_pixel(),
+            height_m: f64::from(camera.height()) * camera.metres_per_pixel(),
+        },
+    }
+}
+
+/// The task operations of a trace per agent, as `flexteam_report` times them.
+pub fn gantt(events: &[flexteam_trace::Event]) -> Vec<GanttBar> {
+    flexteam_report::timeline_from_trace(events)
+        .activities
+        .iter()
+        .filter(|a| a.kind.is_task())
+        .map(|a| GanttBar {
+            agent: a.agent.clone(),
+            op: a.label.clone(),
+            start_s: a.start,
+            end_s: a.end,
+            failed: a.failed,
+        })
+        .collect()
+}
+
+/// Each `fail` of a trace as a fault of its operation.
+pub fn failed_dispatches(events: &[flexteam_trace::Event]) -> impl Iterator<Item = Fault> + '_ {
+    events.iter().filter_map(|e| match &e.body {
+        flexteam_trace::Body::Fail { agent, op, reason } => Some(Fault {
+            op: Some(op.clone()),
+            kind: FaultKind::FailedDispatch,
+            t_s: e.t,
+            message: format!("{agent}'s dispatch of `{op}` failed: {reason}"),
+        }),
+        _ => None,
+    })
 }
 
 /// What went wrong, on the operation it concerns, in time order.
@@ -190,21 +212,15 @@ fn faults(ran: &Ran) -> Vec<Fault> {
             });
         }
     }
-    let mut done: HashSet<&str> = HashSet::new();
-    for e in &ran.events {
-        match &e.body {
-            flexteam_trace::Body::Fail { agent, op, reason } => out.push(Fault {
-                op: Some(op.clone()),
-                kind: FaultKind::FailedDispatch,
-                t_s: e.t,
-                message: format!("{agent}'s dispatch of `{op}` failed: {reason}"),
-            }),
-            flexteam_trace::Body::Complete { op, .. } => {
-                done.insert(op);
-            }
-            _ => {}
-        }
-    }
+    out.extend(failed_dispatches(&ran.events));
+    let done: HashSet<&str> = ran
+        .events
+        .iter()
+        .filter_map(|e| match &e.body {
+            flexteam_trace::Body::Complete { op, .. } => Some(op.as_str()),
+            _ => None,
+        })
+        .collect();
     for g in &ran.result.gave_up {
         out.push(Fault {
             op: Some(g.op.clone()),

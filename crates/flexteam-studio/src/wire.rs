@@ -1,9 +1,10 @@
 //! Conversions between the libraries' types and their API mirrors (`api.rs`), each an exhaustive match or a destructuring without `..`, so the compiler catches a mirror that fell behind.
 
 use crate::api::{
-    EditView, GoalStackView, HowView, RobotTimeView, RunReportView, SeenView, TablePoint,
-    TraceBody, TraceEvent,
+    EditView, GoalStackView, HowView, RobotTimeView, RunInfo, RunOpState, RunReportView, RunStatus,
+    SeenView, TablePoint, TraceBody, TraceEvent,
 };
+use flexteam_journal::{OpState, RunSummary};
 use flexteam_model::derive::GoalStack;
 use flexteam_model::edit::Edit;
 use flexteam_sim::RunReport;
@@ -202,5 +203,63 @@ impl From<GoalStack> for GoalStackView {
     fn from(g: GoalStack) -> Self {
         let GoalStack { position, stack } = g;
         GoalStackView { position, stack }
+    }
+}
+
+impl From<&RunSummary> for RunInfo {
+    fn from(s: &RunSummary) -> Self {
+        let RunSummary {
+            id,
+            task_name,
+            task_digest,
+            cell,
+            robots,
+            strategy,
+            status,
+            started_unix_ms,
+            ended_unix_ms,
+            events,
+            ops_done,
+            ops_total,
+            resumes,
+        } = s;
+        RunInfo {
+            id: id.0,
+            task: task_name.clone(),
+            task_digest: task_digest.clone(),
+            cell: cell.clone(),
+            robots: robots.clone(),
+            strategy: strategy.clone(),
+            status: (*status).into(),
+            started_unix_ms: *started_unix_ms,
+            ended_unix_ms: *ended_unix_ms,
+            events: *events,
+            ops_done: *ops_done,
+            ops_total: *ops_total,
+            resumes: *resumes,
+        }
+    }
+}
+
+impl From<flexteam_journal::RunStatus> for RunStatus {
+    fn from(s: flexteam_journal::RunStatus) -> Self {
+        match s {
+            flexteam_journal::RunStatus::Running => RunStatus::Running,
+            flexteam_journal::RunStatus::Completed => RunStatus::Completed,
+            flexteam_journal::RunStatus::Stopped => RunStatus::Stopped,
+            flexteam_journal::RunStatus::Failed => RunStatus::Failed,
+        }
+    }
+}
+
+impl From<OpState> for RunOpState {
+    fn from(s: OpState) -> Self {
+        match s {
+            OpState::Waiting => RunOpState::Waiting,
+            OpState::Candidate => RunOpState::Candidate,
+            OpState::InProgress => RunOpState::InProgress,
+            OpState::Executing => RunOpState::Executing,
+            OpState::Done => RunOpState::Done,
+        }
     }
 }

@@ -31,7 +31,7 @@ fn replay(messages: &[live::Timed]) -> Vec<HashMap<String, (OpStateKind, Option<
     for m in messages {
         let ops = match &m.message {
             LiveMessage::Hello { ops, .. } | LiveMessage::Event { ops, .. } => ops.clone(),
-            LiveMessage::End { .. } => Vec::new(),
+            _ => Vec::new(),
         };
         for o in ops {
             now.insert(o.op.clone(), (o.state, o.by.clone()));

@@ -23,6 +23,10 @@ fn export_all(dir: &Path) -> Result<(), ts_rs::ExportError> {
     api::LiveStarted::export_all(&cfg)?;
     api::LiveRunInfo::export_all(&cfg)?;
     api::LiveMessage::export_all(&cfg)?;
+    api::LiveControlRequest::export_all(&cfg)?;
+    api::LiveControlSent::export_all(&cfg)?;
+    api::RunInfo::export_all(&cfg)?;
+    api::RunDetail::export_all(&cfg)?;
     api::ErrorBody::export_all(&cfg)?;
     Ok(())
 }

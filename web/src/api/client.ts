@@ -3,8 +3,12 @@ import type {
   Document,
   Edit,
   GoalStack,
+  LiveCommand,
+  LiveControlSent,
   LiveMessage,
   LiveRunInfo,
+  RunDetail,
+  RunInfo,
   Saved,
   SimRequest,
   SimResult,
@@ -128,6 +132,17 @@ export class Client {
   }
   liveRuns(): Promise<LiveRunInfo[]> {
     return this.request('GET', '/api/live');
+  }
+  /** Pause, resume, stop or reload a real run; `file`: the workspace model to reload with. */
+  controlLive(id: string, command: LiveCommand, file: string | null = null): Promise<LiveControlSent> {
+    return this.request('POST', `/api/live/${encodeURIComponent(id)}/control`, { command, file });
+  }
+  /** The past runs of `flexteam run`, newest first. */
+  runs(): Promise<RunInfo[]> {
+    return this.request('GET', '/api/runs');
+  }
+  run(id: number): Promise<RunDetail> {
+    return this.request('GET', `/api/runs/${encodeURIComponent(String(id))}`);
   }
 
   /** The WebSocket URL of a live run, on the page's origin unless a base was given. */

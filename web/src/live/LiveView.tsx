@@ -1,10 +1,10 @@
-//! The live monitor: a run as it happens over a WebSocket, each operation's state and who
-//! has it, and the event log beside it.
+//! The live monitor: a run as it happens over a WebSocket (a paced simulation, or a real run
+//! of `flexteam run --monitor`), each operation's state and who has it, and the event log.
 import { useCallback, useEffect, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
-import type { LiveRunInfo, OpStateKind } from '../api/types';
+import type { LiveCommand, LiveRunInfo, OpStateKind } from '../api/types';
 import { applyLive, emptyLive, STATE_LABEL, type LiveState } from './state';
-import { describeEvent } from '../sim/describe';
+import { controlButtons, phaseText, type ControlInput } from './controls';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
 
@@ -18,6 +18,8 @@ export function LiveView() {
   const [strategy, setStrategy] = useState('memory');
   const [speed, setSpeed] = useState(2);
   const logRef = useRef<HTMLOListElement>(null);
+  const [pending, setPending] = useState<LiveCommand | null>(null);
+  const [reloadFile, setReloadFile] = useState<string>('');
 
   const refresh = useCallback(async () => {
     try {
@@ -49,7 +51,7 @@ export function LiveView() {
     const close = api.follow(
       following,
       (m) => {
-        setStatus(m.type === 'end' ? 'finished' : 'live');
+        setStatus(m.type === 'end' || m.type === 'run_end' ? 'finished' : 'live');
         setLive((cur) => applyLive(cur, m));
       },
       (reason) => setStatus(reason ? `disconnected: ${reason}` : 'finished'),
@@ -70,6 +72,33 @@ export function LiveView() {
       void refresh();
     } catch (e) {
       s.notify({ kind: 'error', text: `The live run did not start: ${e instanceof ApiError ? e.message : String(e)}` });
+    }
+  };
+
+  const info = runs.find((r) => r.id === following);
+  const hasFiles = s.workspace?.has_files !== false;
+  const models = (s.workspace?.files ?? []).filter((f) => f.kind === 'model').map((f) => f.path);
+  const chosen = reloadFile || (s.doc?.path && models.includes(s.doc.path) ? s.doc.path : models[0]) || '';
+  const control: ControlInput = {
+    controllable: !!info?.real && info.controls,
+    ended: live.runEnd !== null,
+    phase: live.phase,
+    pending,
+    reloadReady: !hasFiles || chosen !== '',
+  };
+  const enabled = controlButtons(control);
+
+  const send = async (command: LiveCommand) => {
+    if (!following) return;
+    setPending(command);
+    try {
+      const sent = await api.controlLive(following, command, command === 'reload' && hasFiles ? chosen : null);
+      s.notify({ kind: 'info', text: sent.task ? `The run continues with ${sent.task} once its robots take it.` : `${command} sent; the run's events show when the robots obey.` });
+    } catch (e) {
+      s.notify({ kind: 'error', text: `${command} was not sent: ${e instanceof ApiError ? e.message : String(e)}` });
+    } finally {
+      setPending(null);
+      void refresh();
     }
   };
 
@@ -117,7 +146,7 @@ export function LiveView() {
             <option value="">— choose a run —</option>
             {runs.map((r) => (
               <option key={r.id} value={r.id}>
-                {r.task} · {r.id} · {r.state} ({r.sent}/{r.events})
+                {r.task} · {r.id} · {r.real ? 'real run' : 'simulation'} · {r.state} ({r.real ? r.events : `${r.sent}/${r.events}`})
               </option>
             ))}
           </select>
@@ -126,6 +155,41 @@ export function LiveView() {
           {status}
         </span>
       </div>
+      {following && info?.real && (
+        <div className="live-bar live-controls" data-testid="live-controls">
+          <span className="muted" data-testid="live-phase">
+            {info.controls || live.runEnd ? phaseText(control) : 'this run takes no commands'}
+          </span>
+          <button type="button" data-testid="live-pause" disabled={!enabled.pause} onClick={() => void send('pause')}>
+            ⏸ Pause
+          </button>
+          <button type="button" data-testid="live-resume" disabled={!enabled.resume} onClick={() => void send('resume')}>
+            ▶ Resume
+          </button>
+          <button type="button" data-testid="live-stop" disabled={!enabled.stop} onClick={() => void send('stop')}>
+            ■ Stop
+          </button>
+          {hasFiles && (
+            <label>
+              model
+              <select data-testid="live-reload-file" value={chosen} onChange={(e) => setReloadFile(e.target.value)}>
+                {models.map((m) => (
+                  <option key={m}>{m}</option>
+                ))}
+              </select>
+            </label>
+          )}
+          <button
+            type="button"
+            data-testid="live-reload"
+            disabled={!enabled.reload}
+            title={hasFiles ? 'The run continues with the chosen model; what is done stays done' : "The run's task file is read again from disk"}
+            onClick={() => void send('reload')}
+          >
+            ↻ Continue with {hasFiles ? 'this model' : 'the edited task file'}
+          </button>
+        </div>
+      )}
       {following ? (
         <div className="live-body">
           <section className="live-ops">
@@ -153,13 +217,19 @@ export function LiveView() {
                 {live.report.completed ? `Completed in ${live.report.makespan_s.toFixed(1)} s.` : `Ended at ${live.report.makespan_s.toFixed(1)} s without completing.`}
               </p>
             )}
+            {live.runEnd && (
+              <p className={live.runEnd.status === 'completed' ? 'goal-ok' : 'goal-bad'} data-testid="live-end" data-status={live.runEnd.status ?? 'unknown'}>
+                {live.runEnd.status ? `${live.runEnd.status[0].toUpperCase()}${live.runEnd.status.slice(1)}: ` : ''}
+                {live.runEnd.message}.
+              </p>
+            )}
           </section>
           <section className="live-log">
             <h3>Events</h3>
             <ol ref={logRef} data-testid="live-log">
               {live.log.map((e, i) => (
                 <li key={i} className={`ev ${e.kind}`}>
-                  <span className="muted">{e.t.toFixed(2)} s</span> {describeEvent(e)}
+                  <span className="muted">{e.t.toFixed(2)} s</span> {e.text}
                 </li>
               ))}
             </ol>

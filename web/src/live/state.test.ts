@@ -27,10 +27,28 @@ describe('live state', () => {
     });
     expect(s.ops.get('a')).toEqual(op('a', 'executing', 'robot-1'));
     expect(s.ops.get('b')!.state).toBe('waiting');
-    expect(s.log).toHaveLength(1);
+    expect(s.log).toEqual([{ t: 1, kind: 'dispatch', text: 'robot-1 starts a' }]);
     const report = { completed: true, makespan_s: 3 } as RunReport;
     s = applyLive(s, { type: 'end', report });
     expect(s.report).toBe(report);
+  });
+
+  it('follows a real run: its events in words with the robot, then how it ended', () => {
+    let s = applyLive(emptyLive(), { type: 'hello', task: 't', agents: [], ops: [op('a', 'candidate')] });
+    s = applyLive(s, {
+      type: 'run_event',
+      event: { seq: 1, t: 2.5, robot: 'robot-2', kind: 'dispatched', op: 'a', text: 'dispatched a' },
+      ops: [op('a', 'executing', 'robot-2')],
+    });
+    expect(s.ops.get('a')!.by).toBe('robot-2');
+    expect(s.log).toEqual([{ t: 2.5, kind: 'dispatched', text: 'robot-2 dispatched a' }]);
+    expect(s.runEnd).toBeNull();
+    s = applyLive(s, { type: 'run_end', status: null, message: 'the process stopped' });
+    expect(s.runEnd).toEqual({ status: null, message: 'the process stopped' });
+    // A new hello (a reconnect) starts over.
+    s = applyLive(s, { type: 'hello', task: 't', agents: [], ops: [] });
+    expect(s.runEnd).toBeNull();
+    expect(s.log).toEqual([]);
   });
 
   it('keeps the log bounded', () => {

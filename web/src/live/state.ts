@@ -1,5 +1,7 @@
-//! The live monitor's state, folded from the WebSocket's messages.
-import type { AgentView, LiveMessage, OpState, OpStateKind, RunReport, TraceEvent } from '../api/types';
+//! The live monitor's state, folded from the WebSocket's messages: a simulated run's trace
+//! events or a real run's events (`flexteam run --monitor`), told alike in its log.
+import type { AgentView, LiveMessage, OpState, OpStateKind, RunReport, RunStatus } from '../api/types';
+import { describeEvent } from '../sim/describe';
 
 /** The most log lines kept: a long run must not grow the page without bound. */
 const LOG_LIMIT = 400;
@@ -12,41 +14,83 @@ export const STATE_LABEL: Record<OpStateKind, string> = {
   done: 'done',
 };
 
+/** One line of the monitor's event log. */
+export interface LogLine {
+  t: number;
+  /** The event's kind (`dispatch`, `pick`, … for a simulation; `dispatched`, … for a real run). */
+  kind: string;
+  text: string;
+}
+
+/** How a real run ended; `status` null when its process stopped before its robots finished. */
+export interface RunEnd {
+  status: RunStatus | null;
+  message: string;
+}
+
+/** Where a real run stands as its robots last said: `paused`, `resumed` (running) or `stopped`. */
+export type RunPhase = 'running' | 'paused' | 'stopped';
+
 export interface LiveState {
   task: string;
   agents: AgentView[];
   order: string[];
   ops: Map<string, OpState>;
-  log: TraceEvent[];
+  log: LogLine[];
+  /** The end of a simulated run. */
   report: RunReport | null;
+  /** The end of a real run. */
+  runEnd: RunEnd | null;
+  /** A real run's phase, from its `paused`, `resumed` and `stopped` events. */
+  phase: RunPhase;
 }
 
 export function emptyLive(): LiveState {
-  return { task: '', agents: [], order: [], ops: new Map(), log: [], report: null };
+  return { task: '', agents: [], order: [], ops: new Map(), log: [], report: null, runEnd: null, phase: 'running' };
+}
+
+function withEvent(s: LiveState, changed: readonly OpState[], line: LogLine): LiveState {
+  const ops = new Map(s.ops);
+  const order = [...s.order];
+  for (const o of changed) {
+    if (!ops.has(o.op)) order.push(o.op);
+    ops.set(o.op, o);
+  }
+  const log = [...s.log, line];
+  if (log.length > LOG_LIMIT) log.splice(0, log.length - LOG_LIMIT);
+  return { ...s, ops, order, log };
 }
 
 /** The monitor's state after one message. */
 export function applyLive(s: LiveState, m: LiveMessage): LiveState {
-  if (m.type === 'hello') {
-    return {
-      task: m.task,
-      agents: m.agents,
-      order: m.ops.map((o) => o.op),
-      ops: new Map(m.ops.map((o) => [o.op, o] as const)),
-      log: [],
-      report: null,
-    };
-  }
-  if (m.type === 'event') {
-    const ops = new Map(s.ops);
-    const order = [...s.order];
-    for (const o of m.ops) {
-      if (!ops.has(o.op)) order.push(o.op);
-      ops.set(o.op, o);
+  switch (m.type) {
+    case 'hello':
+      return {
+        ...emptyLive(),
+        task: m.task,
+        agents: m.agents,
+        order: m.ops.map((o) => o.op),
+        ops: new Map(m.ops.map((o) => [o.op, o] as const)),
+      };
+    case 'event':
+      return withEvent(s, m.ops, { t: m.event.t, kind: m.event.kind, text: describeEvent(m.event) });
+    case 'run_event': {
+      const e = m.event;
+      const next = withEvent(s, m.ops, { t: e.t, kind: e.kind, text: e.robot ? `${e.robot} ${e.text}` : e.text });
+      return { ...next, phase: phaseAfter(s.phase, e.kind) };
     }
-    const log = [...s.log, m.event];
-    if (log.length > LOG_LIMIT) log.splice(0, log.length - LOG_LIMIT);
-    return { ...s, ops, order, log };
+    case 'end':
+      return { ...s, report: m.report };
+    case 'run_end':
+      return { ...s, runEnd: { status: m.status, message: m.message } };
   }
-  return { ...s, report: m.report };
+}
+
+/** A stop is final; otherwise the last robot to pause or resume says the phase. */
+function phaseAfter(phase: RunPhase, kind: string): RunPhase {
+  if (phase === 'stopped') return phase;
+  if (kind === 'stopped') return 'stopped';
+  if (kind === 'paused') return 'paused';
+  if (kind === 'resumed') return 'running';
+  return phase;
 }

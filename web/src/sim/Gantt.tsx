@@ -1,14 +1,13 @@
 //! The Gantt chart of a run: one row per agent, operations as bars, pictures as ticks,
 //! faults as markers, and the replay's time as a cursor that can be dragged.
 import { useMemo, useRef, type PointerEvent as ReactPointerEvent } from 'react';
-import type { SimResult } from '../api/types';
 import { ganttModel } from './gantt';
 
 const ROW_H = 30;
 const LABEL_W = 110;
 const AXIS_H = 22;
 
-export function Gantt({ result, t, onSeek }: { result: SimResult; t: number; onSeek: (t: number) => void }) {
+export function Gantt({ result, t, onSeek }: { result: Parameters<typeof ganttModel>[0]; t: number; onSeek: (t: number) => void }) {
   const model = useMemo(() => ganttModel(result), [result]);
   const svg = useRef<SVGSVGElement>(null);
   const width = 1000;

@@ -1,7 +1,8 @@
 //! The simulation view: run form, animated replay of the trace, Gantt chart, metrics, faults.
+//! The player also replays past runs of a virtual cell (the runs page).
 import { useEffect, useMemo, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
-import type { SimResult } from '../api/types';
+import type { RunReport, SimResult } from '../api/types';
 import { CellDrawing, stackPieces, type AgentMark, type CameraMark, type Piece, type SeenMark } from '../cell/CellDrawing';
 import { viewBoxFor, type Pt } from '../cell/geometry';
 import { useStudio } from '../studio';
@@ -69,8 +70,10 @@ function overlays(replay: Replay, frame: Frame): { agents: AgentMark[]; cameras:
   return { agents, cameras, seen };
 }
 
-function Metrics({ result }: { result: SimResult }) {
-  const r = result.report;
+/** What the player replays: a simulation's result, or a past run's trace (which has no RUN report). */
+export type Replayable = Omit<SimResult, 'report'> & { report: RunReport | null };
+
+function Metrics({ report: r }: { report: RunReport }) {
   const rows: [string, string][] = [
     ['outcome', r.completed ? `completed in ${r.makespan_s.toFixed(1)} s` : r.stalled ? `stalled at ${r.makespan_s.toFixed(1)} s` : `not completed at ${r.makespan_s.toFixed(1)} s`],
     ['team', `${r.robots} robot${r.robots === 1 ? '' : 's'}, ${r.humans} human${r.humans === 1 ? '' : 's'} · ${r.strategy} · seed ${r.seed}`],
@@ -96,7 +99,7 @@ function Metrics({ result }: { result: SimResult }) {
   );
 }
 
-function Player({ result, onShowOp }: { result: SimResult; onShowOp: (op: string) => void }) {
+export function Player({ result, onShowOp }: { result: Replayable; onShowOp?: (op: string) => void }) {
   const replay = useMemo(() => buildReplay(result), [result]);
   const [t, setT] = useState(0);
   const [playing, setPlaying] = useState(false);
@@ -200,7 +203,7 @@ function Player({ result, onShowOp }: { result: SimResult; onShowOp: (op: string
         </ol>
       </div>
       <div className="sim-side">
-        <Metrics result={result} />
+        {result.report && <Metrics report={result.report} />}
         {result.faults.length > 0 && (
           <div className="faults" data-testid="faults">
             <h4>Faults</h4>
@@ -208,11 +211,12 @@ function Player({ result, onShowOp }: { result: SimResult; onShowOp: (op: string
               {result.faults.map((f, i) => (
                 <li key={i} data-testid="fault" data-op={f.op ?? ''} data-kind={f.kind}>
                   <b>{f.kind.replace(/_/g, ' ')}</b> at {f.t_s.toFixed(1)} s{' '}
-                  {f.op && (
+                  {f.op && onShowOp && (
                     <button className="link" onClick={() => onShowOp(f.op!)}>
                       {f.op}
                     </button>
                   )}
+                  {f.op && !onShowOp && <b>{f.op}</b>}
                   : {f.message}
                 </li>
               ))}

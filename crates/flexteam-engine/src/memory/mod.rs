@@ -219,6 +219,8 @@ pub struct Memory {
     blocked_since: Vec<Option<f64>>,
     failures: Vec<u32>,
     given_up: Vec<bool>,
+    /// Claimed by another robot of the team right now: its operation, not ours.
+    foreign: Vec<bool>,
     /// When each operation was last given up (see `MemoryConfig::retry_given_up_after_s`).
     given_up_at: Vec<f64>,
     /// Per position: the states it goes through in a correct execution, and how far along
@@ -388,6 +390,7 @@ impl Memory {
             blocked_since: vec![None; n],
             failures: vec![0; n],
             given_up: vec![false; n],
+            foreign: vec![false; n],
             given_up_at: vec![0.0; n],
             anchor: vec![0; chain.len()],
             others_seen: false,
@@ -645,7 +648,7 @@ impl Memory {
     }
 
     fn dispatchable(&self, op: usize) -> bool {
-        self.reachable[op] && !self.given_up[op] && !self.started[op]
+        self.reachable[op] && !self.given_up[op] && !self.started[op] && !self.foreign[op]
     }
 
     /// When a position becomes due for another look (its belief stale, and no hand seen
@@ -701,6 +704,9 @@ impl Memory {
         }
         if Some(p) == self.grasp[op] {
             return b.source == Source::Image && now - b.t <= self.cfg.verify_max_age_s;
+        }
+        if b.source == Source::Shared {
+            return false;
         }
         let fresh = self.world.is_fresh(p, now);
         if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
@@ -984,7 +990,7 @@ impl Memory {
         let mut look = Wanted::default();
         let mut next_due = f64::INFINITY;
         for &o in &frontier {
-            let status = if self.started[o] {
+            let status = if self.started[o] || self.foreign[o] {
                 Status::Blocked
             } else {
                 self.status(o, now)
@@ -1291,6 +1297,8 @@ impl Coordinator for Memory {
                 match outcome {
                     Outcome::Done => self.executed(op, t),
                     Outcome::Failed(reason) => self.failed(op, reason, t),
+                    // Nothing moved and nothing was learnt but the claim.
+                    Outcome::Yielded(_) => self.foreign[op] = true,
                 }
             }
             (State::Waiting, Feedback::Woke { .. }) => {}
@@ -1315,5 +1323,29 @@ impl Coordinator for Memory {
 
     fn is_finished(&self) -> bool {
         matches!(self.state, State::Finished)
+    }
+
+    fn share(&mut self, seen: Vec<(String, Observation)>, t: f64) {
+        for (id, obs) in seen {
+            if let Some(p) = self.world.index(&id) {
+                if obs == Observation::Unknown {
+                    self.hand_at[p] = Some(self.hand_at[p].map_or(t, |h| h.max(t)));
+                    self.others_seen = true;
+                }
+                self.world.observe_shared(p, obs, t);
+            }
+        }
+    }
+
+    fn claimed_by_other(&mut self, op: usize, claimed: bool, _t: f64) {
+        if let Some(f) = self.foreign.get_mut(op) {
+            *f = claimed;
+            // A released claim: what the other robot did there is learnt by looking.
+            if !claimed {
+                for &p in &self.places[op].clone() {
+                    self.world.forget(p);
+                }
+            }
+        }
     }
 }

@@ -185,3 +185,90 @@ fn postconditions_that_held_before_prove_nothing() {
     assert!(run.finished);
     assert_eq!(run.completed, [("m".to_string(), How::Executed)]);
 }
+
+/// Another robot's image showing `a`'s preconditions must not make this robot dispatch
+/// `a` without its own image: a shared sighting helps choose, never verifies (issue 6).
+#[test]
+fn a_shared_observation_never_verifies_a_dispatch() {
+    let (model, registry) = load(CHAIN);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::new(plan, robot);
+    let seen = vec![
+        (
+            "A".to_string(),
+            Observation::Object {
+                object_type: "part".into(),
+                stamped: false,
+            },
+        ),
+        ("B".to_string(), Observation::Empty),
+        ("C".to_string(), Observation::Empty),
+    ];
+    agent.share(seen, 0.0);
+    let first = agent.next(None).expect("protocol kept");
+    assert!(
+        matches!(first, Command::Sense(_)),
+        "dispatched on another robot's sighting: {first:?}"
+    );
+}
+
+/// The answer of a still world to a sense or a wait; `None` for a dispatch.
+fn still(cmd: &Command, t: f64, world: &[(String, Observation)]) -> Option<Feedback> {
+    match cmd {
+        Command::Sense(op) => Some(Feedback::Seen {
+            t,
+            seen: op
+                .positions
+                .iter()
+                .map(|p| {
+                    let o = world.iter().find(|(q, _)| q == p).map(|(_, o)| o.clone());
+                    (p.clone(), o.unwrap_or(Observation::Unknown))
+                })
+                .collect(),
+        }),
+        Command::Wait { .. } => Some(Feedback::Woke { t }),
+        _ => None,
+    }
+}
+
+/// An operation another robot claims is not dispatched, and is considered again once the
+/// claim is released.
+#[test]
+fn an_operation_claimed_by_another_robot_is_left_to_it() {
+    let (model, registry) = load(CHAIN);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::new(plan, robot);
+    let a = 0;
+    agent.claimed_by_other(a, true, 0.0);
+    let world = [
+        (
+            "A".to_string(),
+            Observation::Object {
+                object_type: "part".into(),
+                stamped: false,
+            },
+        ),
+        ("B".to_string(), Observation::Empty),
+        ("C".to_string(), Observation::Empty),
+    ];
+    let mut cmd = agent.next(None).expect("protocol kept");
+    for step in 1..100 {
+        let t = step as f64;
+        if step == 50 {
+            agent.claimed_by_other(a, false, t);
+        }
+        let Some(fb) = still(&cmd, t, &world) else {
+            assert!(step > 50, "dispatched {cmd:?} while robot-2 holds it");
+            assert_eq!(
+                cmd,
+                Command::Execute { op: a },
+                "the released operation is the one to do"
+            );
+            return;
+        };
+        cmd = agent.next(Some(fb)).expect("protocol kept");
+    }
+    panic!("the released operation was never dispatched");
+}

@@ -10,6 +10,21 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use tower::ServiceExt;
 
+/// A coordinator's event of a real run, as `flexteam run` gets it.
+pub fn run_event(
+    robot: &str,
+    t: f64,
+    event: flexteam_protocol::EventKind,
+) -> flexteam_protocol::RunEvent {
+    flexteam_protocol::RunEvent {
+        v: flexteam_protocol::VERSION,
+        robot: robot.into(),
+        session: format!("{robot}-session"),
+        t,
+        event,
+    }
+}
+
 pub fn example(name: &str) -> String {
     std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -31,6 +46,15 @@ impl Fixture {
     }
 
     pub fn with_token(token: Option<&str>) -> Fixture {
+        Fixture::build(token, None)
+    }
+
+    /// The workspace, and the runs of the journal at `journal` (which need not exist).
+    pub fn with_journal(journal: &Path) -> Fixture {
+        Fixture::build(None, Some(journal))
+    }
+
+    fn build(token: Option<&str>, journal: Option<&Path>) -> Fixture {
         let dir = tempfile::tempdir().expect("a temporary folder");
         let root = dir.path().join("ws");
         std::fs::create_dir_all(root.join("sub")).expect("folders");
@@ -43,7 +67,11 @@ impl Fixture {
         .expect("write");
         std::fs::write(root.join("notes.txt"), "not a model").expect("write");
         let ws = flexteam_studio::Workspace::open(&root).expect("workspace");
-        let state = flexteam_studio::AppState::new(Some(ws), token.map(str::to_string));
+        let token = token.map(str::to_string);
+        let state = match journal {
+            Some(j) => flexteam_studio::AppState::with_journal(Some(ws), token, j.to_path_buf()),
+            None => flexteam_studio::AppState::new(Some(ws), token),
+        };
         Fixture {
             app: flexteam_studio::app(state),
             dir,

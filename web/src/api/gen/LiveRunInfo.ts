@@ -3,6 +3,15 @@ import type { LiveRunState } from "./LiveRunState";
 
 export type LiveRunInfo = { id: string, task: string, speed: number, state: LiveRunState, 
 /**
- * Events streamed so far, and in all.
+ * Events streamed so far, and in all (for a real run: so far).
  */
-sent: number, events: number, };
+sent: number, events: number, 
+/**
+ * A real run fed event by event (`flexteam run --monitor`), not a paced simulation.
+ */
+real: boolean, 
+/**
+ * The run takes `POST /api/live/{id}/control` (a real run whose process listens, until
+ * it is finished).
+ */
+controls: boolean, };

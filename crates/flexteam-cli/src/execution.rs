@@ -1,0 +1,464 @@
+//! `flexteam run`: execute a task with the cell's team for real, journal every event, and resume a run whose coordinator crashed.
+//!
+//! The run's process is the cell's hub: it listens on the cell's endpoints, runs the
+//! coordination agent of each of its robots (one thread and one Zenoh session each, as if
+//! they were separate programs), writes the journal, and prints what happens. For a
+//! virtual cell it also starts the virtual cell, a hardware agent per robot and a
+//! perception agent as child processes of its own binary, unless they are running
+//! already (a resumed run finds them alive).
+
+use crate::agent::{CellArg, load_task, session_id, strategy};
+use crate::{stderr, stdout, studio};
+use anyhow::{Context, Result, bail};
+use flexteam_journal::{Journal, NewRun, OpState, RunStatus};
+use flexteam_protocol::{EventKind, Message, RunEvent, keys::Keys};
+use flexteam_zenoh::bus::{Bus, Inbound};
+use flexteam_zenoh::coordinator::{self, CoordinatorSpec, Ending};
+use std::path::PathBuf;
+use std::process::{Child, Command};
+use std::sync::Arc;
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The task model (XML).
+    task: PathBuf,
+    #[command(flatten)]
+    cell: CellArg,
+    /// Continue the cell's latest unfinished run (its coordinator crashed or was killed): nothing done is redone, it is seen done.
+    #[arg(long)]
+    resume: bool,
+    /// The run journal (SQLite); default: the cell file's, else $XDG_DATA_HOME/flexteam/runs.sqlite.
+    #[arg(long, value_name = "FILE")]
+    journal: Option<PathBuf>,
+    /// With a virtual cell that this run starts: write its physical trace here (JSON Lines, checkable with `flexteam replay`).
+    #[arg(long, value_name = "FILE.jsonl")]
+    trace: Option<PathBuf>,
+    /// Replace an existing trace file.
+    #[arg(long)]
+    force: bool,
+    /// Print each event as a JSON line (the protocol's RunEvent) instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Run only these robots' coordinators here (repeatable; default: every robot of the cell).
+    #[arg(long = "robot", value_name = "ID")]
+    robots: Vec<String>,
+    /// Serve the studio's live monitor of this run on this address (127.0.0.1:0 picks a free port); it stops with the run.
+    #[arg(long, value_name = "ADDR")]
+    monitor: Option<String>,
+    /// With --monitor: every request must carry this token (required for a non-loopback address).
+    #[arg(long, requires = "monitor")]
+    token: Option<String>,
+}
+
+fn unix_ms() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_millis() as i64)
+        .unwrap_or(0)
+}
+
+/// One line per event, for a terminal or (`json`) for scripts.
+pub fn print_event(e: &RunEvent, json: bool) {
+    if json {
+        let _ = stdout(&format!("{}\n", String::from_utf8_lossy(&e.encode())));
+        return;
+    }
+    let what = match &e.event {
+        EventKind::Started { task, strategy } => format!("started {task} ({strategy})"),
+        EventKind::Sensed { seen, .. } => format!("looked at {} positions", seen.len()),
+        EventKind::Dispatched { op } => format!("dispatched {op}"),
+        EventKind::Yielded { op, to } => format!("left {op} to {to}, who claimed it first"),
+        EventKind::Executed { op } => format!("executed {op}"),
+        EventKind::Failed { op, reason } if op.is_empty() => reason.clone(),
+        EventKind::Failed { op, reason } => format!("{op} failed: {reason}"),
+        EventKind::Completed { op, how } => format!("{op} completed ({how})"),
+        EventKind::Deferred { op } => format!("{op} in progress by someone else"),
+        EventKind::Retried { op } => format!("{op} back to the candidates"),
+        EventKind::GaveUp {
+            op,
+            failures,
+            reason,
+        } => format!("gave up {op} after {failures} failures: {reason}"),
+        EventKind::Lost { op } => {
+            format!("lost the hardware agent during {op}; waiting for it to return")
+        }
+        EventKind::Paused => "paused".into(),
+        EventKind::Resumed => "resumed".into(),
+        EventKind::Reloaded { task } => format!("continues with the new model {task}"),
+        EventKind::Finished => "finished: every operation is done".into(),
+        EventKind::Stopped => "stopped by the operator".into(),
+    };
+    if matches!(e.event, EventKind::Sensed { .. }) {
+        return;
+    }
+    let _ = stdout(&format!("{:>9.1} s  {:<6} {what}\n", e.t, e.robot));
+}
+
+fn event_kind(e: &EventKind) -> &'static str {
+    match e {
+        EventKind::Started { .. } => "started",
+        EventKind::Sensed { .. } => "sensed",
+        EventKind::Dispatched { .. } => "dispatched",
+        EventKind::Yielded { .. } => "yielded",
+        EventKind::Executed { .. } => "executed",
+        EventKind::Failed { .. } => "failed",
+        EventKind::Completed { .. } => "completed",
+        EventKind::Deferred { .. } => "deferred",
+        EventKind::Retried { .. } => "retried",
+        EventKind::GaveUp { .. } => "gave_up",
+        EventKind::Lost { .. } => "lost",
+        EventKind::Paused => "paused",
+        EventKind::Resumed => "resumed",
+        EventKind::Reloaded { .. } => "reloaded",
+        EventKind::Finished => "finished",
+        EventKind::Stopped => "stopped",
+    }
+}
+
+/// What an event says about an operation's state, for the journal.
+fn op_state(e: &RunEvent) -> Option<(&str, OpState, Option<&str>)> {
+    let robot = Some(e.robot.as_str());
+    match &e.event {
+        EventKind::Dispatched { op } => Some((op, OpState::Executing, robot)),
+        EventKind::Executed { op } => Some((op, OpState::Done, robot)),
+        EventKind::Completed { op, how } => Some((
+            op,
+            OpState::Done,
+            (how == "executed").then_some(e.robot.as_str()),
+        )),
+        EventKind::Deferred { op } => Some((op, OpState::InProgress, None)),
+        EventKind::Yielded { op, to } => Some((op, OpState::InProgress, Some(to.as_str()))),
+        EventKind::Retried { op } => Some((op, OpState::Candidate, None)),
+        EventKind::Failed { op, .. } if !op.is_empty() => Some((op, OpState::Candidate, None)),
+        _ => None,
+    }
+}
+
+fn journal_path(args: &RunArgs, cell: &flexteam_zenoh::CellFile) -> Result<PathBuf> {
+    if let Some(p) = &args.journal {
+        return Ok(p.clone());
+    }
+    if let Some(p) = &cell.journal {
+        return Ok(p.clone());
+    }
+    let dir = studio::data_dir()?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    Ok(dir.join("runs.sqlite"))
+}
+
+pub fn run(args: RunArgs) -> Result<u8> {
+    let cell = args.cell.read()?;
+    let keys = Keys::new(&cell.name)?;
+    let task = Arc::new(load_task(&args.task)?);
+    let strategy = strategy(&cell.strategy)?;
+    let robots: Vec<String> = if args.robots.is_empty() {
+        cell.robots.clone()
+    } else {
+        for r in &args.robots {
+            if !cell.robots.contains(r) {
+                bail!(
+                    "robot `{r}` is not in the cell ({}: {})",
+                    cell.source,
+                    cell.robots.join(", ")
+                );
+            }
+        }
+        args.robots.clone()
+    };
+    let jpath = journal_path(&args, &cell)?;
+    let mut journal = Journal::open(&jpath)?;
+    let run_id = if args.resume {
+        let Some(prev) = journal.latest_unfinished(&cell.name)? else {
+            bail!(
+                "the journal {} has no unfinished run of cell `{}` to resume; start one without --resume",
+                jpath.display(),
+                cell.name
+            );
+        };
+        let xml = journal.task_xml(prev.id)?;
+        if flexteam_journal::digest(&xml) != flexteam_journal::digest(&task.xml) {
+            bail!(
+                "run {} was started with another version of the task than {}; resume it with the same file, or start a new run without --resume",
+                prev.id,
+                args.task.display()
+            );
+        }
+        journal.resumed(prev.id, unix_ms())?;
+        stderr(&format!(
+            "flexteam run: resuming run {} of cell `{}` (journal {})\n",
+            prev.id,
+            cell.name,
+            jpath.display()
+        ));
+        prev.id
+    } else {
+        if let Some(prev) = journal.latest_unfinished(&cell.name)? {
+            stderr(&format!(
+                "flexteam run: note: run {} of this cell never finished; `flexteam run --resume` would have continued it\n",
+                prev.id
+            ));
+        }
+        let id = journal.begin(
+            &NewRun {
+                task_name: task.name.clone(),
+                task_xml: task.xml.clone(),
+                cell: cell.name.clone(),
+                robots: robots.clone(),
+                strategy: strategy.name().to_string(),
+                started_unix_ms: unix_ms(),
+            },
+            &task.op_ids(),
+        )?;
+        stderr(&format!(
+            "flexteam run: run {id} of cell `{}` (journal {})\n",
+            cell.name,
+            jpath.display()
+        ));
+        id
+    };
+
+    let (hub_tx, hub_rx) = mpsc::channel();
+    let mut hub = Bus::open(&cell.network, true, keys.clone(), hub_tx).with_context(|| {
+        format!(
+            "cannot open the cell's hub on {}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file",
+            cell.network.listen.join(", "),
+            cell.name
+        )
+    })?;
+    hub.subscribe(&keys.all_events(), "event")?;
+    hub.subscribe(&keys.virtual_trace(), "trace")?;
+    hub.subscribe(&keys.control(), "control")?;
+
+    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
+
+    let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
+    let mut threads = Vec::new();
+    for robot in &robots {
+        let spec = CoordinatorSpec {
+            session: session_id(robot),
+            robot: robot.clone(),
+            strategy,
+            network: cell.network.clone(),
+            keys: keys.clone(),
+            hub: false,
+        };
+        let task = task.clone();
+        let tx = ev_tx.clone();
+        threads.push(std::thread::spawn(move || {
+            coordinator::run(spec, task, Some(tx))
+        }));
+    }
+    drop(ev_tx);
+
+    let monitor = crate::run_monitor::Monitor::start(
+        args.monitor.as_deref(),
+        args.token.as_deref(),
+        &task,
+        &args.task,
+        &cell.robots,
+    )?;
+    let record = |journal: &mut Journal, e: &RunEvent| -> Result<()> {
+        journal.record(
+            run_id,
+            e.t,
+            Some(&e.robot),
+            event_kind(&e.event),
+            &String::from_utf8_lossy(&e.encode()),
+        )?;
+        if let Some((op, state, by)) = op_state(e) {
+            journal.set_op(run_id, op, state, by, e.t)?;
+        }
+        print_event(e, args.json);
+        monitor.event(e);
+        Ok(())
+    };
+    let mut local_done = false;
+    while !local_done {
+        match ev_rx.recv_timeout(Duration::from_millis(20)) {
+            Ok(e) => record(&mut journal, &e)?,
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => local_done = true,
+        }
+        // The monitor's buttons, published as `flexteam control` publishes them.
+        while let Some(command) = monitor.command() {
+            let control = flexteam_protocol::Control {
+                v: flexteam_protocol::VERSION,
+                command,
+            };
+            if let Err(e) = hub.publish(&keys.control(), &control) {
+                stderr(&format!(
+                    "flexteam run: the monitor's command was not sent: {e}
+"
+                ));
+            }
+        }
+        while let Ok(msg) = hub_rx.try_recv() {
+            if let Inbound::Sample { tag, payload, .. } = msg {
+                match tag {
+                    "trace" => {
+                        journal.append_trace(run_id, &String::from_utf8_lossy(&payload))?;
+                    }
+                    "control" => {
+                        // A new model mid-run: the journal keeps what the run continues with.
+                        if let Ok(flexteam_protocol::ControlCommand::Reload { name, xml }) =
+                            flexteam_protocol::Control::decode(&payload).map(|c| c.command)
+                            && let Ok(t) = flexteam_zenoh::LoadedTask::from_xml(&name, &xml)
+                        {
+                            journal.reload(run_id, &name, &xml, &t.op_ids())?;
+                        }
+                    }
+                    "event" => {
+                        if let Ok(e) = RunEvent::decode(&payload)
+                            && !robots.contains(&e.robot)
+                        {
+                            record(&mut journal, &e)?;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    let mut endings = Vec::new();
+    for t in threads {
+        match t.join() {
+            Ok(r) => endings.push(r),
+            Err(_) => bail!("a coordinator thread panicked"),
+        }
+    }
+    let mut failed = None;
+    let mut stopped = false;
+    for e in endings {
+        match e {
+            Ok(Ending::Completed) => {}
+            Ok(Ending::Stopped) => stopped = true,
+            Err(e) => failed = Some(e),
+        }
+    }
+    let status = if failed.is_some() {
+        RunStatus::Failed
+    } else if stopped {
+        RunStatus::Stopped
+    } else {
+        RunStatus::Completed
+    };
+    // Give the virtual cell's last trace lines a moment to arrive.
+    let until = Instant::now() + Duration::from_millis(300);
+    while Instant::now() < until {
+        if let Ok(Inbound::Sample {
+            tag: "trace",
+            payload,
+            ..
+        }) = hub_rx.recv_timeout(Duration::from_millis(50))
+        {
+            journal.append_trace(run_id, &String::from_utf8_lossy(&payload))?;
+        }
+    }
+    journal.finish(run_id, status, unix_ms())?;
+    stop_agents(&hub, &keys, &mut children);
+    hub.close();
+    if let Some(e) = failed {
+        return Err(e.into());
+    }
+    stderr(&format!(
+        "flexteam run: run {run_id} {}\n",
+        match status {
+            RunStatus::Completed => "completed",
+            RunStatus::Stopped => "stopped",
+            _ => "failed",
+        }
+    ));
+    Ok(0)
+}
+
+/// Starts the virtual cell's agents that are not running yet.
+fn spawn_agents(
+    args: &RunArgs,
+    cell: &flexteam_zenoh::CellFile,
+    hub: &Bus,
+    keys: &Keys,
+    robots: &[String],
+) -> Result<Vec<Child>> {
+    let Some(v) = &cell.virtual_cell else {
+        return Ok(Vec::new());
+    };
+    if !v.spawn_agents {
+        return Ok(Vec::new());
+    }
+    let exe = std::env::current_exe().context("cannot find this program to start the agents")?;
+    let mut cell_arg = Vec::new();
+    if let Some(p) = &args.cell.cell {
+        cell_arg = vec!["--cell".to_string(), p.display().to_string()];
+    }
+    let alive =
+        |key: &str| -> Result<bool> { Ok(!hub.alive(key, Duration::from_millis(500))?.is_empty()) };
+    let task = args.task.display().to_string();
+    let mut children = Vec::new();
+    let mut spawn = |what: &str, argv: Vec<String>| -> Result<()> {
+        let child = Command::new(&exe)
+            .args(&argv)
+            .spawn()
+            .with_context(|| format!("cannot start the {what}"))?;
+        children.push(child);
+        Ok(())
+    };
+    if !alive(&keys.alive("cell", "virtual"))? {
+        let mut argv = vec!["agent".into(), "virtual-cell".into(), task.clone()];
+        argv.extend(cell_arg.clone());
+        if let Some(t) = &args.trace {
+            argv.extend(["--trace".to_string(), t.display().to_string()]);
+            if args.force {
+                argv.push("--force".into());
+            }
+        }
+        spawn("virtual cell", argv)?;
+    }
+    if !alive(&keys.alive_of("perception"))? {
+        let mut argv = vec!["agent".into(), "perception".into(), task.clone()];
+        argv.extend(cell_arg.clone());
+        spawn("perception agent", argv)?;
+    }
+    // `hardware = "external"`: each robot's hardware agent is the user's own program.
+    let hardware: &[String] = if v.spawn_hardware { robots } else { &[] };
+    for r in hardware {
+        if !alive(&keys.alive("hardware", r))? {
+            let mut argv = vec![
+                "agent".into(),
+                "hardware".into(),
+                "--virtual-cell".into(),
+                "--robot".into(),
+                r.clone(),
+            ];
+            argv.extend(cell_arg.clone());
+            spawn("hardware agent", argv)?;
+        }
+    }
+    Ok(children)
+}
+
+/// Tells the agents the run is over, and waits for the ones this run started.
+fn stop_agents(hub: &Bus, keys: &Keys, children: &mut [Child]) {
+    let stop = flexteam_protocol::Control {
+        v: flexteam_protocol::VERSION,
+        command: flexteam_protocol::ControlCommand::Stop,
+    };
+    let _ = hub.publish(&keys.control(), &stop);
+    let until = Instant::now() + Duration::from_secs(5);
+    for c in children.iter_mut() {
+        loop {
+            match c.try_wait() {
+                Ok(Some(_)) => break,
+                Ok(None) if Instant::now() < until => {
+                    std::thread::sleep(Duration::from_millis(50));
+                }
+                _ => {
+                    let _ = c.kill();
+                    let _ = c.wait();
+                    break;
+                }
+            }
+        }
+    }
+}

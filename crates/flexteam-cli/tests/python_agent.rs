@@ -1,0 +1,221 @@
+//! `flexteam run` with the Python hardware agent (examples/agents/hardware_agent.py) in place of flexteam's own: the protocol as docs/agent-protocol.md describes it is enough to drive a robot.
+//!
+//! Skipped, with a message, where `python3` or its `zenoh` module (PyPI's
+//! `eclipse-zenoh`) is missing, unless `FLEXTEAM_REQUIRE_PYTHON=1` (set by
+//! scripts/test-all.sh, which installs it) makes that a failure.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Whether the Python agent can run here; `Err` says why not.
+fn python_with_zenoh() -> Result<(), String> {
+    match Command::new("python3")
+        .args(["-c", "import zenoh"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .output()
+    {
+        Err(e) => Err(format!("python3 cannot be started: {e}")),
+        Ok(o) if !o.status.success() => Err(format!(
+            "python3 has no zenoh module (pip install eclipse-zenoh): {}",
+            String::from_utf8_lossy(&o.stderr)
+                .lines()
+                .rfind(|l| !l.trim().is_empty())
+                .unwrap_or("")
+                .trim()
+        )),
+        Ok(_) => Ok(()),
+    }
+}
+
+/// A loopback port nobody listens on now: each test's cell gets its own, so that tests
+/// running in parallel (this one, others starting cells) never meet on one port.
+fn free_port() -> u16 {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").expect("bind a loopback port");
+    l.local_addr().expect("local address").port()
+}
+
+/// The processes a test started, each the leader of its own process group: dropping the
+/// guard kills the groups, so that neither the agent nor the agents `flexteam run` starts
+/// outlive a failed assertion or a timeout.
+struct Processes(Vec<Child>);
+
+impl Processes {
+    fn spawn(&mut self, cmd: &mut Command) -> usize {
+        use std::os::unix::process::CommandExt;
+        let child = cmd.process_group(0).spawn().expect("start a process");
+        self.0.push(child);
+        self.0.len() - 1
+    }
+
+    /// Waits for process `i` to exit by itself; `None` if it is still running at `deadline`.
+    fn wait(&mut self, i: usize, deadline: Instant) -> Option<std::process::ExitStatus> {
+        loop {
+            if let Some(status) = self.0[i].try_wait().expect("poll a child") {
+                return Some(status);
+            }
+            if Instant::now() > deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Processes {
+    fn drop(&mut self) {
+        for c in &mut self.0 {
+            // The whole group, even when its leader has exited: a run that failed early
+            // leaves the virtual cell and perception agent it started waiting for a Stop.
+            let _ = Command::new("kill")
+                .args(["-KILL", "--", &format!("-{}", c.id())])
+                .stderr(Stdio::null())
+                .status();
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+fn output_file(dir: &Path, name: &str) -> (PathBuf, File) {
+    let path = dir.join(name);
+    let file = File::create(&path).expect("create an output file");
+    (path, file)
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_default()
+}
+
+#[test]
+fn the_python_hardware_agent_drives_a_robot_of_the_virtual_cell() {
+    if let Err(why) = python_with_zenoh() {
+        if std::env::var("FLEXTEAM_REQUIRE_PYTHON").as_deref() == Ok("1") {
+            panic!("FLEXTEAM_REQUIRE_PYTHON=1, but {why}");
+        }
+        // A skipped check must be loud.
+        #[allow(clippy::print_stderr)]
+        {
+            eprintln!("skipped: {why} (FLEXTEAM_REQUIRE_PYTHON=1 makes this a failure)");
+        }
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let endpoint = format!("tcp/127.0.0.1:{}", free_port());
+    let cell_name = "pyagent";
+    let cell = dir.path().join("cell.toml");
+    std::fs::write(
+        &cell,
+        format!(
+            "name = \"{cell_name}\"\nrobots = [\"r1\"]\n\n[network]\nlisten = [\"{endpoint}\"]\nconnect = [\"{endpoint}\"]\n\n[virtual]\nhumans = 1\nspeed = 20\nhardware = \"external\"\n"
+        ),
+    )
+    .expect("write the cell file");
+    let journal = dir.path().join("runs.sqlite");
+    let trace = dir.path().join("trace.jsonl");
+
+    let mut procs = Processes(Vec::new());
+    let (agent_err, agent_err_file) = output_file(dir.path(), "agent.stderr");
+    // Started first: it keeps trying to reach the cell until the run listens.
+    let agent = procs.spawn(
+        Command::new("python3")
+            .arg(root().join("examples/agents/hardware_agent.py"))
+            .args([
+                "--cell-name",
+                cell_name,
+                "--robot",
+                "r1",
+                "--connect",
+                &endpoint,
+            ])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(agent_err_file),
+    );
+    let (run_out, run_out_file) = output_file(dir.path(), "run.stdout");
+    let (run_err, run_err_file) = output_file(dir.path(), "run.stderr");
+    let run = procs.spawn(
+        Command::new(env!("CARGO_BIN_EXE_flexteam"))
+            .current_dir(root())
+            .args(["run", "examples/palletizing.xml", "--cell"])
+            .arg(&cell)
+            .arg("--journal")
+            .arg(&journal)
+            .arg("--trace")
+            .arg(&trace)
+            .stdin(Stdio::null())
+            .stdout(run_out_file)
+            .stderr(run_err_file),
+    );
+    // About 30 simulated seconds at speed 20; the margin is for a loaded CI machine.
+    let status = procs.wait(run, Instant::now() + Duration::from_secs(180));
+    let (stdout, stderr) = (read(&run_out), read(&run_err));
+    let context = || {
+        format!(
+            "--- run stdout\n{stdout}\n--- run stderr\n{stderr}\n--- agent stderr\n{}",
+            read(&agent_err)
+        )
+    };
+    let status = status.unwrap_or_else(|| panic!("the run did not end in 180 s\n{}", context()));
+    assert!(status.success(), "the run failed: {status}\n{}", context());
+    assert!(
+        stderr.contains("completed"),
+        "the run did not complete\n{}",
+        context()
+    );
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.contains("r1") && l.contains("dispatched ")),
+        "the robot dispatched no operation\n{}",
+        context()
+    );
+
+    // The run's Stop ends the agent by itself.
+    let agent_status = procs.wait(agent, Instant::now() + Duration::from_secs(15));
+    let agent_log = read(&agent_err);
+    assert!(
+        agent_status.is_some_and(|s| s.success()),
+        "the Python agent did not exit on the run's Stop: {agent_status:?}\n{}",
+        context()
+    );
+    assert!(
+        agent_log.contains("stopped by the operator"),
+        "{}",
+        context()
+    );
+    // It, not some other agent, carried the robot's commands and images.
+    let passed_on = agent_log
+        .lines()
+        .find_map(|l| l.strip_prefix("hardware_agent.py: passed on "))
+        .unwrap_or_else(|| panic!("no summary from the agent\n{}", context()));
+    let counts: Vec<u64> = passed_on
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert!(
+        counts.len() == 3 && counts.iter().all(|&n| n > 0),
+        "the agent passed on: {passed_on}\n{}",
+        context()
+    );
+
+    let replay = Command::new(env!("CARGO_BIN_EXE_flexteam"))
+        .current_dir(root())
+        .args(["replay", "examples/palletizing.xml"])
+        .arg(&trace)
+        .output()
+        .expect("run flexteam replay");
+    let replay_out = String::from_utf8_lossy(&replay.stdout);
+    assert!(
+        replay.status.success() && replay_out.contains("trace ok"),
+        "replay of the run's trace: {}\n{replay_out}{}",
+        replay.status,
+        String::from_utf8_lossy(&replay.stderr)
+    );
+}

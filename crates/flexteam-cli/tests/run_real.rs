@@ -1,0 +1,434 @@
+//! `flexteam run` with real processes on loopback: faults (an agent killed and restarted, a coordinator crashed and resumed, a robot leaving, a frozen link) and the operator's pause, resume, reload and stop.
+//!
+//! Each test runs the agents of a virtual cell as separate `flexteam` processes, injects
+//! the fault, and then checks the virtual cell's physical trace (the truth of the table)
+//! with the independent replay: the task completed, and no operation was physically
+//! done twice.
+#![allow(clippy::unwrap_used, clippy::print_stderr)]
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc::{self, Receiver};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_flexteam");
+const DEADLINE: Duration = Duration::from_secs(90);
+
+/// One cell at a time: each is half a dozen processes, and on a loaded two-core machine
+/// several at once starve each other past Zenoh's lease, which is a different fault.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// Kills what it holds when the test ends, however it ends.
+struct Proc {
+    name: String,
+    child: Child,
+    lines: Option<Receiver<String>>,
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Proc {
+    fn start(name: &str, args: &[&str], capture: bool) -> Proc {
+        let mut cmd = Command::new(BIN);
+        cmd.args(args).stdin(Stdio::null());
+        if capture {
+            cmd.stdout(Stdio::piped());
+        }
+        let mut child = cmd.spawn().unwrap();
+        let lines = capture.then(|| {
+            let out = child.stdout.take().unwrap();
+            let (tx, rx) = mpsc::channel();
+            std::thread::spawn(move || {
+                for line in BufReader::new(out).lines().map_while(Result::ok) {
+                    if tx.send(line).is_err() {
+                        break;
+                    }
+                }
+            });
+            rx
+        });
+        Proc {
+            name: name.to_string(),
+            child,
+            lines,
+        }
+    }
+
+    /// Waits for a line of output containing `needle`; returns it.
+    fn wait_for(&mut self, needle: &str) -> String {
+        let until = Instant::now() + DEADLINE;
+        let rx = self.lines.as_ref().unwrap();
+        let mut seen = Vec::new();
+        while Instant::now() < until {
+            if let Ok(line) = rx.recv_timeout(Duration::from_millis(100)) {
+                if line.contains(needle) {
+                    return line;
+                }
+                seen.push(line);
+            }
+        }
+        panic!(
+            "{}: no line with `{needle}` within {DEADLINE:?}; it said:\n{}",
+            self.name,
+            seen.join("\n")
+        );
+    }
+
+    fn kill9(&mut self) {
+        self.child.kill().unwrap();
+        self.child.wait().unwrap();
+    }
+
+    fn signal(&self, sig: &str) {
+        let ok = Command::new("kill")
+            .args([sig, &self.child.id().to_string()])
+            .status()
+            .unwrap()
+            .success();
+        assert!(ok, "kill {sig} {}", self.name);
+    }
+
+    /// Waits for the process to exit on its own; its status.
+    fn exit(&mut self) -> i32 {
+        let until = Instant::now() + DEADLINE;
+        loop {
+            if let Some(s) = self.child.try_wait().unwrap() {
+                return s.code().unwrap_or(-1);
+            }
+            assert!(
+                Instant::now() < until,
+                "{} did not finish in time",
+                self.name
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+/// A cell of its own (port, name) with agents started by the test.
+struct Cell {
+    dir: tempfile::TempDir,
+    robots: Vec<&'static str>,
+    _guard: std::sync::MutexGuard<'static, ()>,
+}
+
+impl Cell {
+    fn new(port: u16, robots: &[&'static str], humans: u32, speed: f64) -> Cell {
+        let guard = serial();
+        let dir = tempfile::tempdir().unwrap();
+        let list: Vec<String> = robots.iter().map(|r| format!("\"{r}\"")).collect();
+        let text = format!(
+            "name = \"faults{port}\"\nrobots = [{}]\n[network]\nlisten = [\"tcp/127.0.0.1:{port}\"]\nconnect = [\"tcp/127.0.0.1:{port}\"]\n[virtual]\nhumans = {humans}\nspeed = {speed}\nagents = \"external\"\n",
+            list.join(", ")
+        );
+        std::fs::write(dir.path().join("cell.toml"), text).unwrap();
+        Cell {
+            dir,
+            robots: robots.to_vec(),
+            _guard: guard,
+        }
+    }
+
+    fn file(&self, name: &str) -> String {
+        self.dir.path().join(name).display().to_string()
+    }
+
+    fn task(&self) -> String {
+        examples().join("palletizing.xml").display().to_string()
+    }
+
+    fn virtual_cell(&self) -> Proc {
+        let (task, cell, trace) = (
+            self.task(),
+            self.file("cell.toml"),
+            self.file("trace.jsonl"),
+        );
+        Proc::start(
+            "virtual cell",
+            &[
+                "agent",
+                "virtual-cell",
+                &task,
+                "--cell",
+                &cell,
+                "--trace",
+                &trace,
+            ],
+            false,
+        )
+    }
+
+    fn perception(&self) -> Proc {
+        let (task, cell) = (self.task(), self.file("cell.toml"));
+        Proc::start(
+            "perception",
+            &["agent", "perception", &task, "--cell", &cell],
+            false,
+        )
+    }
+
+    fn hardware(&self, robot: &str) -> Proc {
+        let cell = self.file("cell.toml");
+        Proc::start(
+            "hardware",
+            &[
+                "agent",
+                "hardware",
+                "--virtual-cell",
+                "--robot",
+                robot,
+                "--cell",
+                &cell,
+            ],
+            false,
+        )
+    }
+
+    fn run(&self, extra: &[&str]) -> Proc {
+        let (task, cell, journal) = (
+            self.task(),
+            self.file("cell.toml"),
+            self.file("runs.sqlite"),
+        );
+        let mut args = vec![
+            "run",
+            task.as_str(),
+            "--cell",
+            cell.as_str(),
+            "--journal",
+            journal.as_str(),
+        ];
+        args.extend_from_slice(extra);
+        Proc::start("run", &args, true)
+    }
+
+    /// Every agent of the cell but the coordinators.
+    fn agents(&self) -> Vec<Proc> {
+        let mut v = vec![self.virtual_cell(), self.perception()];
+        for r in &self.robots {
+            v.push(self.hardware(r));
+        }
+        v
+    }
+
+    /// Stops the virtual cell (so that it writes its trace's end) and checks the trace.
+    fn check_trace(&self, agents: &mut [Proc]) -> String {
+        let cell = self.file("cell.toml");
+        let status = Command::new(BIN)
+            .args(["control", "stop", "--cell", &cell])
+            .status();
+        // With no coordinator left, `control` cannot see the cell: stop the cell's agents by hand.
+        if !status.is_ok_and(|s| s.success()) {
+            for a in agents.iter() {
+                a.signal("-TERM");
+            }
+        }
+        for a in agents.iter_mut() {
+            a.exit();
+        }
+        let trace = std::fs::read_to_string(self.file("trace.jsonl")).unwrap();
+        let out = Command::new(BIN)
+            .args(["replay", &self.task(), &self.file("trace.jsonl")])
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "replay: {said}\n{trace}");
+        assert_done_once(&trace);
+        trace
+    }
+}
+
+/// Every operation's last step happened exactly once: nothing physically done twice, nothing left.
+fn assert_done_once(trace: &str) {
+    let mut picked_from: std::collections::HashMap<String, String> = Default::default();
+    let mut finished: std::collections::BTreeMap<String, u32> = Default::default();
+    for line in trace.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        let kind = v["kind"].as_str().unwrap_or("");
+        let op = v["op"].as_str().unwrap_or("").to_string();
+        let at = v["position"].as_str().unwrap_or("").to_string();
+        match kind {
+            "pick" => {
+                picked_from.insert(op, at);
+            }
+            // A place back where it was picked is a failed attempt's put-back.
+            "place" if picked_from.get(&op) != Some(&at) => *finished.entry(op).or_default() += 1,
+            "stamp" => *finished.entry(op).or_default() += 1,
+            _ => {}
+        }
+    }
+    assert_eq!(
+        finished.len(),
+        8,
+        "every operation of palletizing finished: {finished:?}"
+    );
+    for (op, n) in &finished {
+        assert_eq!(*n, 1, "{op} was physically done {n} times");
+    }
+}
+
+#[test]
+fn a_hardware_agent_killed_during_an_operation_and_restarted_loses_nothing() {
+    let cell = Cell::new(17611, &["r1"], 0, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    run.wait_for("dispatched");
+    // The bridge dies mid-operation; the robot (the virtual cell) finishes its motion.
+    agents[2].kill9();
+    run.wait_for("lost the hardware agent");
+    std::thread::sleep(Duration::from_millis(500));
+    agents[2] = cell.hardware("r1");
+    run.wait_for("finished: every operation is done");
+    assert_eq!(run.exit(), 0);
+    cell.check_trace(&mut agents);
+}
+
+#[test]
+fn a_coordinator_killed_mid_run_is_resumed_without_redoing_anything() {
+    let cell = Cell::new(17612, &["r1"], 1, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    // Killed with an operation in flight: the robot finishes it, the resumed coordinator
+    // sees it done.
+    run.wait_for("dispatched");
+    run.kill9();
+    std::thread::sleep(Duration::from_millis(300));
+    let mut resumed = cell.run(&["--resume"]);
+    resumed.wait_for("finished: every operation is done");
+    assert_eq!(resumed.exit(), 0);
+    cell.check_trace(&mut agents);
+    // The journal has one run, resumed once, completed.
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert_eq!(runs[0].resumes, 1);
+    assert_eq!(runs[0].status, flexteam_journal::RunStatus::Completed);
+}
+
+#[test]
+fn two_robots_one_leaving_halfway_the_other_finishes_and_nothing_is_done_twice() {
+    let cell = Cell::new(17613, &["r1", "r2"], 0, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&["--robot", "r1"]);
+    let (task, cfile) = (cell.task(), cell.file("cell.toml"));
+    let mut r2 = Proc::start(
+        "r2",
+        &[
+            "agent",
+            "coordinator",
+            &task,
+            "--robot",
+            "r2",
+            "--cell",
+            &cfile,
+        ],
+        true,
+    );
+    r2.wait_for("dispatched");
+    r2.wait_for("dispatched");
+    // r2 leaves with an operation in flight: its robot finishes the motion, its claim goes
+    // with its session, and r1 sees the operation done.
+    r2.kill9();
+    run.wait_for("finished: every operation is done");
+    assert_eq!(run.exit(), 0);
+    let trace = cell.check_trace(&mut agents);
+    assert!(
+        trace.contains("\"agent\":\"r2\""),
+        "r2 did some of the work"
+    );
+}
+
+#[test]
+fn a_frozen_link_is_noticed_and_the_run_carries_on_when_it_comes_back() {
+    let cell = Cell::new(17614, &["r1"], 1, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    run.wait_for("dispatched");
+    // SIGSTOP: the hardware agent's process answers nothing, its link goes silent; after
+    // the lease (3 s) its peers drop it. SIGCONT: it reconnects and declares itself again.
+    agents[2].signal("-STOP");
+    run.wait_for("lost the hardware agent");
+    agents[2].signal("-CONT");
+    run.wait_for("finished: every operation is done");
+    assert_eq!(run.exit(), 0);
+    cell.check_trace(&mut agents);
+}
+
+fn control(cell: &Cell, what: &[&str]) {
+    let cfile = cell.file("cell.toml");
+    let mut args = vec!["control"];
+    args.extend_from_slice(what);
+    args.extend_from_slice(&["--cell", &cfile]);
+    let out = Command::new(BIN).args(&args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "flexteam {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn pause_holds_the_robot_resume_and_a_reload_continue_and_nothing_is_lost() {
+    let cell = Cell::new(17615, &["r1"], 0, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    run.wait_for("dispatched");
+    control(&cell, &["pause"]);
+    run.wait_for("paused");
+    // Paused: nothing more is dispatched, however long it lasts.
+    let rx = run.lines.as_ref().unwrap();
+    let until = Instant::now() + Duration::from_secs(2);
+    while let Some(left) = until.checked_duration_since(Instant::now()) {
+        if let Ok(line) = rx.recv_timeout(left) {
+            assert!(
+                !line.contains("dispatched"),
+                "dispatched while paused: {line}"
+            );
+        }
+    }
+    control(&cell, &["resume"]);
+    run.wait_for("resumed");
+    // The same model, handed over as if edited: done stays done, the rest goes on.
+    let task = cell.task();
+    control(&cell, &["reload", &task]);
+    run.wait_for("continues with the new model");
+    run.wait_for("finished: every operation is done");
+    assert_eq!(run.exit(), 0);
+    cell.check_trace(&mut agents);
+}
+
+#[test]
+fn stop_ends_the_run_and_the_journal_records_it() {
+    let cell = Cell::new(17616, &["r1"], 0, 10.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    run.wait_for("dispatched");
+    control(&cell, &["stop"]);
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    for a in agents.iter_mut() {
+        a.exit();
+    }
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!(
+        runs[0].status,
+        flexteam_journal::RunStatus::Stopped,
+        "{runs:?}"
+    );
+}

@@ -1,0 +1,36 @@
+//! The protocol crate's one error type.
+
+use std::fmt;
+
+/// Why a message could not be read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ProtocolError {
+    /// Not JSON, or JSON of the wrong shape: where and why.
+    Malformed { kind: &'static str, message: String },
+    /// A message of a protocol version this build does not speak.
+    Version { kind: &'static str, found: u32 },
+    /// A name that cannot be part of a key expression.
+    BadName { what: &'static str, name: String },
+}
+
+impl fmt::Display for ProtocolError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ProtocolError::Malformed { kind, message } => {
+                write!(f, "malformed {kind} message: {message}")
+            }
+            ProtocolError::Version { kind, found } => write!(
+                f,
+                "{kind} message of protocol version {found}, but this agent speaks version {}; \
+                 run agents of the same flexteam release",
+                crate::VERSION
+            ),
+            ProtocolError::BadName { what, name } => write!(
+                f,
+                "{what} `{name}` cannot be used in a key expression: use letters, digits, `-`, `_` and `.` only"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ProtocolError {}

@@ -1,0 +1,188 @@
+//! The runs page: the past runs of `flexteam run` from its journal, and the chosen one
+//! replayed from its trace (a virtual cell) or shown as its event log and operation states.
+import { useCallback, useEffect, useReducer, useState } from 'react';
+import { api, ApiError } from '../api/client';
+import type { RunDetail } from '../api/types';
+import { Player } from '../sim/SimulationView';
+import { emptyRuns, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer } from './state';
+
+function message(e: unknown): string {
+  return e instanceof ApiError ? e.message : String(e);
+}
+
+/** The run named in the address (`#/runs?run=3`), if any. */
+function runFromHash(): number | null {
+  const v = new URLSearchParams(window.location.hash.split('?')[1] ?? '').get('run');
+  const n = v === null ? NaN : Number(v);
+  return Number.isInteger(n) ? n : null;
+}
+
+function Detail({ d }: { d: RunDetail }) {
+  const replay = replayOf(d);
+  return (
+    <div className="run-detail" data-testid="run-detail" data-run={d.run.id} data-replay={String(replay !== null)}>
+      <h3>
+        Run {d.run.id} · {d.run.task} · {d.run.status}{' '}
+        <span className="muted">
+          {d.run.strategy} · task version {d.run.task_digest.slice(0, 8)}
+        </span>
+      </h3>
+      {d.problems.length > 0 && (
+        <ul className="run-problems" data-testid="run-problems">
+          {d.problems.map((p, i) => (
+            <li key={i}>{p}</li>
+          ))}
+        </ul>
+      )}
+      {replay ? (
+        <Player result={replay} />
+      ) : (
+        <p className="muted" data-testid="run-no-trace">
+          The journal holds no physical trace of this run to replay (a real cell has none; a virtual cell's run records it): here are its events and the
+          operations' last states.
+        </p>
+      )}
+      <div className="live-body">
+        <section className="live-ops">
+          <h4>
+            Operations <span className="muted">{opCounts(d).map(([k, n]) => `${n} ${OP_STATE_LABEL[k]}`).join(' · ')}</span>
+          </h4>
+          <ul className="op-states" data-testid="run-ops">
+            {d.ops.map((o) => (
+              <li key={o.op} className={`op-state ${o.state}`} data-testid="run-op" data-op={o.op} data-state={o.state}>
+                <span className="op-id">{o.op}</span>
+                <span className="state">{OP_STATE_LABEL[o.state]}</span>
+                <span className="by">
+                  {o.by ? `by ${o.by}` : ''} {o.state !== 'waiting' ? `at ${o.t_s.toFixed(1)} s` : ''}
+                </span>
+              </li>
+            ))}
+          </ul>
+        </section>
+        <section className="live-log">
+          <h4>Events ({d.events.length})</h4>
+          <ol data-testid="run-events">
+            {d.events.map((e) => (
+              <li key={e.seq} className={`ev ${e.kind}`}>
+                <span className="muted">{e.t.toFixed(2)} s</span> {e.robot ? `${e.robot} ` : ''}
+                {e.text}
+              </li>
+            ))}
+          </ol>
+        </section>
+      </div>
+    </div>
+  );
+}
+
+export function RunsView() {
+  const [s, dispatch] = useReducer(runsReducer, undefined, emptyRuns);
+  const [now, setNow] = useState(() => Date.now());
+
+  const refresh = useCallback(async () => {
+    try {
+      dispatch({ type: 'listed', runs: await api.runs() });
+      setNow(Date.now());
+    } catch (e) {
+      dispatch({ type: 'failed', message: `The runs cannot be listed: ${message(e)}` });
+    }
+  }, []);
+
+  useEffect(() => {
+    void refresh().then(() => {
+      const id = runFromHash();
+      if (id !== null) dispatch({ type: 'select', id });
+    });
+    const timer = window.setInterval(() => void refresh(), 5000);
+    return () => window.clearInterval(timer);
+  }, [refresh]);
+
+  const load = useCallback(async (id: number) => {
+    try {
+      dispatch({ type: 'loaded', detail: await api.run(id) });
+    } catch (e) {
+      dispatch({ type: 'failed', message: `Run ${id} cannot be shown: ${message(e)}` });
+    }
+  }, []);
+
+  useEffect(() => {
+    if (s.selected !== null) void load(s.selected);
+  }, [s.selected, load]);
+
+  const choose = (id: number) => {
+    window.history.replaceState(null, '', `#/runs?run=${id}`);
+    dispatch({ type: 'select', id });
+  };
+
+  return (
+    <div className="runs" data-testid="runs">
+      <div className="live-bar">
+        <h2>Runs</h2>
+        <button onClick={() => void refresh()} data-testid="runs-refresh">
+          ↻ Refresh
+        </button>
+        {s.selected !== null && (
+          <button onClick={() => void load(s.selected!)} data-testid="run-reload">
+            ↻ Reload run {s.selected}
+          </button>
+        )}
+        {s.loading && <span className="muted">loading…</span>}
+        {s.error && (
+          <span className="goal-bad" role="alert" data-testid="runs-error">
+            {s.error}
+          </span>
+        )}
+      </div>
+      {s.runs.length === 0 ? (
+        <p className="muted pad" data-testid="runs-empty">
+          No runs yet. <code>flexteam run TASK.xml</code> records every run in its journal, and they are listed here.
+        </p>
+      ) : (
+        <table className="runs-table" data-testid="runs-table">
+          <thead>
+            <tr>
+              <th>#</th>
+              <th>task</th>
+              <th>cell</th>
+              <th>robots</th>
+              <th>status</th>
+              <th>start</th>
+              <th>duration</th>
+              <th>ops done</th>
+              <th>resumes</th>
+            </tr>
+          </thead>
+          <tbody>
+            {s.runs.map((r) => {
+              const row = runRow(r, now);
+              return (
+                <tr
+                  key={row.id}
+                  className={`${row.status}${row.id === s.selected ? ' chosen' : ''}`}
+                  data-testid="run-row"
+                  data-run={row.id}
+                  tabIndex={0}
+                  onClick={() => choose(row.id)}
+                  onKeyDown={(e) => {
+                    if (e.key === 'Enter' || e.key === ' ') choose(row.id);
+                  }}
+                >
+                  <td>{row.id}</td>
+                  <td>{row.task}</td>
+                  <td>{row.cell}</td>
+                  <td>{row.robots}</td>
+                  <td className="status">{row.status}</td>
+                  <td>{row.start}</td>
+                  <td>{row.duration}</td>
+                  <td>{row.ops}</td>
+                  <td>{row.resumes}</td>
+                </tr>
+              );
+            })}
+          </tbody>
+        </table>
+      )}
+      {s.detail && <Detail key={s.detail.run.id} d={s.detail} />}
+    </div>
+  );
+}
