@@ -62,7 +62,7 @@ pub struct BenchArgs {
     scale: Option<scale::Sizes>,
     /// Instead of the tables: the coordination round trip and claim over Zenoh on loopback
     /// with these numbers of robots (comma-separated, e.g. 1,2,4,8), and the overhead as a
-    /// share of robot time. --markdown writes docs/zenoh.md's table.
+    /// share of robot time. --markdown writes the table to a file.
     #[arg(long, value_name = "LIST", value_parser = crate::zenoh_bench::parse_robots, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds", "scale"])]
     zenoh: Option<crate::zenoh_bench::RobotCounts>,
     /// One size of --scale, run in a process of its own (internal).

@@ -40,15 +40,16 @@ pub fn encode_op(op: &str) -> String {
             out.push_str(&format!("%{b:02X}"));
         }
     }
+    // A key chunk cannot be empty; a lone `%` is never an escape, so it stands for "".
     if out.is_empty() {
-        out.push_str("%00");
+        out.push('%');
     }
     out
 }
 
 /// The inverse of [`encode_op`]; `None` for a chunk [`encode_op`] cannot have written.
 pub fn decode_op(chunk: &str) -> Option<String> {
-    if chunk == "%00" {
+    if chunk == "%" {
         return Some(String::new());
     }
     let bytes = chunk.as_bytes();
@@ -213,6 +214,14 @@ mod tests {
         for good in ["cell-1", "robot_2", "ur5.left"] {
             assert!(check_name("robot", good).is_ok(), "{good:?}");
         }
+    }
+
+    /// Regression: the empty id was written `%00`, which is also the escape of a NUL byte.
+    #[test]
+    fn an_empty_id_and_a_nul_byte_have_different_chunks() {
+        assert_ne!(encode_op(""), encode_op("\0"));
+        assert_eq!(decode_op(&encode_op("\0")), Some("\0".to_string()));
+        assert_eq!(decode_op(&encode_op("")), Some(String::new()));
     }
 
     #[test]
