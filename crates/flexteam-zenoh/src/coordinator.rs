@@ -117,9 +117,7 @@ struct Agent {
     stop: bool,
     reload: Option<(String, String)>,
     events: Option<Sender<RunEvent>>,
-    /// The last command sent, to send again after its agent came back.
-    last_sent: Option<Action>,
-    /// The last command as sent, and when it was last (re)published.
+    /// The last command as sent (to repeat it), and when it was last (re)published.
     last_message: Option<(HardwareCommand, Instant)>,
 }
 
@@ -166,7 +164,6 @@ pub fn run(
         stop: false,
         reload: None,
         events,
-        last_sent: None,
         last_message: None,
     };
     let result = agent.run();
@@ -178,20 +175,6 @@ pub fn run(
 fn new_coordinator(spec: &CoordinatorSpec, task: &LoadedTask) -> Box<dyn Coordinator> {
     let robot = RobotSpec::from_task(&task.cell.task, &spec.robot);
     spec.strategy.coordinator(task.cell.plan.clone(), robot)
-}
-
-fn to_protocol(o: &Observation) -> flexteam_protocol::Observation {
-    match o {
-        Observation::Empty => flexteam_protocol::Observation::Empty,
-        Observation::Object {
-            object_type,
-            stamped,
-        } => flexteam_protocol::Observation::Object {
-            object_type: object_type.clone(),
-            stamped: *stamped,
-        },
-        Observation::Unknown => flexteam_protocol::Observation::Unknown,
-    }
 }
 
 fn from_protocol(seen: &[SeenAt]) -> Vec<(String, Observation)> {
@@ -382,7 +365,6 @@ impl Agent {
             self.pump(None)?;
         }
         self.seq += 1;
-        self.last_sent = Some(action.clone());
         let msg = HardwareCommand {
             v: VERSION,
             session: self.spec.session.clone(),
@@ -520,8 +502,9 @@ impl Agent {
 
     fn resend_sense(&mut self) -> Result<Pending, ZenohError> {
         let action = self
-            .last_sent
-            .clone()
+            .last_message
+            .as_ref()
+            .map(|(m, _)| m.action.clone())
             .ok_or_else(|| ZenohError::Engine("no sensor operation to repeat".into()))?;
         let seq = self.send(action)?;
         Ok(Pending::Sense {
@@ -688,7 +671,7 @@ impl Agent {
     }
 
     fn last_positions(&self) -> Vec<String> {
-        match &self.last_sent {
+        match self.last_message.as_ref().map(|(m, _)| &m.action) {
             Some(Action::Sense { positions, .. }) => {
                 positions.iter().map(|p| p.id.clone()).collect()
             }
@@ -722,13 +705,5 @@ pub fn claim(
             Ok(Err(other))
         }
         None => Ok(Ok(token)),
-    }
-}
-
-/// The protocol's form of an engine observation (for agents that publish them).
-pub fn seen_at(position: &str, o: &Observation) -> SeenAt {
-    SeenAt {
-        position: position.to_string(),
-        observation: to_protocol(o),
     }
 }
