@@ -110,7 +110,7 @@ pub fn run(
         ),
     };
     let text = format!(
-        "Each robot: its own coordinator session and echo hardware session on loopback, {ACTIONS} dispatches (claim, command, result) at the same time as the others, each started {SPEEDUP}× sooner after the last than a robot of palletizing would (its robot time per action: {per_action:.2} s, busy time / actions, one robot, `memory`); the hardware answers at once and shares an observation per command with every robot. The overhead is the median round trip plus, for the {:.0} % of actions that are task operations, the median claim (which waits 50 ms for other robots' claims to arrive), as a share of the robot time per action.\n\n{md}\n{verdict}\n",
+        "Each robot: its own coordinator session and echo hardware session on loopback, {ACTIONS} dispatches (claim, command, result) at the same time as the others, each started {SPEEDUP}× sooner after the last than a robot of palletizing would (its robot time per action: {per_action:.2} s, busy time / actions, one robot, `memory`); the hardware answers at once and shares an observation per command with every robot. The overhead is the median round trip plus, for the {:.0} % of actions that are task operations, the median claim (a token, a question to the hub's claim arbiter and, after the result, the release), as a share of the robot time per action.\n\n{md}\n{verdict}\n",
         100.0 * executes
     );
     stdout(&text)?;

@@ -148,9 +148,37 @@ impl Keys {
 
     /// Splits a claim key into (operation id, robot).
     pub fn parse_claim(&self, key: &str) -> Option<(String, String)> {
-        let rest = key.strip_prefix(&format!("{}/claim/", self.base()))?;
+        self.parse_op_robot("claim", key)
+    }
+
+    /// Splits `<base>/<kind>/<op>/<robot>` into (operation id, robot).
+    fn parse_op_robot(&self, kind: &str, key: &str) -> Option<(String, String)> {
+        let rest = key.strip_prefix(&format!("{}/{kind}/", self.base()))?;
         let (op, robot) = rest.split_once('/')?;
         Some((decode_op(op)?, robot.to_string()))
+    }
+
+    /// The hub's claim arbiter, asked by `robot` for `op`: a query here is answered with
+    /// the robot that holds `op` (the asker if it got it); with the parameter `release`,
+    /// it gives the asker's hold up.
+    pub fn arbiter(&self, op: &str, robot: &str) -> String {
+        format!("{}/arbiter/{}/{robot}", self.base(), encode_op(op))
+    }
+
+    /// Every question to the arbiter.
+    pub fn all_arbiter(&self) -> String {
+        format!("{}/arbiter/*/*", self.base())
+    }
+
+    /// Splits an arbiter key into (operation id, robot).
+    pub fn parse_arbiter(&self, key: &str) -> Option<(String, String)> {
+        self.parse_op_robot("arbiter", key)
+    }
+
+    /// The robot named by a coordinator's `alive` token.
+    pub fn parse_alive_coordinator(&self, key: &str) -> Option<String> {
+        let robot = key.strip_prefix(&format!("{}/alive/coordinator/", self.base()))?;
+        (!robot.is_empty() && !robot.contains('/')).then(|| robot.to_string())
     }
 
     /// The liveliness token of a running agent (`kind` one of [`AGENT_KINDS`]).
@@ -222,6 +250,26 @@ mod tests {
         assert_ne!(encode_op(""), encode_op("\0"));
         assert_eq!(decode_op(&encode_op("\0")), Some("\0".to_string()));
         assert_eq!(decode_op(&encode_op("")), Some(String::new()));
+    }
+
+    #[test]
+    fn an_arbiter_key_names_its_operation_and_robot() {
+        let keys = Keys::new("lab").unwrap();
+        let key = keys.arbiter("place lid/2*", "r1");
+        assert_eq!(key, "flexteam/lab/arbiter/place%20lid%2F2%2A/r1");
+        assert_eq!(
+            keys.parse_arbiter(&key),
+            Some(("place lid/2*".to_string(), "r1".to_string()))
+        );
+        assert_eq!(keys.parse_arbiter("flexteam/lab/claim/a/r1"), None);
+        assert_eq!(
+            keys.parse_alive_coordinator(&keys.alive("coordinator", "r2")),
+            Some("r2".to_string())
+        );
+        assert_eq!(
+            keys.parse_alive_coordinator(&keys.alive("hardware", "r2")),
+            None
+        );
     }
 
     #[test]

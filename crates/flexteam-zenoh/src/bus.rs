@@ -102,6 +102,8 @@ pub struct Bus {
     pub keys: Keys,
     inbox: Sender<Inbound>,
     subscribers: Vec<zenoh::pubsub::Subscriber<()>>,
+    /// The cell's claim arbiter, run by the hub.
+    _arbiter: Option<crate::arbiter::Arbiter>,
 }
 
 impl std::fmt::Debug for Bus {
@@ -123,11 +125,17 @@ impl Bus {
         let session = zenoh::open(config(network, hub)?)
             .wait()
             .map_err(zerr("opening the Zenoh session"))?;
+        let arbiter = if hub {
+            Some(crate::arbiter::Arbiter::start(&session, &keys)?)
+        } else {
+            None
+        };
         Ok(Bus {
             session,
             keys,
             inbox,
             subscribers: Vec::new(),
+            _arbiter: arbiter,
         })
     }
 
@@ -233,7 +241,8 @@ impl Bus {
             .map_err(zerr("declaring a liveliness token"))
     }
 
-    /// The keys of the liveliness tokens alive under `key` now, as the network knows them.
+    /// The keys of the liveliness tokens alive under `key` now, as the network knows them
+    /// (those that answered within `timeout`).
     pub fn alive(&self, key: &str, timeout: Duration) -> Result<Vec<String>, ZenohError> {
         let replies = self
             .session
@@ -251,13 +260,39 @@ impl Bus {
         Ok(out)
     }
 
+    /// Asks the hub's claim arbiter (a query on `key` with `parameters`): its answer, or
+    /// `None` if none came within `timeout`.
+    pub fn ask_arbiter(
+        &self,
+        key: &str,
+        parameters: &str,
+        timeout: Duration,
+    ) -> Result<Option<String>, ZenohError> {
+        let replies = self
+            .session
+            .get(format!("{key}?{parameters}"))
+            .timeout(timeout)
+            .wait()
+            .map_err(zerr("asking the claim arbiter"))?;
+        while let Ok(reply) = replies.recv() {
+            if let Ok(sample) = reply.result() {
+                return Ok(Some(
+                    String::from_utf8_lossy(&sample.payload().to_bytes()).into_owned(),
+                ));
+            }
+        }
+        Ok(None)
+    }
+
     /// Closes the session, so that peers see this agent's tokens go at once.
     pub fn close(self) {
         let Bus {
             session,
             subscribers,
+            _arbiter,
             ..
         } = self;
+        drop(_arbiter);
         drop(subscribers);
         let _ = session.close().wait();
     }

@@ -6,18 +6,17 @@
 //! cell's seconds, whatever the speed of a virtual cell.
 //!
 //! Claims: right before an operation goes to the hardware agent, the robot declares the
-//! liveliness token `claim/<op>/<robot>`, waits [`CLAIM_SETTLE`] (longer than a
-//! declaration takes to cross the network), and then asks which claims on that operation
-//! exist. It goes ahead only when its own is the only one; otherwise it withdraws and the
-//! engine hears [`Outcome::Yielded`]. If robots A and B both went ahead, A's look (at
-//! `tA + settle`) missed B's token and B's look missed A's, which needs both declarations
-//! to take longer than the settle time to arrive: so at most one goes ahead. Both
-//! withdrawing is possible and costs one more decision. Without the wait, robots
-//! claiming at the same instant all saw only themselves (regression test
-//! `robots_racing_for_one_operation_never_both_go_ahead`). A token disappears with its
-//! robot's session, so a robot that crashes releases its claims by itself.
+//! liveliness token `claim/<op>/<robot>` (so that the other robots see it at once) and
+//! asks the hub's claim arbiter ([`crate::arbiter`]) for the operation. It goes ahead only
+//! when the arbiter names it as the holder; otherwise, or when no answer comes within
+//! [`CLAIM_QUERY`], it withdraws and the engine hears [`Outcome::Yielded`]. It gives the
+//! operation back when the result is in; a robot whose coordinator crashes loses its
+//! holds with its session. An earlier version decided from the tokens alone (declare,
+//! wait 50 ms, look for others): on a loaded machine two robots both went ahead
+//! (regression test `robots_racing_for_one_operation_never_both_go_ahead`).
 
 use crate::ZenohError;
+use crate::arbiter::RELEASE;
 use crate::bus::{Bus, Inbound};
 use crate::cell_file::Network;
 use crate::task::LoadedTask;
@@ -33,11 +32,10 @@ use std::sync::Arc;
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::time::{Duration, Instant};
 
-/// How long a claim waits before it looks for others: more than a declaration takes to
-/// cross the cell's network (about a millisecond on loopback, a few on a LAN).
-const CLAIM_SETTLE: Duration = Duration::from_millis(50);
-/// How long a claim query waits for the network's answer.
-const CLAIM_QUERY: Duration = Duration::from_millis(250);
+/// How long a claim waits for the arbiter's answer.
+const CLAIM_QUERY: Duration = Duration::from_millis(1000);
+/// Who holds a claim whose query went unanswered (see [`claim`]).
+pub const UNANSWERED: &str = "(no answer from the hub's claim arbiter)";
 /// How long after its capture an image's observation may take before the sensor
 /// operation is repeated.
 const PERCEPTION_PATIENCE: Duration = Duration::from_secs(5);
@@ -279,7 +277,7 @@ impl Agent {
                         let seq = self.send(action)?;
                         let fb = self.await_answer(Pending::Execute { seq, op });
                         // Held until the result: the operation is ours while it runs.
-                        drop(token);
+                        release(&self.bus, &self.spec.keys, token)?;
                         fb?
                     }
                 },
@@ -393,15 +391,14 @@ impl Agent {
     }
 
     /// Declares the claim on `op` and keeps it only if no other robot holds one.
-    fn claim(
-        &mut self,
-        op: usize,
-    ) -> Result<Result<zenoh::liveliness::LivelinessToken, String>, ZenohError> {
+    fn claim(&mut self, op: usize) -> Result<Result<Held, String>, ZenohError> {
         let id = self.task.op_id(op).to_string();
         if let Some(other) = self.claims.get(&id).and_then(|s| s.iter().next()) {
             return Ok(Err(other.clone()));
         }
         match claim(&self.bus, &self.spec.keys, &id, &self.spec.robot)? {
+            // Nobody to remember: the engine tries again later.
+            Err(other) if other == UNANSWERED => Ok(Err(other)),
             Err(other) => {
                 self.claims
                     .entry(id.clone())
@@ -680,30 +677,46 @@ impl Agent {
     }
 }
 
-/// The claim protocol: declares `robot`'s claim on `op` and keeps it (the token) only if
-/// the network knows no other robot's claim on it; otherwise withdraws and names one.
+/// A won claim: the operation is this robot's until [`release`].
+#[derive(Debug)]
+pub struct Held {
+    op: String,
+    robot: String,
+    /// Tells the other robots (and the studio) at once, and vanishes with the session.
+    _token: zenoh::liveliness::LivelinessToken,
+}
+
+/// The claim protocol: declares `robot`'s claim token on `op`, then asks the hub's arbiter
+/// ([`crate::arbiter`]). Goes ahead only when the arbiter names `robot` as the holder;
+/// otherwise withdraws and names the holder, or [`UNANSWERED`] when no answer came.
 pub fn claim(
     bus: &Bus,
     keys: &Keys,
     op: &str,
     robot: &str,
-) -> Result<Result<zenoh::liveliness::LivelinessToken, String>, ZenohError> {
+) -> Result<Result<Held, String>, ZenohError> {
     let token = bus.token(&keys.claim(op, robot))?;
-    // A token is known where it was declared at once, elsewhere only when its declaration
-    // arrives: waiting longer than that before looking means that of two robots claiming
-    // at once, each sees the other (and both withdraw), or the later sees the earlier.
-    std::thread::sleep(CLAIM_SETTLE);
-    let holders = bus.alive(&keys.claims_on(op), CLAIM_QUERY)?;
-    let other = holders
-        .iter()
-        .filter_map(|k| keys.parse_claim(k))
-        .map(|(_, r)| r)
-        .find(|r| r != robot);
-    match other {
-        Some(other) => {
+    match bus.ask_arbiter(&keys.arbiter(op, robot), "", CLAIM_QUERY)? {
+        Some(holder) if holder == robot => Ok(Ok(Held {
+            op: op.to_string(),
+            robot: robot.to_string(),
+            _token: token,
+        })),
+        Some(holder) => Ok(Err(holder)),
+        None => {
+            // The arbiter may have granted it with the answer lost: give it up again.
             drop(token);
-            Ok(Err(other))
+            bus.ask_arbiter(&keys.arbiter(op, robot), RELEASE, CLAIM_QUERY)?;
+            Ok(Err(UNANSWERED.to_string()))
         }
-        None => Ok(Ok(token)),
     }
+}
+
+/// Gives a won claim up, once the operation's result is in.
+pub fn release(bus: &Bus, keys: &Keys, held: Held) -> Result<(), ZenohError> {
+    let Held { op, robot, _token } = held;
+    drop(_token);
+    // Unanswered, the hold still ends with this coordinator's session.
+    bus.ask_arbiter(&keys.arbiter(&op, &robot), RELEASE, CLAIM_QUERY)?;
+    Ok(())
 }

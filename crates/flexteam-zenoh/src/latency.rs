@@ -47,7 +47,7 @@ pub struct Latency {
     pub actions_per_robot: usize,
     /// Command published → result received.
     pub round_trip: Spread,
-    /// Token declared → claim query answered (before every task operation).
+    /// Token declared → the arbiter's answer, plus giving the operation back afterwards.
     pub claim: Spread,
     /// Shared observations each coordinator received per own action.
     pub shared_per_action: f64,
@@ -236,7 +236,12 @@ fn dispatch(
             }
         }
         rt.push(t1.elapsed().as_secs_f64() * 1e6);
-        drop(token);
+        // Giving the operation back is part of what a claim costs.
+        let t2 = Instant::now();
+        crate::coordinator::release(&bus, &keys, token)?;
+        if let Some(last) = claim.last_mut() {
+            *last += t2.elapsed().as_secs_f64() * 1e6;
+        }
         // The robot moves; meanwhile the others' observations keep arriving.
         let until = Instant::now() + pace;
         while let Some(left) = until.checked_duration_since(Instant::now()) {

@@ -12,6 +12,7 @@
 //! [`bus`] opens a session from the cell's [`cell_file`] and turns subscriptions into one
 //! inbox per agent, so that every agent is a plain loop without an async runtime.
 
+pub mod arbiter;
 pub mod bus;
 pub mod cell_file;
 pub mod coordinator;

@@ -4,7 +4,7 @@
 use flexteam_protocol::keys::Keys;
 use flexteam_zenoh::bus::Bus;
 use flexteam_zenoh::cell_file::Network;
-use flexteam_zenoh::coordinator::claim;
+use flexteam_zenoh::coordinator::{claim, release};
 use std::sync::{Arc, Barrier, mpsc};
 use std::time::{Duration, Instant};
 
@@ -52,8 +52,9 @@ fn robots_racing_for_one_operation_never_both_go_ahead() {
         .collect();
     meshed(&buses, &keys);
     let buses = Arc::new(buses);
-    // Simultaneous claims (a barrier), then claims 100 ms apart (more than a claim's
-    // settle time): never two winners; apart, exactly one, the first.
+    // Simultaneous claims (a barrier), then claims 100 ms apart: never two winners;
+    // apart, exactly one, the first. The decision from tokens alone that this replaced
+    // let two robots go ahead when the machine was loaded (round 22 of a CI run).
     for round in 0..30 {
         let stagger = if round < 20 { 0 } else { 100 };
         let op = format!("op-{round}");
@@ -72,7 +73,9 @@ fn robots_racing_for_one_operation_never_both_go_ahead() {
                     // Hold a won claim a moment, as a robot holds it while it works.
                     let won = got.is_ok();
                     std::thread::sleep(Duration::from_millis(300));
-                    drop(got);
+                    if let Ok(held) = got {
+                        release(&buses[i], &keys, held).unwrap();
+                    }
                     won
                 })
             })
@@ -106,6 +109,7 @@ fn a_crashed_robots_claim_goes_with_its_session() {
     // The meshed check consumed the sessions; open two fresh ones for the claim itself.
     let a = open(&net, &keys, false);
     let b = open(&net, &keys, false);
+    let alive_a = a.token(&keys.alive("coordinator", "r1")).unwrap();
     let held = claim(&a, &keys, "lid", "r1").unwrap();
     assert!(held.is_ok());
     let until = Instant::now() + Duration::from_secs(10);
@@ -118,8 +122,9 @@ fn a_crashed_robots_claim_goes_with_its_session() {
             Ok(_) => assert!(Instant::now() < until, "r2 never saw r1's claim"),
         }
     }
-    // r1 crashes (its session ends): r2 may take the operation.
-    drop(held);
+    // r1 crashes (its session ends, releasing nothing): r2 may take the operation.
+    std::mem::forget(held);
+    drop(alive_a);
     a.close();
     let until = Instant::now() + Duration::from_secs(10);
     loop {
