@@ -17,7 +17,9 @@
 //!    path, far from where humans were last seen working, of a kind the humans leave to the
 //!    robot, the model's capability weight, the paper's branch bias, no extra image
 //!    needed) is dispatched if verified ([`Memory::verified`]), else the images verifying
-//!    it are taken. Without an active one, the planner ([`crate::views`]) covers what is
+//!    it are taken. An operation not yet known ready competes too, at a small discount
+//!    ([`Weights::unknown`]): when it would be the best, its images come first, so the
+//!    critical path is not left to whatever the robot happened to know ready. Without an active one, the planner ([`crate::views`]) covers what is
 //!    unknown or due for another look with few images; with nothing due, the robot waits
 //!    until the first belief goes stale (or the world changes) instead of burning images.
 //!
@@ -120,6 +122,8 @@ pub struct Weights {
     pub branch: f64,
     /// Verified already: no image needed before the dispatch.
     pub verified: f64,
+    /// Not yet believed ready (its images may show it is not): subtracted.
+    pub unknown: f64,
 }
 
 impl Default for Weights {
@@ -130,6 +134,7 @@ impl Default for Weights {
             human_kind: 2.0,
             branch: 0.5,
             verified: 2.0,
+            unknown: 1.0,
         }
     }
 }
@@ -201,8 +206,9 @@ pub struct Memory {
     pre_at: Vec<Vec<Option<usize>>>,
     post_at: Vec<Vec<Option<usize>>>,
     reachable: Vec<bool>,
-    /// Per operation: operations on the longest path from it to the goal, itself included.
-    critical: Vec<u32>,
+    /// Per operation: the longest path from it to the goal, itself included, in typical
+    /// operations (see [`order_and_critical`]).
+    critical: Vec<f64>,
     /// Per operation: its index in a topological order.
     rank: Vec<usize>,
     /// Per operation: when all its predecessors were known completed.
@@ -671,16 +677,41 @@ impl Memory {
         seen.max(hand)
     }
 
+    /// What the beliefs say of `op`'s preconditions, to choose what to pursue (never to
+    /// dispatch: that is [`Memory::verified`]'s). A stale belief still counts when the
+    /// model says its position cannot have changed since (see [`Memory::settled`]).
+    /// Without that, an operation whose positions lie where people work all the time was
+    /// never believed ready: its beliefs there live 2 s, its two images are further apart,
+    /// and the robot watched the people instead of working (KILBRID with 2 humans: an
+    /// operation free for 78 s was never dispatched).
     fn status(&self, op: usize, now: f64) -> Status {
         let mut out = Status::Active;
         for (c, &p) in self.plan.ops[op].pre.iter().zip(&self.pre_at[op]) {
-            match p.map_or(Tri::Unknown, |p| self.world.condition_at(p, c, now)) {
+            let tri = p.map_or(Tri::Unknown, |p| match self.world.condition_at(p, c, now) {
+                Tri::Unknown if self.settled(op, p, c) => Tri::True,
+                tri => tri,
+            });
+            match tri {
                 Tri::False => return Status::Blocked,
                 Tri::Unknown => out = Status::Unknown,
                 Tri::True => {}
             }
         }
         out
+    }
+
+    /// Whether the last image of `p` showed `op`'s precondition `c` fulfilled, with no hand
+    /// there since, after the last operation before `op` to touch `p` was known done: the
+    /// model lets nothing but `op` itself change `p` from then on.
+    fn settled(&self, op: usize, p: usize, c: &Condition) -> bool {
+        // The string comparison of `fulfils` last: this runs for every stale condition of
+        // the frontier at every decision.
+        self.world.belief(p).is_some_and(|b| {
+            b.source == Source::Image
+                && self.hand_at[p].is_none_or(|h| h < b.t)
+                && b.t >= self.stable_since(op, p)
+                && b.seen.fulfils(c)
+        })
     }
 
     /// Since when a position `op` has a condition at cannot have changed, until someone
@@ -710,8 +741,13 @@ impl Memory {
         }
         let fresh = self.world.is_fresh(p, now);
         if self.cfg.verify_all_in_sweep || !self.places[op].contains(&p) {
-            // A position other operations may touch: seen in the images right before.
-            b.source == Source::Image && self.sweep_start.is_some_and(|s| b.t >= s) && fresh
+            // A position other operations may touch: seen in the images right before. Near
+            // people a belief lives 2 s, less than two images far apart take; a settled
+            // one cannot have changed unless `op` itself was begun, which the grasp
+            // image, taken last, would show.
+            b.source == Source::Image
+                && self.sweep_start.is_some_and(|s| b.t >= s)
+                && (fresh || (self.settled(op, p, c) && now - b.t <= self.cfg.look_budget_s))
         } else {
             b.t >= self.stable_since(op, p) && fresh
         }
@@ -825,8 +861,7 @@ impl Memory {
     pub fn score(&self, op: usize, now: f64) -> f64 {
         let w = &self.cfg.weights;
         let info = &self.plan.ops[op];
-        let at = self.grasp[op].map_or(self.arm, |g| self.world.point(g));
-        let travel = self.arm.distance(at) / self.cfg.speed_hint.max(1e-3);
+        let travel = self.travel(op);
         let reach = 2.0 * self.cfg.ageing.near_m;
         let near = self.places[op]
             .iter()
@@ -845,7 +880,7 @@ impl Memory {
         let branch = self
             .last_completed
             .is_some_and(|l| self.plan.ops[l].succ.contains(&op));
-        info.capability * w.critical * f64::from(self.critical[op])
+        info.capability * w.critical * self.critical[op]
             - travel
             - near_pen
             - w.human_kind * human_share
@@ -855,6 +890,29 @@ impl Memory {
             } else {
                 0.0
             }
+    }
+
+    /// Seconds of arm travel to where `op` starts, as [`Memory::score`] counts it.
+    fn travel(&self, op: usize) -> f64 {
+        let at = self.grasp[op].map_or(self.arm, |g| self.world.point(g));
+        self.arm.distance(at) / self.cfg.speed_hint.max(1e-3)
+    }
+
+    /// An upper bound of [`Memory::score`] for an operation not verified (not even believed
+    /// ready): all of it but the penalty for people nearby, whose nearest-activity queries
+    /// are most of a decision's time (plus a hair for the order of the additions).
+    fn unverified_score_bound(&self, op: usize) -> f64 {
+        let w = &self.cfg.weights;
+        let (others, mine) = self.kinds[self.kind_of[op]];
+        let human_share = f64::from(others) / f64::from(others + mine + 1);
+        let branch = self
+            .last_completed
+            .is_some_and(|l| self.plan.ops[l].succ.contains(&op));
+        self.plan.ops[op].capability * w.critical * self.critical[op]
+            - self.travel(op)
+            - w.human_kind * human_share
+            + if branch { w.branch } else { 0.0 }
+            + 1e-9
     }
 
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
@@ -986,6 +1044,8 @@ impl Memory {
         let mut frontier: Vec<usize> = self.progress.i1().take(cap).collect();
         frontier.extend(self.progress.i2().take(cap));
         let mut active: Vec<usize> = Vec::new();
+        // Not believed ready nor blocked: worth its images when it would be the best.
+        let mut unknown: Vec<usize> = Vec::new();
         // Positions to look at, most wanted first (by the best score of an op needing it).
         let mut look = Wanted::default();
         let mut next_due = f64::INFINITY;
@@ -995,7 +1055,7 @@ impl Memory {
             } else {
                 self.status(o, now)
             };
-            let value = f64::from(self.critical[o]);
+            let value = self.critical[o];
             match status {
                 Status::Active => {
                     self.blocked_since[o] = None;
@@ -1040,7 +1100,14 @@ impl Memory {
                         }
                     }
                 }
-                Status::Unknown => {}
+                Status::Unknown => {
+                    let quiet = self.pre_at[o].iter().flatten().all(|&p| {
+                        self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
+                    });
+                    if self.dispatchable(o) && quiet {
+                        unknown.push(o);
+                    }
+                }
             }
             // Unknown, blocked, or not the robot's to do: watch its conditions.
             for &p in self.pre_at[o].iter().chain(&self.post_at[o]) {
@@ -1060,16 +1127,41 @@ impl Memory {
         // where the camera is, so re-choosing after every image can make the robot start a
         // new sweep for a new favourite forever and never dispatch (seen on a 10,000-op
         // palletizing task, where places lie metres apart).
+        // An operation not yet known ready is looked at first when it would beat every
+        // one that is (less what finding it not ready would cost): the robot otherwise
+        // took whatever it happened to know ready, and left the critical path to chance
+        // (KILBRID with 2 humans: a task with 172 s of work behind it waited while the
+        // robot did one with 78 s).
+        let sweep_young = self
+            .sweep_start
+            .is_none_or(|s| now - s <= self.cfg.look_budget_s);
         let kept = self
             .verifying
-            .filter(|v| active.contains(v))
+            .filter(|v| active.contains(v) || (sweep_young && unknown.contains(v)))
             .map(|v| (v, 0.0));
         let best = kept.or_else(|| {
-            active
+            let w = &self.cfg.weights;
+            let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
+            let known = active.iter().map(|&o| (o, self.score(o, now))).max_by(pick);
+            // The score without its penalties bounds it: best bound first, a candidate is
+            // scored (nearest-activity queries, most of a decision's time) only while its
+            // bound can still reach the best so far. The same choice as scoring them all.
+            let mut best = known;
+            let mut bounded: Vec<(usize, f64)> = unknown
                 .iter()
-                .copied()
-                .map(|o| (o, self.score(o, now)))
-                .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+                .map(|&o| (o, self.unverified_score_bound(o) - w.unknown))
+                .collect();
+            bounded.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            for (o, bound) in bounded {
+                if best.is_some_and(|b| bound < b.1) {
+                    break;
+                }
+                let c = (o, self.score(o, now) - w.unknown);
+                if best.is_none_or(|b| pick(&c, &b).is_gt()) {
+                    best = Some(c);
+                }
+            }
+            best
         });
         if let Some((o, _)) = best {
             if self.verifying != Some(o) {
@@ -1152,9 +1244,10 @@ impl Wanted {
     }
 }
 
-/// A topological order, the rank of each operation in it, and the longest path (in
-/// operations) from each to the goal.
-fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<usize>, Vec<u32>) {
+/// A topological order, the rank of each operation in it, and the longest path from each
+/// to the goal, in typical operations: the duration hints over their mean where the model
+/// gives them (on a critical path a 40 s task is not worth a 3 s one), else 1 an operation.
+fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
     let n = plan.len();
     let mut indeg: Vec<usize> = plan.ops.iter().map(|o| o.pred.len()).collect();
     let mut order: Vec<usize> = (0..n).filter(|&i| indeg[i] == 0).collect();
@@ -1173,15 +1266,31 @@ fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<usize>, Vec<u32>) {
     for (i, &o) in order.iter().enumerate() {
         rank[o] = i;
     }
-    let mut critical = vec![1u32; n];
+    let hints: Vec<f64> = plan
+        .ops
+        .iter()
+        .filter_map(|o| o.expected_s)
+        .filter(|&d| d > 0.0)
+        .collect();
+    let typical = if hints.is_empty() {
+        1.0
+    } else {
+        hints.iter().sum::<f64>() / hints.len() as f64
+    };
+    let length = |o: usize| {
+        plan.ops[o]
+            .expected_s
+            .filter(|&d| d > 0.0)
+            .map_or(1.0, |d| d / typical)
+    };
+    let mut critical = vec![1.0; n];
     for &o in order.iter().rev() {
         let longest = plan.ops[o]
             .succ
             .iter()
             .map(|&s| critical[s])
-            .max()
-            .unwrap_or(0);
-        critical[o] = 1 + longest;
+            .fold(0.0, f64::max);
+        critical[o] = length(o) + longest;
     }
     (order, rank, critical)
 }

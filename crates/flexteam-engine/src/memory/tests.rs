@@ -272,3 +272,55 @@ fn an_operation_claimed_by_another_robot_is_left_to_it() {
     }
     panic!("the released operation was never dispatched");
 }
+
+/// People work next to both places of an operation all the time, so beliefs there live
+/// 2 s, and its two pictures are taken 3 s apart: the operation must still be believed
+/// ready and dispatched (it was not: KILBRID with 2 humans left one free for 78 s).
+#[test]
+fn an_operation_whose_places_age_fast_near_people_is_still_dispatched() {
+    const FAR: &str = r##"<task name="far" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="A" x="0.3" y="-0.4"/><position id="B" x="0.3" y="0.4"/>
+    <position id="near-A" x="0.38" y="-0.4"/><position id="near-B" x="0.38" y="0.4"/>
+  </workcell>
+  <object-types><object-type id="part" color="#e0a040" size="0.06"/></object-types>
+  <objects><object id="p" type="part" at="A"/><object id="q" type="part" at="near-A"/></objects>
+  <operations>
+    <operation id="a" template="pick-and-place" object="p" from="A" to="B"/>
+    <operation id="c" template="pick-and-place" object="q" from="near-A" to="near-B"/>
+  </operations>
+  <precedence><edge from="a" to="c"/></precedence>
+</task>"##;
+    let (model, registry) = load(FAR);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::new(plan.clone(), robot);
+    let part = Observation::Object {
+        object_type: "part".into(),
+        stamped: false,
+    };
+    let world = [
+        ("A".to_string(), part.clone()),
+        ("B".to_string(), Observation::Empty),
+        ("near-A".to_string(), part),
+        ("near-B".to_string(), Observation::Empty),
+    ];
+    let busy: Vec<usize> = ["near-A", "near-B"]
+        .iter()
+        .map(|id| agent.world.index(id).expect("position"))
+        .collect();
+    let mut cmd = agent.next(None).expect("protocol kept");
+    for step in 1..200 {
+        let t = 3.0 * step as f64;
+        for &p in &busy {
+            agent.world.mark_activity(p, t);
+        }
+        let Some(fb) = still(&cmd, t, &world) else {
+            assert_eq!(cmd, Command::Execute { op: 0 });
+            return;
+        };
+        cmd = agent.next(Some(fb)).expect("protocol kept");
+    }
+    panic!("never dispatched: beliefs near people expired before the other picture");
+}
