@@ -19,7 +19,8 @@
 //!    needed) is dispatched if verified ([`Memory::verified`]), else the images verifying
 //!    it are taken. An operation not yet known ready competes too, at a small discount
 //!    ([`Weights::unknown`]): when it would be the best, its images come first, so the
-//!    critical path is not left to whatever the robot happened to know ready. Without an active one, the planner ([`crate::views`]) covers what is
+//!    critical path is not left to whatever the robot happened to know ready. Without an
+//!    active one, the planner ([`crate::views`]) covers what is
 //!    unknown or due for another look with few images; with nothing due, the robot waits
 //!    until the first belief goes stale (or the world changes) instead of burning images.
 //!
@@ -875,16 +876,15 @@ impl Memory {
         } else {
             0.0
         };
-        let (others, mine) = self.kinds[self.kind_of[op]];
-        let human_share = f64::from(others) / f64::from(others + mine + 1);
-        let branch = self
-            .last_completed
-            .is_some_and(|l| self.plan.ops[l].succ.contains(&op));
         info.capability * w.critical * self.critical[op]
             - travel
             - near_pen
-            - w.human_kind * human_share
-            + if branch { w.branch } else { 0.0 }
+            - w.human_kind * self.human_share(op)
+            + if self.after_last_completed(op) {
+                w.branch
+            } else {
+                0.0
+            }
             + if self.verified(op, now) {
                 w.verified
             } else {
@@ -903,16 +903,33 @@ impl Memory {
     /// are most of a decision's time (plus a hair for the order of the additions).
     fn unverified_score_bound(&self, op: usize) -> f64 {
         let w = &self.cfg.weights;
-        let (others, mine) = self.kinds[self.kind_of[op]];
-        let human_share = f64::from(others) / f64::from(others + mine + 1);
-        let branch = self
-            .last_completed
-            .is_some_and(|l| self.plan.ops[l].succ.contains(&op));
         self.plan.ops[op].capability * w.critical * self.critical[op]
             - self.travel(op)
-            - w.human_kind * human_share
-            + if branch { w.branch } else { 0.0 }
+            - w.human_kind * self.human_share(op)
+            + if self.after_last_completed(op) {
+                w.branch
+            } else {
+                0.0
+            }
             + 1e-9
+    }
+
+    /// The share of operations of `op`'s kind the humans were seen doing (smoothed).
+    fn human_share(&self, op: usize) -> f64 {
+        let (others, mine) = self.kinds[self.kind_of[op]];
+        f64::from(others) / f64::from(others + mine + 1)
+    }
+
+    /// Whether `op` succeeds the operation completed last (the paper's branch bias).
+    fn after_last_completed(&self, op: usize) -> bool {
+        self.last_completed
+            .is_some_and(|l| self.plan.ops[l].succ.contains(&op))
+    }
+
+    /// Whether no hand was seen at `p` within the hand backoff: a picture now would not
+    /// just show the hand again.
+    fn hand_clear(&self, p: usize, now: f64) -> bool {
+        self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
     }
 
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
@@ -1101,9 +1118,10 @@ impl Memory {
                     }
                 }
                 Status::Unknown => {
-                    let quiet = self.pre_at[o].iter().flatten().all(|&p| {
-                        self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
-                    });
+                    let quiet = self.pre_at[o]
+                        .iter()
+                        .flatten()
+                        .all(|&p| self.hand_clear(p, now));
                     if self.dispatchable(o) && quiet {
                         unknown.push(o);
                     }
@@ -1115,8 +1133,7 @@ impl Memory {
                     continue;
                 };
                 let fresh = self.world.is_fresh(p, now);
-                let hand_ok = self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s);
-                if !fresh && hand_ok {
+                if !fresh && self.hand_clear(p, now) {
                     look.want(p, value);
                 } else if !fresh || status == Status::Blocked {
                     next_due = next_due.min(self.due_at(p, now));
@@ -1126,12 +1143,9 @@ impl Memory {
         // Stay with the operation being verified while it is still active: scores depend on
         // where the camera is, so re-choosing after every image can make the robot start a
         // new sweep for a new favourite forever and never dispatch (seen on a 10,000-op
-        // palletizing task, where places lie metres apart).
-        // An operation not yet known ready is looked at first when it would beat every
-        // one that is (less what finding it not ready would cost): the robot otherwise
-        // took whatever it happened to know ready, and left the critical path to chance
-        // (KILBRID with 2 humans: a task with 172 s of work behind it waited while the
-        // robot did one with 78 s).
+        // palletizing task, where places lie metres apart). One not yet known ready is
+        // kept only while its sweep is young: pictures that never make it ready must not
+        // hold the robot forever.
         let sweep_young = self
             .sweep_start
             .is_none_or(|s| now - s <= self.cfg.look_budget_s);
@@ -1139,6 +1153,11 @@ impl Memory {
             .verifying
             .filter(|v| active.contains(v) || (sweep_young && unknown.contains(v)))
             .map(|v| (v, 0.0));
+        // An operation not yet known ready is looked at first when it would beat every
+        // one that is (less what finding it not ready would cost): the robot otherwise
+        // took whatever it happened to know ready, and left the critical path to chance
+        // (KILBRID with 2 humans: a task with 172 s of work behind it waited while the
+        // robot did one with 78 s).
         let best = kept.or_else(|| {
             let w = &self.cfg.weights;
             let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
@@ -1266,23 +1285,14 @@ fn order_and_critical(plan: &Plan) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
     for (i, &o) in order.iter().enumerate() {
         rank[o] = i;
     }
-    let hints: Vec<f64> = plan
-        .ops
-        .iter()
-        .filter_map(|o| o.expected_s)
-        .filter(|&d| d > 0.0)
-        .collect();
+    let hint = |o: usize| plan.ops[o].expected_s.filter(|&d| d > 0.0);
+    let hints: Vec<f64> = (0..n).filter_map(hint).collect();
     let typical = if hints.is_empty() {
         1.0
     } else {
         hints.iter().sum::<f64>() / hints.len() as f64
     };
-    let length = |o: usize| {
-        plan.ops[o]
-            .expected_s
-            .filter(|&d| d > 0.0)
-            .map_or(1.0, |d| d / typical)
-    };
+    let length = |o: usize| hint(o).map_or(1.0, |d| d / typical);
     let mut critical = vec![1.0; n];
     for &o in order.iter().rev() {
         let longest = plan.ops[o]
