@@ -267,6 +267,7 @@ pub struct Memory {
     state: State,
     t: f64,
     notes: Vec<Note>,
+    scratch: Scratch,
 }
 
 impl Memory {
@@ -417,6 +418,7 @@ impl Memory {
             state: State::Ready,
             t: 0.0,
             notes: Vec::new(),
+            scratch: Scratch::default(),
             world,
             plan,
             robot,
@@ -576,7 +578,8 @@ impl Memory {
     /// What the robot knows after executing `op` itself: its postconditions hold, and what
     /// it took away from elsewhere is unknown until seen.
     fn executed(&mut self, op: usize, t: f64) {
-        let info = self.plan.ops[op].clone();
+        let plan = Arc::clone(&self.plan);
+        let info = &plan.ops[op];
         let moved_stamped = self.grasp[op]
             .and_then(|g| self.world.belief(g))
             .map(|b| matches!(b.seen, Observation::Object { stamped: true, .. }))
@@ -611,15 +614,15 @@ impl Memory {
                 None => self.world.forget(p),
             }
         }
-        for (p, seen) in self.after[op].clone() {
-            if !set.contains(&p) && self.cfg.trust_model {
-                self.world.assume(p, seen, t);
-                set.push(p);
+        for (p, seen) in &self.after[op] {
+            if !set.contains(p) && self.cfg.trust_model {
+                self.world.assume(*p, seen.clone(), t);
+                set.push(*p);
             }
         }
-        for &p in &self.places[op].clone() {
-            if !set.contains(&p) {
-                self.world.forget(p);
+        for p in &self.places[op] {
+            if !set.contains(p) {
+                self.world.forget(*p);
             }
         }
         let mut work = Vec::new();
@@ -1019,6 +1022,14 @@ impl Memory {
     }
 
     fn decide(&mut self) -> Command {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let command = self.decide_with(&mut scratch);
+        scratch.clear();
+        self.scratch = scratch;
+        command
+    }
+
+    fn decide_with(&mut self, s: &mut Scratch) -> Command {
         let now = self.t;
         self.world.prune(now);
         if self.progress.all_completed() {
@@ -1058,15 +1069,13 @@ impl Memory {
             }
         }
         let cap = self.cfg.max_candidates.max(1);
-        let mut frontier: Vec<usize> = self.progress.i1().take(cap).collect();
-        frontier.extend(self.progress.i2().take(cap));
-        let mut active: Vec<usize> = Vec::new();
-        // Not believed ready nor blocked: worth its images when it would be the best.
-        let mut unknown: Vec<usize> = Vec::new();
-        // Positions to look at, most wanted first (by the best score of an op needing it).
-        let mut look = Wanted::default();
+        s.frontier.extend(self.progress.i1().take(cap));
+        s.frontier.extend(self.progress.i2().take(cap));
+        // `s.unknown`: not believed ready nor blocked, worth its images when it would be
+        // the best. `s.look`: positions to look at, most wanted first (by the best score of
+        // an op needing it).
         let mut next_due = f64::INFINITY;
-        for &o in &frontier {
+        for &o in &s.frontier {
             let status = if self.started[o] || self.foreign[o] {
                 Status::Blocked
             } else {
@@ -1089,7 +1098,7 @@ impl Memory {
                         self.progress.retry(o, now);
                     }
                     if self.dispatchable(o) {
-                        active.push(o);
+                        s.active.push(o);
                         continue;
                     }
                 }
@@ -1108,7 +1117,7 @@ impl Memory {
                                 if let Some(p) = p {
                                     let due = self.probe_due_at(p, now);
                                     if due <= now {
-                                        look.want(p, value * 0.5);
+                                        s.look.want(p, value * 0.5);
                                     } else {
                                         next_due = next_due.min(due);
                                     }
@@ -1123,7 +1132,7 @@ impl Memory {
                         .flatten()
                         .all(|&p| self.hand_clear(p, now));
                     if self.dispatchable(o) && quiet {
-                        unknown.push(o);
+                        s.unknown.push(o);
                     }
                 }
             }
@@ -1134,7 +1143,7 @@ impl Memory {
                 };
                 let fresh = self.world.is_fresh(p, now);
                 if !fresh && self.hand_clear(p, now) {
-                    look.want(p, value);
+                    s.look.want(p, value);
                 } else if !fresh || status == Status::Blocked {
                     next_due = next_due.min(self.due_at(p, now));
                 }
@@ -1151,7 +1160,7 @@ impl Memory {
             .is_none_or(|s| now - s <= self.cfg.look_budget_s);
         let kept = self
             .verifying
-            .filter(|v| active.contains(v) || (sweep_young && unknown.contains(v)))
+            .filter(|v| s.active.contains(v) || (sweep_young && s.unknown.contains(v)))
             .map(|v| (v, 0.0));
         // An operation not yet known ready is looked at first when it would beat every
         // one that is (less what finding it not ready would cost): the robot otherwise
@@ -1161,17 +1170,26 @@ impl Memory {
         let best = kept.or_else(|| {
             let w = &self.cfg.weights;
             let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
-            let known = active.iter().map(|&o| (o, self.score(o, now))).max_by(pick);
+            let known = s
+                .active
+                .iter()
+                .map(|&o| (o, self.score(o, now)))
+                .max_by(pick);
             // The score without its penalties bounds it: best bound first, a candidate is
             // scored (nearest-activity queries, most of a decision's time) only while its
             // bound can still reach the best so far. The same choice as scoring them all.
             let mut best = known;
-            let mut bounded: Vec<(usize, f64)> = unknown
-                .iter()
-                .map(|&o| (o, self.unverified_score_bound(o) - w.unknown))
-                .collect();
-            bounded.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-            for (o, bound) in bounded {
+            s.bounded.extend(
+                s.unknown
+                    .iter()
+                    .map(|&o| (o, self.unverified_score_bound(o) - w.unknown)),
+            );
+            // Taken out best first rather than sorted: the search mostly ends after one
+            // or two, and sorting them all was a sixth of a decision.
+            while let Some(i) =
+                (0..s.bounded.len()).max_by(|&i, &j| pick(&s.bounded[i], &s.bounded[j]))
+            {
+                let (o, bound) = s.bounded.swap_remove(i);
                 if best.is_some_and(|b| bound < b.1) {
                     break;
                 }
@@ -1204,9 +1222,8 @@ impl Memory {
         self.sweep_start = None;
         // Stable: equal values keep the frontier's order, so one operation's places stay
         // together and the budget below keeps whole operations.
-        let mut look = look.list;
-        look.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let targets = self.within_look_budget(look.iter().map(|&(p, _)| p));
+        s.look.list.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let targets = self.within_look_budget(s.look.list.iter().map(|&(p, _)| p));
         // Finish the tour planned before (so that every target of it is seen before the
         // first ones, soon due again, are looked at again), skipping images that would
         // show nothing wanted any more; then plan a new tour.
@@ -1242,24 +1259,63 @@ impl Memory {
     }
 }
 
+/// The lists of one decision, kept from one to the next with their capacity: built afresh,
+/// allocating and hashing them took a third of a decision's time (10,000 operations, 2
+/// humans, measured with callgrind).
+#[derive(Debug, Default)]
+struct Scratch {
+    frontier: Vec<usize>,
+    /// Frontier operations believed ready.
+    active: Vec<usize>,
+    /// Frontier operations not believed ready nor blocked.
+    unknown: Vec<usize>,
+    /// `unknown` with the bound of its score, best first.
+    bounded: Vec<(usize, f64)>,
+    look: Wanted,
+}
+
+impl Scratch {
+    /// Empty for the next decision; the capacity stays.
+    fn clear(&mut self) {
+        self.frontier.clear();
+        self.active.clear();
+        self.unknown.clear();
+        self.bounded.clear();
+        self.look.clear();
+    }
+}
+
 /// Positions to look at, in the order first wanted, each with the best value of an
 /// operation wanting it; found by position in O(1) (a linear search made a decision grow
-/// with the square of the frontier).
+/// with the square of the frontier), through a slot per position rather than a hash map.
 #[derive(Debug, Default)]
 struct Wanted {
     list: Vec<(usize, f64)>,
-    slot: rustc_hash::FxHashMap<usize, usize>,
+    /// Per position: its index in `list`, or `usize::MAX`; grown on demand.
+    slot: Vec<usize>,
 }
 
 impl Wanted {
     fn want(&mut self, p: usize, value: f64) {
-        match self.slot.get(&p) {
-            Some(&i) => self.list[i].1 = self.list[i].1.max(value),
-            None => {
-                self.slot.insert(p, self.list.len());
+        if p >= self.slot.len() {
+            self.slot.resize(p + 1, usize::MAX);
+        }
+        match self.slot[p] {
+            usize::MAX => {
+                self.slot[p] = self.list.len();
                 self.list.push((p, value));
             }
+            i => self.list[i].1 = self.list[i].1.max(value),
         }
+    }
+
+    /// Only the slots used are reset: a decision touches a few dozen positions of many
+    /// thousands.
+    fn clear(&mut self) {
+        for &(p, _) in &self.list {
+            self.slot[p] = usize::MAX;
+        }
+        self.list.clear();
     }
 }
 

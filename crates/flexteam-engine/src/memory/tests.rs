@@ -324,3 +324,19 @@ fn an_operation_whose_places_age_fast_near_people_is_still_dispatched() {
     }
     panic!("never dispatched: beliefs near people expired before the other picture");
 }
+
+#[test]
+fn wanted_positions_keep_their_best_value_and_are_forgotten_when_cleared() {
+    let mut look = Wanted::default();
+    look.want(7, 1.0);
+    look.want(2, 0.5);
+    look.want(7, 3.0);
+    look.want(7, 2.0);
+    assert_eq!(look.list, vec![(7, 3.0), (2, 0.5)]);
+    look.clear();
+    assert!(look.list.is_empty());
+    // A slot left set would make this an update of a list entry that no longer exists.
+    look.want(2, 4.0);
+    look.want(9, 1.0);
+    assert_eq!(look.list, vec![(2, 4.0), (9, 1.0)]);
+}
