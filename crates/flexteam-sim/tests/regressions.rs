@@ -53,3 +53,40 @@ fn stamping_with_people_never_does_an_operation_twice() {
         }
     }
 }
+
+/// Stamping with one person: when the person carried a part on from the station (unload
+/// after stamp), the robot began to look for the chain's end only after the stamp had looked
+/// stuck for 3 s, and saw the last unload a median 3.4 s after it was done (seeds 1..20).
+/// It now starts after 1 s: 1.8 s.
+#[test]
+fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
+    let model = common::model("stamping.xml");
+    let cell = Cell::new(&model, &Registry::default()).expect("cell");
+    let mut tails: Vec<f64> = (1..=20)
+        .map(|seed| {
+            let run = simulate(
+                &cell,
+                &Scenario::team(1, 1),
+                Strategy::Memory,
+                seed,
+                &RunOptions::default(),
+            )
+            .expect("run");
+            assert!(run.report.completed, "seed {seed} did not complete");
+            let done = run
+                .trace
+                .iter()
+                .map(|line| serde_json::from_str::<serde_json::Value>(line).expect("trace line"))
+                .filter(|e| e["kind"] == "complete" && e["how"] == "executed")
+                .map(|e| e["t"].as_f64().expect("event time"))
+                .fold(0.0, f64::max);
+            run.report.makespan_s - done
+        })
+        .collect();
+    tails.sort_by(f64::total_cmp);
+    let median = (tails[9] + tails[10]) / 2.0;
+    assert!(
+        median <= 2.5,
+        "the run's end was seen a median {median:.2} s after the last operation was done: {tails:?}"
+    );
+}

@@ -79,8 +79,13 @@ pub struct MemoryConfig {
     /// again (when it is still to be done), seconds.
     pub retry_given_up_after_s: f64,
     /// How long an operation must look stuck (preconditions and postconditions false)
-    /// before its descendants' postconditions are looked for, seconds.
+    /// before its descendants' postconditions are looked for, seconds: about a person's
+    /// pick, so that a chain carried on by hand is followed while it happens (3 s left the
+    /// stamping example's last unload unseen for 3 s after it was done).
     pub probe_after_s: f64,
+    /// How often such a descendant's postcondition is looked at again, seconds: longer,
+    /// because operations can take much longer than a pick (the Scholl graphs' do).
+    pub probe_every_s: f64,
     /// How many levels of descendants are looked for: a human can carry one object through
     /// a long chain while the robot only ever sees hands, and the chain's end is where the
     /// object finally rests in view.
@@ -150,7 +155,8 @@ impl Default for MemoryConfig {
             trust_model: true,
             max_failures: 3,
             retry_given_up_after_s: 30.0,
-            probe_after_s: 3.0,
+            probe_after_s: 1.0,
+            probe_every_s: 3.0,
             probe_depth: 8,
             max_probes: 24,
             begun_done_after_s: 20.0,
@@ -676,7 +682,7 @@ impl Memory {
         let seen = self
             .world
             .belief(p)
-            .map_or(f64::NEG_INFINITY, |b| b.t + self.cfg.probe_after_s);
+            .map_or(f64::NEG_INFINITY, |b| b.t + self.cfg.probe_every_s);
         let hand = self.hand_at[p].map_or(now, |h| h + self.cfg.hand_backoff_s);
         seen.max(hand)
     }
