@@ -1275,7 +1275,7 @@ struct Scratch {
     active: Vec<usize>,
     /// Frontier operations not believed ready nor blocked.
     unknown: Vec<usize>,
-    /// `unknown` with the bound of its score, best first.
+    /// `unknown` with the bound of its score, taken out best first.
     bounded: Vec<(usize, f64)>,
     look: Wanted,
 }
