@@ -136,11 +136,6 @@ impl Keys {
         format!("{}/claim/{}/{robot}", self.base(), encode_op(op))
     }
 
-    /// Every robot's claim on `op`.
-    pub fn claims_on(&self, op: &str) -> String {
-        format!("{}/claim/{}/*", self.base(), encode_op(op))
-    }
-
     /// Every claim in the cell.
     pub fn all_claims(&self) -> String {
         format!("{}/claim/*/*", self.base())
