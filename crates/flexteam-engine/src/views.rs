@@ -142,6 +142,64 @@ pub fn plan(targets: &[Point], from: Point, fov: &Fov, robot: &RobotSpec) -> Vec
     nearest_neighbour(chosen, from)
 }
 
+/// `pose` slid, keeping every point of `keep` in view, to where it is farthest from the
+/// nearest point of `avoid` (up to `clear`: farther does not matter); `pose` itself when
+/// nothing is within `clear` of it or no other pose does better. Ties go to the pose
+/// nearest the original, so that travel grows no more than needed.
+pub fn shy(
+    pose: Point,
+    keep: &[Point],
+    avoid: &[Point],
+    clear: f64,
+    fov: &Fov,
+    robot: &RobotSpec,
+) -> Point {
+    let reach = clear + fov.half_x.hypot(fov.half_y);
+    let near: Vec<Point> = avoid
+        .iter()
+        .copied()
+        .filter(|a| a.distance(pose) < reach)
+        .collect();
+    let margin = |p: Point| near.iter().map(|a| a.distance(p)).fold(clear, f64::min);
+    let here = margin(pose);
+    if near.is_empty() || here >= clear || keep.is_empty() {
+        return pose;
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MIN, f64::MAX, f64::MIN, f64::MAX);
+    for k in keep {
+        x0 = x0.max(k.x - fov.half_x);
+        x1 = x1.min(k.x + fov.half_x);
+        y0 = y0.max(k.y - fov.half_y);
+        y1 = y1.min(k.y + fov.half_y);
+    }
+    // Inside by a millimetre, so that the pose rounded to one still shows them all.
+    let (x0, x1, y0, y1) = (x0 + 1e-3, x1 - 1e-3, y0 + 1e-3, y1 - 1e-3);
+    if x0 > x1 || y0 > y1 {
+        return pose;
+    }
+    const STEPS: usize = 8;
+    let mut best = (pose, here, 0.0);
+    for i in 0..=STEPS {
+        for j in 0..=STEPS {
+            // To the millimetre, as the model gives positions: the trace shows it short.
+            let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+            let p = Point::new(
+                mm(x0 + (x1 - x0) * i as f64 / STEPS as f64),
+                mm(y0 + (y1 - y0) * j as f64 / STEPS as f64),
+            );
+            if !robot.reaches(p) {
+                continue;
+            }
+            let m = margin(p);
+            let d = p.distance(pose);
+            if m > best.1 + 1e-9 || (m > best.1 - 1e-9 && d < best.2) {
+                best = (p, m, d);
+            }
+        }
+    }
+    best.0
+}
+
 /// Orders views by repeatedly going to the nearest one not visited yet.
 pub fn nearest_neighbour(mut views: Vec<View>, from: Point) -> Vec<View> {
     let mut out = Vec::with_capacity(views.len());
@@ -234,5 +292,35 @@ mod tests {
         let order = nearest_neighbour(vec![v(3.0), v(1.0), v(2.0)], Point::default());
         let xs: Vec<f64> = order.iter().map(|v| v.pose.x).collect();
         assert_eq!(xs, [1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn shy_slides_away_from_a_hand_and_keeps_what_it_must_show() {
+        let fov = Fov::default();
+        // The bundled stamping stations, 0.12 m apart: station-1 to show, a hand at
+        // station-2.
+        let keep = [Point::new(0.55, -0.06)];
+        let hand = [Point::new(0.55, 0.06)];
+        let pose = shy(keep[0], &keep, &hand, 0.17, &fov, &free());
+        assert!(fov.covers(pose, keep[0]), "{pose:?}");
+        assert!(pose.distance(hand[0]) >= 0.17 - 2e-3, "{pose:?}");
+        // Clear already, or nothing to avoid: unmoved.
+        let far = [Point::new(2.0, 2.0)];
+        assert_eq!(shy(keep[0], &keep, &far, 0.17, &fov, &free()), keep[0]);
+        assert_eq!(shy(keep[0], &keep, &[], 0.17, &fov, &free()), keep[0]);
+    }
+
+    #[test]
+    fn shy_gets_as_far_as_the_view_allows_when_it_cannot_get_clear() {
+        let fov = Fov::default();
+        // Two positions to show, a hand between them: any pose showing both is near it.
+        let keep = [Point::new(0.0, 0.0), Point::new(0.2, 0.0)];
+        let hand = [Point::new(0.1, 0.0)];
+        let pose = shy(Point::new(0.1, 0.0), &keep, &hand, 0.17, &fov, &free());
+        assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
+        assert!(
+            (pose.distance(hand[0]) - 0.02f64.hypot(fov.half_y)).abs() < 2e-3,
+            "{pose:?}"
+        );
     }
 }

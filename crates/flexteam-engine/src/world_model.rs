@@ -348,6 +348,14 @@ impl WorldModel {
         self.activity[p] = Some(self.activity[p].map_or(t, |a: f64| a.max(t)));
     }
 
+    /// The positions marked active at or after `since`.
+    pub fn active_since(&self, since: f64) -> impl Iterator<Item = usize> + '_ {
+        self.active
+            .iter()
+            .copied()
+            .filter(move |&p| self.activity[p].is_some_and(|a| a >= since))
+    }
+
     /// The last activity at a position.
     pub fn activity_at(&self, p: usize) -> Option<f64> {
         self.activity.get(p).copied().flatten()

@@ -262,6 +262,65 @@ enum Activity {
     Waiting,
 }
 
+/// A straight arm motion at constant speed, from `from` at `start` to the arm's point at
+/// `end` (ms); the arm stays there after.
+#[derive(Debug, Clone, Copy, Default)]
+struct Motion {
+    from: Point,
+    start: u64,
+    end: u64,
+}
+
+impl Motion {
+    /// How long, of `[t0, t1]` (ms), the arm, moving to `to`, is within `r` of a hand.
+    fn near_ms(&self, to: Point, t0: u64, t1: u64, hands: &[Point], r: f64) -> f64 {
+        let (t0, t1) = (t0 as f64, t1 as f64);
+        let (start, end) = (self.start as f64, self.end as f64);
+        let mut spans: Vec<(f64, f64)> = Vec::new();
+        // The motion part: the arm at from + (to - from) * u, u = (t - start) / (end - start).
+        let (m0, m1) = (t0.max(start), t1.min(end));
+        if m1 > m0 && end > start {
+            let (bx, by) = (to.x - self.from.x, to.y - self.from.y);
+            let a = bx * bx + by * by;
+            for h in hands {
+                let (cx, cy) = (self.from.x - h.x, self.from.y - h.y);
+                let b = 2.0 * (bx * cx + by * cy);
+                let c = cx * cx + cy * cy - r * r;
+                let disc = b * b - 4.0 * a * c;
+                if a <= 0.0 || disc < 0.0 {
+                    if c <= 0.0 {
+                        spans.push((m0, m1));
+                    }
+                    continue;
+                }
+                let q = disc.sqrt();
+                let (u0, u1) = ((-b - q) / (2.0 * a), (-b + q) / (2.0 * a));
+                let (s0, s1) = (start + u0 * (end - start), start + u1 * (end - start));
+                let (s0, s1) = (s0.max(m0), s1.min(m1));
+                if s1 > s0 {
+                    spans.push((s0, s1));
+                }
+            }
+        }
+        // At rest at `to`.
+        let (r0, r1) = (t0.max(end), t1);
+        if r1 > r0 && hands.iter().any(|h| to.distance(*h) <= r) {
+            spans.push((r0, r1));
+        }
+        spans.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut total = 0.0;
+        let mut reach = f64::NEG_INFINITY;
+        for (a, b) in spans {
+            let a = a.max(reach);
+            if b > a {
+                total += b - a;
+                reach = b;
+            }
+        }
+        total
+    }
+}
+
 #[derive(Debug)]
 struct Robot {
     cfg: RobotConfig,
@@ -269,14 +328,17 @@ struct Robot {
     /// what the agent would be fed goes to [`Sim::outbox`] instead.
     agent: Option<Box<dyn Coordinator>>,
     arm: Point,
+    /// The arm's last straight motion, which ends at `arm`.
+    motion: Motion,
     token: u64,
     activity: Activity,
     since: u64,
     finished: bool,
     executing_ms: u64,
     sensing_ms: u64,
-    /// Time the arm spent within NEAR_HUMAN_M of a working hand.
-    near_ms: u64,
+    /// Time the arm spent within NEAR_HUMAN_M of a working hand, ms (fractions kept: the
+    /// arm enters and leaves that circle between events).
+    near_ms: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -369,6 +431,7 @@ impl<'c> Sim<'c> {
                 Robot {
                     agent: strategy.map(|s| s.coordinator(cell.plan.clone(), spec.clone())),
                     arm: spec.base,
+                    motion: Motion::default(),
                     cfg: cfg.clone(),
                     token: 0,
                     activity: Activity::Idle,
@@ -376,7 +439,7 @@ impl<'c> Sim<'c> {
                     finished: false,
                     executing_ms: 0,
                     sensing_ms: 0,
-                    near_ms: 0,
+                    near_ms: 0.0,
                 }
             })
             .collect();
@@ -605,13 +668,13 @@ impl<'c> Sim<'c> {
         }
     }
 
-    /// Adds the time until `until` to every robot whose arm is within [`NEAR_HUMAN_M`] of
-    /// a working hand. The arm is taken to be where it is heading (it is set at the start
-    /// of a motion), and hands where they work: sampled between events, which is where
-    /// both change.
+    /// Adds to every robot the time until `until` its arm is within [`NEAR_HUMAN_M`] of a
+    /// working hand. Hands are where they work, sampled between events, which is where
+    /// they change; the arm is where its straight motion has brought it at each instant.
+    /// Taking the arm to be where it was heading counted the whole way to a place as
+    /// time near the hand there, and none of the way past a hand.
     fn count_near_human(&mut self, until: u64) {
-        let dt = until.saturating_sub(self.now);
-        if dt == 0 {
+        if until <= self.now {
             return;
         }
         let now = self.now;
@@ -626,9 +689,7 @@ impl<'c> Sim<'c> {
             return;
         }
         for r in &mut self.robots {
-            if hands.iter().any(|&h| r.arm.distance(h) <= NEAR_HUMAN_M) {
-                r.near_ms += dt;
-            }
+            r.near_ms += r.motion.near_ms(r.arm, now, until, &hands, NEAR_HUMAN_M);
         }
     }
 
@@ -819,9 +880,15 @@ impl<'c> Sim<'c> {
     fn move_arm(&mut self, r: usize, to: Point) -> u64 {
         let robot = &mut self.robots[r];
         let d = robot.arm.distance(to);
+        let travel = ms(d / robot.cfg.speed);
+        robot.motion = Motion {
+            from: robot.arm,
+            start: self.now,
+            end: self.now + travel,
+        };
         robot.arm = to;
         self.camera_travel += d;
-        ms(d / robot.cfg.speed)
+        travel
     }
 
     fn robot_command(&mut self, r: usize, cmd: Command) {
@@ -1553,7 +1620,7 @@ impl<'c> Sim<'c> {
             camera_travel_m: round3(self.camera_travel),
             failed_dispatches: self.failed,
             invalid_dispatches: self.invalid,
-            near_human_s: seconds(self.robots.iter().map(|r| r.near_ms).sum()),
+            near_human_s: seconds(self.robots.iter().map(|r| r.near_ms).sum::<f64>().round() as u64),
         };
         RunResult {
             report,
@@ -1635,6 +1702,54 @@ impl Free {
             step >>= 1;
         }
         pos
+    }
+}
+
+#[cfg(test)]
+mod motion_tests {
+    use super::{Motion, Point};
+
+    const R: f64 = 0.15;
+
+    #[test]
+    fn a_motion_past_a_hand_is_near_only_while_it_passes() {
+        // From x = -1 to x = 1 in 2000 ms, 1 mm/ms, past a hand at the origin: near from
+        // x = -0.15 to 0.15, 300 ms, then far at rest.
+        let m = Motion {
+            from: Point::new(-1.0, 0.0),
+            start: 0,
+            end: 2000,
+        };
+        let to = Point::new(1.0, 0.0);
+        let hand = [Point::new(0.0, 0.0)];
+        assert!((m.near_ms(to, 0, 5000, &hand, R) - 300.0).abs() < 1e-6);
+        // Only the part of the window that overlaps the passage counts.
+        assert!((m.near_ms(to, 1000, 5000, &hand, R) - 150.0).abs() < 1e-6);
+        assert_eq!(m.near_ms(to, 1200, 5000, &hand, R), 0.0);
+    }
+
+    #[test]
+    fn a_motion_to_a_hand_is_near_from_when_it_gets_there() {
+        // Towards a hand at x = 1: near from x = 0.85 (1850 ms) on, at rest there too.
+        let m = Motion {
+            from: Point::new(-1.0, 0.0),
+            start: 0,
+            end: 2000,
+        };
+        let to = Point::new(1.0, 0.0);
+        let hand = [Point::new(1.0, 0.0)];
+        assert!((m.near_ms(to, 0, 3000, &hand, R) - 1150.0).abs() < 1e-6);
+        // Two hands whose circles overlap count once.
+        let two = [Point::new(1.0, 0.0), Point::new(0.95, 0.0)];
+        assert!((m.near_ms(to, 0, 3000, &two, R) - 1200.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn an_arm_at_rest_is_near_or_not_for_the_whole_window() {
+        let m = Motion::default();
+        let at = Point::new(0.5, 0.5);
+        assert_eq!(m.near_ms(at, 100, 400, &[Point::new(0.6, 0.5)], R), 300.0);
+        assert_eq!(m.near_ms(at, 100, 400, &[Point::new(0.7, 0.5)], R), 0.0);
     }
 }
 

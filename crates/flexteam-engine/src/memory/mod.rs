@@ -99,6 +99,14 @@ pub struct MemoryConfig {
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
     pub hand_backoff_s: f64,
+    /// How long a hand seen at a place counts as a sign that people work there, for the
+    /// camera to keep clear of it, seconds.
+    pub hand_recent_s: f64,
+    /// How far images keep from where people are likely to put a hand next, when the
+    /// positions they must show allow it, metres (0: they do not): the 0.15 m of
+    /// `near_human_s` and a margin. Camera time near people fell by a quarter with it
+    /// (palletizing with 1 human: 1.08 -> 0.92 x `paper`).
+    pub clear_of_people_m: f64,
     /// Bounds of a wait when nothing is due, seconds.
     pub min_wait_s: f64,
     pub max_wait_s: f64,
@@ -161,6 +169,8 @@ impl Default for MemoryConfig {
             max_probes: 24,
             begun_done_after_s: 20.0,
             hand_backoff_s: 1.0,
+            hand_recent_s: 3.0,
+            clear_of_people_m: 0.17,
             min_wait_s: 0.25,
             max_wait_s: 5.0,
             speed_hint: 0.5,
@@ -943,8 +953,8 @@ impl Memory {
 
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
     /// final image of the plan (the verification image must be the one right before the
-    /// dispatch).
-    fn view(&self, targets: &[usize], last: Option<usize>) -> Option<SensorOp> {
+    /// dispatch). Images before that one keep clear of `hot` (see [`Memory::clear_of`]).
+    fn view(&self, targets: &[usize], last: Option<usize>, hot: &[Point]) -> Option<SensorOp> {
         if targets.is_empty() {
             return None;
         }
@@ -961,7 +971,45 @@ impl Memory {
             }
         }
         let first = plan.first()?;
-        Some(self.sensor_op(first.pose))
+        // The grasp image is left where it is: the arm goes to the grasp right after, so
+        // sliding it away would only add travel (palletizing with 1 human: 1.22 -> 1.25 x
+        // oracle).
+        if plan.len() == 1 && last.is_some() {
+            return Some(self.sensor_op(first.pose));
+        }
+        let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();
+        Some(self.sensor_op(self.clear_of(first.pose, &keep, hot)))
+    }
+
+    /// `pose` slid, keeping `keep` in view, away from the places in `hot` it does not have
+    /// to show (see [`views::shy`]): a person reaching for the object next to the one the
+    /// robot looks at then has no camera at their hand.
+    fn clear_of(&self, pose: Point, keep: &[Point], hot: &[Point]) -> Point {
+        if hot.is_empty() || self.cfg.clear_of_people_m <= 0.0 {
+            return pose;
+        }
+        let avoid: Vec<Point> = hot
+            .iter()
+            .copied()
+            .filter(|h| !keep.iter().any(|k| k.distance(*h) < 1e-9))
+            .collect();
+        views::shy(
+            pose,
+            keep,
+            &avoid,
+            self.cfg.clear_of_people_m,
+            &self.cfg.fov,
+            &self.robot,
+        )
+    }
+
+    /// The points of those `targets` an image at `pose` shows.
+    fn shown(&self, pose: Point, targets: &[usize]) -> Vec<Point> {
+        targets
+            .iter()
+            .map(|&p| self.world.point(p))
+            .filter(|&q| self.cfg.fov.covers(pose, q))
+            .collect()
     }
 
     /// The poses of a tour covering `targets`, nearest first; `None` if none shows any.
@@ -1142,11 +1190,25 @@ impl Memory {
                     }
                 }
             }
-            // Unknown, blocked, or not the robot's to do: watch its conditions.
-            for &p in self.pre_at[o].iter().chain(&self.post_at[o]) {
+            // Unknown, blocked, or not the robot's to do: watch its conditions. Of one
+            // someone else has begun, only the postconditions not seen fulfilled yet: its
+            // preconditions will not come back, and a postcondition seen fulfilled counts
+            // for its completion whatever its age ([`Memory::seen_done`]). Watched, they
+            // kept the robot looking at the stamping example's empty inputs while the
+            // last part was put away (stamping with 2 humans: 1.17 -> 1.08 x oracle).
+            let begun = self.started[o];
+            let skip = if begun { self.pre_at[o].len() } else { 0 };
+            let conditions = self.pre_at[o].iter().chain(&self.post_at[o]).enumerate();
+            for (k, &p) in conditions.skip(skip) {
                 let Some(p) = p else {
                     continue;
                 };
+                if begun {
+                    let c = &self.plan.ops[o].post[k - skip];
+                    if self.world.belief(p).is_some_and(|b| b.seen.fulfils(c)) {
+                        continue;
+                    }
+                }
                 let fresh = self.world.is_fresh(p, now);
                 if !fresh && self.hand_clear(p, now) {
                     s.look.want(p, value);
@@ -1154,6 +1216,24 @@ impl Memory {
                     next_due = next_due.min(self.due_at(p, now));
                 }
             }
+        }
+        // Where people are likely to put a hand next: the places of what they may start
+        // (anything ready), of what they have begun (the object in hand goes there next),
+        // and where a hand was seen lately. Images keep clear of them where they can.
+        if self.others_seen {
+            for &o in s.active.iter().chain(&s.unknown) {
+                s.hot
+                    .extend(self.places[o].iter().map(|&p| self.world.point(p)));
+            }
+            for &o in &s.frontier {
+                if self.started[o] {
+                    s.hot
+                        .extend(self.places[o].iter().map(|&p| self.world.point(p)));
+                }
+            }
+            let since = now - self.cfg.hand_recent_s;
+            s.hot
+                .extend(self.world.active_since(since).map(|p| self.world.point(p)));
         }
         // Stay with the operation being verified while it is still active: scores depend on
         // where the camera is, so re-choosing after every image can make the robot start a
@@ -1219,7 +1299,7 @@ impl Memory {
                 return Command::Execute { op: o };
             }
             let targets = self.to_verify(o, now);
-            if let Some(sense) = self.view(&targets, self.grasp[o]) {
+            if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot) {
                 return self.sense(sense);
             }
         }
@@ -1239,6 +1319,7 @@ impl Memory {
                 .iter()
                 .any(|&p| self.cfg.fov.covers(pose, self.world.point(p)));
             if useful {
+                let pose = self.clear_of(pose, &self.shown(pose, &targets), &s.hot);
                 let sense = self.sensor_op(pose);
                 return self.sense(sense);
             }
@@ -1246,7 +1327,8 @@ impl Memory {
         if let Some(mut tour) = self.tour_for(&targets) {
             let first = tour.remove(0);
             self.tour = tour;
-            let sense = self.sensor_op(first);
+            let pose = self.clear_of(first, &self.shown(first, &targets), &s.hot);
+            let sense = self.sensor_op(pose);
             return self.sense(sense);
         }
         let wait = (next_due - now).clamp(self.cfg.min_wait_s, self.cfg.max_wait_s);
@@ -1278,6 +1360,8 @@ struct Scratch {
     /// `unknown` with the bound of its score, taken out best first.
     bounded: Vec<(usize, f64)>,
     look: Wanted,
+    /// Where people are likely to put a hand next.
+    hot: Vec<Point>,
 }
 
 impl Scratch {
@@ -1288,6 +1372,7 @@ impl Scratch {
         self.unknown.clear();
         self.bounded.clear();
         self.look.clear();
+        self.hot.clear();
     }
 }
 
