@@ -143,7 +143,8 @@ pub fn plan(targets: &[Point], from: Point, fov: &Fov, robot: &RobotSpec) -> Vec
 }
 
 /// `pose` slid, keeping every point of `keep` in view, to where it is farthest from the
-/// nearest point of `avoid` (up to `clear`: farther does not matter); `pose` itself when
+/// nearest point of `avoid` that is not one of `keep` (it has to be shown, however near),
+/// up to `clear` (farther does not matter); `pose` itself when
 /// nothing is within `clear` of it or no other pose does better. Ties go to the pose
 /// nearest the original, so that travel grows no more than needed.
 pub fn shy(
@@ -154,15 +155,19 @@ pub fn shy(
     fov: &Fov,
     robot: &RobotSpec,
 ) -> Point {
+    // Squared distances: this runs for every image near people, and `hypot` was a tenth
+    // of a decision's time (10,000 operations, 2 humans, callgrind).
+    let d2 = |a: Point, b: Point| (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
     let reach = clear + fov.half_x.hypot(fov.half_y);
     let near: Vec<Point> = avoid
         .iter()
         .copied()
-        .filter(|a| a.distance(pose) < reach)
+        .filter(|&a| d2(a, pose) < reach * reach && !keep.contains(&a))
         .collect();
-    let margin = |p: Point| near.iter().map(|a| a.distance(p)).fold(clear, f64::min);
+    let clear2 = clear * clear;
+    let margin = |p: Point| near.iter().map(|&a| d2(a, p)).fold(clear2, f64::min);
     let here = margin(pose);
-    if near.is_empty() || here >= clear || keep.is_empty() {
+    if near.is_empty() || here >= clear2 || keep.is_empty() {
         return pose;
     }
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MIN, f64::MAX, f64::MIN, f64::MAX);
@@ -191,7 +196,7 @@ pub fn shy(
                 continue;
             }
             let m = margin(p);
-            let d = p.distance(pose);
+            let d = d2(p, pose);
             if m > best.1 + 1e-9 || (m > best.1 - 1e-9 && d < best.2) {
                 best = (p, m, d);
             }

@@ -988,15 +988,10 @@ impl Memory {
         if hot.is_empty() || self.cfg.clear_of_people_m <= 0.0 {
             return pose;
         }
-        let avoid: Vec<Point> = hot
-            .iter()
-            .copied()
-            .filter(|h| !keep.iter().any(|k| k.distance(*h) < 1e-9))
-            .collect();
         views::shy(
             pose,
             keep,
-            &avoid,
+            hot,
             self.cfg.clear_of_people_m,
             &self.cfg.fov,
             &self.robot,
@@ -1217,24 +1212,6 @@ impl Memory {
                 }
             }
         }
-        // Where people are likely to put a hand next: the places of what they may start
-        // (anything ready), of what they have begun (the object in hand goes there next),
-        // and where a hand was seen lately. Images keep clear of them where they can.
-        if self.others_seen {
-            for &o in s.active.iter().chain(&s.unknown) {
-                s.hot
-                    .extend(self.places[o].iter().map(|&p| self.world.point(p)));
-            }
-            for &o in &s.frontier {
-                if self.started[o] {
-                    s.hot
-                        .extend(self.places[o].iter().map(|&p| self.world.point(p)));
-                }
-            }
-            let since = now - self.cfg.hand_recent_s;
-            s.hot
-                .extend(self.world.active_since(since).map(|p| self.world.point(p)));
-        }
         // Stay with the operation being verified while it is still active: scores depend on
         // where the camera is, so re-choosing after every image can make the robot start a
         // new sweep for a new favourite forever and never dispatch (seen on a 10,000-op
@@ -1299,6 +1276,9 @@ impl Memory {
                 return Command::Execute { op: o };
             }
             let targets = self.to_verify(o, now);
+            if targets.len() > 1 {
+                self.find_hot(s, now);
+            }
             if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot) {
                 return self.sense(sense);
             }
@@ -1310,6 +1290,9 @@ impl Memory {
         // together and the budget below keeps whole operations.
         s.look.list.sort_by(|a, b| b.1.total_cmp(&a.1));
         let targets = self.within_look_budget(s.look.list.iter().map(|&(p, _)| p));
+        if !targets.is_empty() {
+            self.find_hot(s, now);
+        }
         // Finish the tour planned before (so that every target of it is seen before the
         // first ones, soon due again, are looked at again), skipping images that would
         // show nothing wanted any more; then plan a new tour.
@@ -1336,6 +1319,30 @@ impl Memory {
         self.sweep_start = None;
         self.verifying = None;
         Command::Wait { max_s: wait }
+    }
+
+    /// Fills `s.hot` with where people are likely to put a hand next: the places of what
+    /// they may start (anything ready), of what they have begun (the object in hand goes
+    /// there next), and where a hand was seen lately. Only before an image that may keep
+    /// clear of them: built at every decision, it made one 10 % slower (100,000
+    /// operations, 2 humans).
+    fn find_hot(&self, s: &mut Scratch, now: f64) {
+        if !self.others_seen || !s.hot.is_empty() {
+            return;
+        }
+        for &o in s.active.iter().chain(&s.unknown) {
+            s.hot
+                .extend(self.places[o].iter().map(|&p| self.world.point(p)));
+        }
+        for &o in &s.frontier {
+            if self.started[o] {
+                s.hot
+                    .extend(self.places[o].iter().map(|&p| self.world.point(p)));
+            }
+        }
+        let since = now - self.cfg.hand_recent_s;
+        s.hot
+            .extend(self.world.active_since(since).map(|p| self.world.point(p)));
     }
 
     fn sense(&mut self, op: SensorOp) -> Command {
