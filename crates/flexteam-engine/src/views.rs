@@ -177,21 +177,40 @@ pub fn shy(
         y0 = y0.max(k.y - fov.half_y);
         y1 = y1.min(k.y + fov.half_y);
     }
-    // Inside by a millimetre, so that the pose rounded to one still shows them all.
-    let (x0, x1, y0, y1) = (x0 + 1e-3, x1 - 1e-3, y0 + 1e-3, y1 - 1e-3);
-    if x0 > x1 || y0 > y1 {
+    // Within the tolerance of `Fov::covers`, a window exactly as wide as the positions'
+    // spread (the assembly fixtures) is a line, not empty.
+    if x0 > x1 + 1e-9 || y0 > y1 + 1e-9 {
         return pose;
     }
+    let (x0, x1) = if x0 > x1 {
+        ((x0 + x1) / 2.0, (x0 + x1) / 2.0)
+    } else {
+        (x0, x1)
+    };
+    let (y0, y1) = if y0 > y1 {
+        ((y0 + y1) / 2.0, (y0 + y1) / 2.0)
+    } else {
+        (y0, y1)
+    };
     const STEPS: usize = 8;
     let mut best = (pose, here, 0.0);
     for i in 0..=STEPS {
         for j in 0..=STEPS {
-            // To the millimetre, as the model gives positions: the trace shows it short.
-            let mm = |v: f64| (v * 1000.0).round() / 1000.0;
-            let p = Point::new(
-                mm(x0 + (x1 - x0) * i as f64 / STEPS as f64),
-                mm(y0 + (y1 - y0) * j as f64 / STEPS as f64),
+            let exact = Point::new(
+                x0 + (x1 - x0) * i as f64 / STEPS as f64,
+                y0 + (y1 - y0) * j as f64 / STEPS as f64,
             );
+            // To the millimetre where that still shows them all, as the model gives
+            // positions: the trace then reads 0.55, not 0.5499999999999999. Not always:
+            // the bundled fixtures are exactly one window apart, and only the exact pose
+            // between them shows both.
+            let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+            let rounded = Point::new(mm(exact.x), mm(exact.y));
+            let p = if keep.iter().all(|&k| fov.covers(rounded, k)) {
+                rounded
+            } else {
+                exact
+            };
             if !robot.reaches(p) {
                 continue;
             }
@@ -308,7 +327,7 @@ mod tests {
         let hand = [Point::new(0.55, 0.06)];
         let pose = shy(keep[0], &keep, &hand, 0.17, &fov, &free());
         assert!(fov.covers(pose, keep[0]), "{pose:?}");
-        assert!(pose.distance(hand[0]) >= 0.17 - 2e-3, "{pose:?}");
+        assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
         // Clear already, or nothing to avoid: unmoved.
         let far = [Point::new(2.0, 2.0)];
         assert_eq!(shy(keep[0], &keep, &far, 0.17, &fov, &free()), keep[0]);
@@ -324,8 +343,19 @@ mod tests {
         let pose = shy(Point::new(0.1, 0.0), &keep, &hand, 0.17, &fov, &free());
         assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
         assert!(
-            (pose.distance(hand[0]) - 0.02f64.hypot(fov.half_y)).abs() < 2e-3,
+            (pose.distance(hand[0]) - 0.02f64.hypot(fov.half_y)).abs() < 1e-9,
             "{pose:?}"
         );
+    }
+
+    #[test]
+    fn shy_keeps_two_positions_exactly_one_window_apart_in_view() {
+        // The bundled assembly fixtures, 0.16 m apart: only y = 0 shows both.
+        let fov = Fov::default();
+        let keep = [Point::new(0.55, -0.08), Point::new(0.55, 0.08)];
+        let hand = [Point::new(0.45, 0.0)];
+        let pose = shy(Point::new(0.55, 0.0), &keep, &hand, 0.17, &fov, &free());
+        assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
+        assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
     }
 }
