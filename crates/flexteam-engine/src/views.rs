@@ -193,6 +193,7 @@ pub fn shy(
         (y0, y1)
     };
     const STEPS: usize = 8;
+    let mm = |v: f64| (v * 1000.0).round() / 1000.0;
     let mut best = (pose, here, 0.0);
     for i in 0..=STEPS {
         for j in 0..=STEPS {
@@ -204,7 +205,6 @@ pub fn shy(
             // positions: the trace then reads 0.55, not 0.5499999999999999. Not always:
             // the bundled fixtures are exactly one window apart, and only the exact pose
             // between them shows both.
-            let mm = |v: f64| (v * 1000.0).round() / 1000.0;
             let rounded = Point::new(mm(exact.x), mm(exact.y));
             let p = if keep.iter().all(|&k| fov.covers(rounded, k)) {
                 rounded

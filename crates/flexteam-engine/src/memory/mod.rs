@@ -1298,11 +1298,9 @@ impl Memory {
         // show nothing wanted any more; then plan a new tour.
         while !self.tour.is_empty() {
             let pose = self.tour.remove(0);
-            let useful = targets
-                .iter()
-                .any(|&p| self.cfg.fov.covers(pose, self.world.point(p)));
-            if useful {
-                let pose = self.clear_of(pose, &self.shown(pose, &targets), &s.hot);
+            let shown = self.shown(pose, &targets);
+            if !shown.is_empty() {
+                let pose = self.clear_of(pose, &shown, &s.hot);
                 let sense = self.sensor_op(pose);
                 return self.sense(sense);
             }
@@ -1330,15 +1328,10 @@ impl Memory {
         if !self.others_seen || !s.hot.is_empty() {
             return;
         }
-        for &o in s.active.iter().chain(&s.unknown) {
+        let begun = s.frontier.iter().filter(|&&o| self.started[o]);
+        for &o in s.active.iter().chain(&s.unknown).chain(begun) {
             s.hot
                 .extend(self.places[o].iter().map(|&p| self.world.point(p)));
-        }
-        for &o in &s.frontier {
-            if self.started[o] {
-                s.hot
-                    .extend(self.places[o].iter().map(|&p| self.world.point(p)));
-            }
         }
         let since = now - self.cfg.hand_recent_s;
         s.hot
