@@ -224,6 +224,54 @@ pub fn shy(
     best.0
 }
 
+/// `pose` moved, keeping every point of `keep` in view, to where it also shows as many
+/// points of `also` as one image can (ties to the pose nearest `pose`), with every point
+/// it then shows; `pose` and `keep` themselves when no pose shows more.
+pub fn widen(
+    pose: Point,
+    keep: &[Point],
+    also: &[Point],
+    fov: &Fov,
+    robot: &RobotSpec,
+) -> (Point, Vec<Point>) {
+    // Only what fits in one window with all of `keep`: the rest would only make the
+    // candidate search (cubic in its points) slower.
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for k in keep {
+        (x0, x1, y0, y1) = (x0.min(k.x), x1.max(k.x), y0.min(k.y), y1.max(k.y));
+    }
+    let fits = |a: &Point| {
+        a.x.max(x1) - a.x.min(x0) <= 2.0 * fov.half_x + 1e-9
+            && a.y.max(y1) - a.y.min(y0) <= 2.0 * fov.half_y + 1e-9
+    };
+    let mut all: Vec<Point> = keep.to_vec();
+    all.extend(also.iter().filter(|a| !keep.contains(a) && fits(a)));
+    let n = keep.len();
+    if all.len() == n || n == 0 {
+        return (pose, keep.to_vec());
+    }
+    let all = &all[..all.len().min(MAX_TARGETS)];
+    let mut best: Option<(&View, f64)> = None;
+    let pool = candidates(all, fov, robot);
+    for v in &pool {
+        // `covers` is ascending: it keeps all of `keep` when it starts with 0..n.
+        if v.covers.len() <= n || v.covers[..n].iter().copied().ne(0..n) {
+            continue;
+        }
+        let d = v.pose.distance(pose);
+        let better = best.is_none_or(|(b, bd)| {
+            v.covers.len() > b.covers.len() || (v.covers.len() == b.covers.len() && d < bd)
+        });
+        if better {
+            best = Some((v, d));
+        }
+    }
+    match best {
+        Some((v, _)) => (v.pose, v.covers.iter().map(|&i| all[i]).collect()),
+        None => (pose, keep.to_vec()),
+    }
+}
+
 /// Orders views by repeatedly going to the nearest one not visited yet.
 pub fn nearest_neighbour(mut views: Vec<View>, from: Point) -> Vec<View> {
     let mut out = Vec::with_capacity(views.len());
@@ -357,5 +405,32 @@ mod tests {
         let pose = shy(Point::new(0.55, 0.0), &keep, &hand, 0.17, &fov, &free());
         assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
         assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
+    }
+
+    #[test]
+    fn widen_also_shows_what_fits_and_keeps_what_it_must() {
+        // The bundled assembly fixtures: fixture-1 must be shown, fixture-2 fits as well,
+        // a tray place 0.5 m away does not.
+        let fov = Fov::default();
+        let keep = [Point::new(0.55, -0.08)];
+        let also = [Point::new(0.55, 0.08), Point::new(0.3, 0.4)];
+        let (pose, shown) = widen(Point::new(0.55, -0.08), &keep, &also, &fov, &free());
+        assert!(
+            fov.covers(pose, keep[0]) && fov.covers(pose, also[0]),
+            "{pose:?}"
+        );
+        assert_eq!(shown, vec![keep[0], also[0]]);
+    }
+
+    #[test]
+    fn widen_leaves_the_pose_alone_when_nothing_more_fits() {
+        let fov = Fov::default();
+        let keep = [Point::new(0.3, -0.4)];
+        let also = [Point::new(0.3, 0.4)];
+        let pose = Point::new(0.31, -0.4);
+        assert_eq!(
+            widen(pose, &keep, &also, &fov, &free()),
+            (pose, keep.to_vec())
+        );
     }
 }

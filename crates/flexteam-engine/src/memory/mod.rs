@@ -30,7 +30,10 @@
 //! human's reach shows as a hand there and a grasp removes the object, nobody can have
 //! started the operation unseen. By default ([`MemoryConfig::verify_all_in_sweep`]) every
 //! other precondition must be seen in the run of images taken for this dispatch, after
-//! the operation was chosen, the grasp image last. Without it, the other preconditions
+//! the operation was chosen, the grasp image last. When the operation a run was taken for
+//! is lost mid-run (a person took its object), the run goes on for the next choice: its
+//! images are as recent for that one, and they show its places too when one image can
+//! ([`Memory::fallback`]). Without it, the other preconditions
 //! may come from older images taken after the predecessors were known done: the model
 //! says only this operation touches those positions then, but a world that has drifted
 //! from the model (two same-type objects swapped unseen) breaks that, and the safety
@@ -269,8 +272,9 @@ pub struct Memory {
     /// when the robot starts verifying another operation: see `verifying`).
     sweep_start: Option<f64>,
     /// The operation whose preconditions the current sweep verifies. Images from before
-    /// it was chosen never count for it: a sweep that began while the robot was only
-    /// looking around can be seconds old, and a person may have acted meanwhile.
+    /// it was chosen never count for it, unless they were taken to verify one that was
+    /// then lost: a sweep that began while the robot was only looking around can be
+    /// seconds old, and a person may have acted meanwhile.
     verifying: Option<usize>,
     /// The rest of the current monitoring tour (camera poses), dropped when the robot acts.
     tour: Vec<Point>,
@@ -951,10 +955,87 @@ impl Memory {
         self.hand_at[p].is_none_or(|h| now - h >= self.cfg.hand_backoff_s)
     }
 
+    /// The positions of the best candidate after `op` (among those with a place near one of
+    /// `op`'s `targets`) that a verification of `op` does not show already: where a person
+    /// who takes `op` first leaves the robot its next choice. Shown in the same images
+    /// ([`Memory::view`]), they let the sweep go on for that one when `op` is lost, with
+    /// no image more.
+    ///
+    /// One candidate's, not every candidate's: the positions of all that are ready are
+    /// where people reach next, and a camera widened to show them all sat among their
+    /// hands (palletizing with 2 humans, 400 seeds: near people 1.10 x paper instead of
+    /// 0.97, for no shorter makespan).
+    fn fallback(&self, op: usize, s: &mut Scratch, now: f64, targets: &[usize]) -> Vec<Point> {
+        // Alone, there is nobody to lose `op` to, and a widened image costs travel (0
+        // humans, 20 seeds: assembly 1.33 -> 1.38 x oracle). Until something is done the
+        // robot cannot tell it is alone: the first operation is the one most often lost.
+        if !self.others_seen && self.last_completed.is_some() {
+            return Vec::new();
+        }
+        let w = &self.cfg.weights;
+        // Only one whose places an image of this verification could show with its own.
+        let fov = &self.cfg.fov;
+        let near_targets = |o: &&usize| {
+            **o != op
+                && self.pre_at[**o].iter().flatten().any(|&p| {
+                    let q = self.world.point(p);
+                    targets.iter().any(|&t| {
+                        let t = self.world.point(t);
+                        (q.x - t.x).abs() <= 2.0 * fov.half_x
+                            && (q.y - t.y).abs() <= 2.0 * fov.half_y
+                    })
+                })
+        };
+        // Best bound first, scored only while the bound can still win, as in the choice
+        // itself: every candidate's nearest-activity queries made a decision 10 % slower
+        // (10,000 operations, 2 humans).
+        let bound = |o: usize| self.unverified_score_bound(o);
+        s.alts.clear();
+        let active = s.active.iter().filter(near_targets);
+        s.alts.extend(active.map(|&o| (o, bound(o) + w.verified)));
+        let unknown = s.unknown.iter().filter(near_targets);
+        s.alts.extend(unknown.map(|&o| (o, bound(o) - w.unknown)));
+        let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
+        let mut best: Option<(usize, f64)> = None;
+        while let Some(i) = (0..s.alts.len()).max_by(|&i, &j| pick(&s.alts[i], &s.alts[j])) {
+            let (o, bound) = s.alts.swap_remove(i);
+            if best.is_some_and(|b| bound < b.1) {
+                break;
+            }
+            let discount = if s.unknown.contains(&o) {
+                w.unknown
+            } else {
+                0.0
+            };
+            let c = (o, self.score(o, now) - discount);
+            if best.is_none_or(|b| pick(&c, &b).is_gt()) {
+                best = Some(c);
+            }
+        }
+        let Some((next, _)) = best else {
+            return Vec::new();
+        };
+        let mut out: Vec<Point> = Vec::new();
+        for &p in self.pre_at[next].iter().flatten() {
+            let q = self.world.point(p);
+            if !targets.contains(&p) && !out.contains(&q) {
+                out.push(q);
+            }
+        }
+        out
+    }
+
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
     /// final image of the plan (the verification image must be the one right before the
-    /// dispatch). Images before that one keep clear of `hot` (see [`Memory::clear_of`]).
-    fn view(&self, targets: &[usize], last: Option<usize>, hot: &[Point]) -> Option<SensorOp> {
+    /// dispatch). The image also shows as many points of `also` as it can (see
+    /// [`views::widen`]), and keeps clear of `hot` (see [`Memory::clear_of`]).
+    fn view(
+        &self,
+        targets: &[usize],
+        last: Option<usize>,
+        hot: &[Point],
+        also: &[Point],
+    ) -> Option<SensorOp> {
         if targets.is_empty() {
             return None;
         }
@@ -971,14 +1052,14 @@ impl Memory {
             }
         }
         let first = plan.first()?;
-        // The grasp image is left where it is: the arm goes to the grasp right after, so
-        // sliding it away would only add travel (palletizing with 1 human: 1.22 -> 1.25 x
-        // oracle).
-        if plan.len() == 1 && last.is_some() {
-            return Some(self.sensor_op(first.pose));
-        }
         let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();
-        Some(self.sensor_op(self.clear_of(first.pose, &keep, hot)))
+        let (pose, keep) = views::widen(first.pose, &keep, also, &self.cfg.fov, &self.robot);
+        // The grasp image too keeps clear of people, though the arm goes to the grasp right
+        // after: left centred, it showed the tray of the assembly example with a hand in
+        // the next row, and the 0.1 m more travel did not make runs longer (palletizing
+        // with 2 humans: near people 0.97 -> 0.92 x paper, makespan 1.24 -> 1.25 x
+        // oracle, 400 seeds).
+        Some(self.sensor_op(self.clear_of(pose, &keep, hot)))
     }
 
     /// `pose` slid, keeping `keep` in view, away from the places in `hot` it does not have
@@ -1265,8 +1346,19 @@ impl Memory {
         });
         if let Some((o, _)) = best {
             if self.verifying != Some(o) {
+                // The operation this sweep was verifying was lost (someone took its object,
+                // or began it): the sweep's images are exactly as old for the next choice
+                // as they would have been for that one, so they go on counting instead of
+                // the robot starting over. With [`Memory::fallback`]'s positions in them,
+                // the next choice is then often verified by the image that lost the first
+                // (assembly with 2 humans: 1.18 -> 1.14 x oracle).
+                let lost = self
+                    .verifying
+                    .is_some_and(|v| !s.active.contains(&v) && !s.unknown.contains(&v));
+                if !(lost && sweep_young) {
+                    self.sweep_start = Some(now);
+                }
                 self.verifying = Some(o);
-                self.sweep_start = Some(now);
             }
             if self.verified(o, now) {
                 self.state = State::Executing { op: o };
@@ -1276,10 +1368,9 @@ impl Memory {
                 return Command::Execute { op: o };
             }
             let targets = self.to_verify(o, now);
-            if targets.len() > 1 {
-                self.find_hot(s, now);
-            }
-            if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot) {
+            self.find_hot(s, now);
+            let also = self.fallback(o, s, now, &targets);
+            if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot, &also) {
                 return self.sense(sense);
             }
         }
@@ -1359,6 +1450,8 @@ struct Scratch {
     unknown: Vec<usize>,
     /// `unknown` with the bound of its score, taken out best first.
     bounded: Vec<(usize, f64)>,
+    /// The candidates for [`Memory::fallback`] with the bound of their score.
+    alts: Vec<(usize, f64)>,
     look: Wanted,
     /// Where people are likely to put a hand next.
     hot: Vec<Point>,
@@ -1371,6 +1464,7 @@ impl Scratch {
         self.active.clear();
         self.unknown.clear();
         self.bounded.clear();
+        self.alts.clear();
         self.look.clear();
         self.hot.clear();
     }

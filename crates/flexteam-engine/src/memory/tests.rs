@@ -325,6 +325,69 @@ fn an_operation_whose_places_age_fast_near_people_is_still_dispatched() {
     panic!("never dispatched: beliefs near people expired before the other picture");
 }
 
+/// A person takes the object of the robot's first choice while the robot is verifying it.
+/// The images of that sweep also showed the next choice's places, so the next choice is
+/// dispatched right after the image that showed the first one gone, with no image more
+/// (assembly with 1 human: the robot lost the race for each plate, then started over).
+#[test]
+fn an_operation_lost_to_a_person_leaves_its_sweep_to_the_next_choice() {
+    const TWO: &str = r##"<task name="two" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="in-1" x="0.3" y="0.35"/><position id="in-2" x="0.3" y="0.45"/>
+    <position id="fixture-1" x="0.55" y="-0.08"/><position id="fixture-2" x="0.55" y="0.08"/>
+  </workcell>
+  <object-types><object-type id="plate" color="#3060c0" size="0.06"/></object-types>
+  <objects><object id="p1" type="plate" at="in-1"/><object id="p2" type="plate" at="in-2"/></objects>
+  <operations>
+    <operation id="plate-1" template="pick-and-place" object="p1" from="in-1" to="fixture-1"/>
+    <operation id="plate-2" template="pick-and-place" object="p2" from="in-2" to="fixture-2"/>
+  </operations>
+</task>"##;
+    let (model, registry) = load(TWO);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::new(plan.clone(), robot);
+    let plate = Observation::Object {
+        object_type: "plate".into(),
+        stamped: false,
+    };
+    let mut world = vec![
+        ("in-1".to_string(), plate.clone()),
+        ("in-2".to_string(), plate),
+        ("fixture-1".to_string(), Observation::Empty),
+        ("fixture-2".to_string(), Observation::Empty),
+    ];
+    let mut cmd = agent.next(None).expect("protocol kept");
+    let mut lost = None;
+    let mut images = 0;
+    for step in 1..20 {
+        if let Command::Execute { op } = cmd {
+            assert_ne!(Some(op), lost, "dispatched the operation the person took");
+            assert_eq!(
+                images, 2,
+                "the lost operation's images did not serve the next"
+            );
+            return;
+        }
+        if images == 0 {
+            // The person takes the plate the robot set out to verify.
+            let v = agent.verifying.expect("verifying its first choice");
+            let from = if plan.ops[v].id == "plate-1" {
+                "in-1"
+            } else {
+                "in-2"
+            };
+            world.iter_mut().find(|(p, _)| p == from).expect("place").1 = Observation::Empty;
+            lost = Some(v);
+        }
+        images += usize::from(matches!(cmd, Command::Sense(_)));
+        let fb = still(&cmd, step as f64, &world).expect("an image or a wait");
+        cmd = agent.next(Some(fb)).expect("protocol kept");
+    }
+    panic!("the next choice was never dispatched");
+}
+
 #[test]
 fn wanted_positions_keep_their_best_value_and_are_forgotten_when_cleared() {
     let mut look = Wanted::default();
