@@ -52,6 +52,7 @@ use crate::strategy::{Coordinator, Strategy};
 use crate::views::{self, Fov};
 use crate::world_model::{AgeingPolicy, Source, Tri, WorldModel};
 use flexteam_model::Condition;
+use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -986,32 +987,22 @@ impl Memory {
                     })
                 })
         };
-        // Best bound first, scored only while the bound can still win, as in the choice
-        // itself: every candidate's nearest-activity queries made a decision 10 % slower
-        // (10,000 operations, 2 humans).
+        // Bounded as in the choice itself: scoring every candidate's nearest-activity
+        // queries made a decision 10 % slower (10,000 operations, 2 humans).
         let bound = |o: usize| self.unverified_score_bound(o);
         s.alts.clear();
         let active = s.active.iter().filter(near_targets);
         s.alts.extend(active.map(|&o| (o, bound(o) + w.verified)));
         let unknown = s.unknown.iter().filter(near_targets);
         s.alts.extend(unknown.map(|&o| (o, bound(o) - w.unknown)));
-        let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
-        let mut best: Option<(usize, f64)> = None;
-        while let Some(i) = (0..s.alts.len()).max_by(|&i, &j| pick(&s.alts[i], &s.alts[j])) {
-            let (o, bound) = s.alts.swap_remove(i);
-            if best.is_some_and(|b| bound < b.1) {
-                break;
-            }
-            let discount = if s.unknown.contains(&o) {
+        let discount = |o: usize| {
+            if s.unknown.contains(&o) {
                 w.unknown
             } else {
                 0.0
-            };
-            let c = (o, self.score(o, now) - discount);
-            if best.is_none_or(|b| pick(&c, &b).is_gt()) {
-                best = Some(c);
             }
-        }
+        };
+        let best = best_bounded(&mut s.alts, None, |o| self.score(o, now) - discount(o));
         let Some((next, _)) = best else {
             return Vec::new();
         };
@@ -1313,36 +1304,19 @@ impl Memory {
         // robot did one with 78 s).
         let best = kept.or_else(|| {
             let w = &self.cfg.weights;
-            let pick = |a: &(usize, f64), b: &(usize, f64)| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0));
             let known = s
                 .active
                 .iter()
                 .map(|&o| (o, self.score(o, now)))
-                .max_by(pick);
-            // The score without its penalties bounds it: best bound first, a candidate is
-            // scored (nearest-activity queries, most of a decision's time) only while its
-            // bound can still reach the best so far. The same choice as scoring them all.
-            let mut best = known;
+                .max_by(by_score);
+            // The score without its penalties bounds it (nearest-activity queries are most
+            // of a decision's time).
             s.bounded.extend(
                 s.unknown
                     .iter()
                     .map(|&o| (o, self.unverified_score_bound(o) - w.unknown)),
             );
-            // Taken out best first rather than sorted: the search mostly ends after one
-            // or two, and sorting them all was a sixth of a decision.
-            while let Some(i) =
-                (0..s.bounded.len()).max_by(|&i, &j| pick(&s.bounded[i], &s.bounded[j]))
-            {
-                let (o, bound) = s.bounded.swap_remove(i);
-                if best.is_some_and(|b| bound < b.1) {
-                    break;
-                }
-                let c = (o, self.score(o, now) - w.unknown);
-                if best.is_none_or(|b| pick(&c, &b).is_gt()) {
-                    best = Some(c);
-                }
-            }
-            best
+            best_bounded(&mut s.bounded, known, |o| self.score(o, now) - w.unknown)
         });
         if let Some((o, _)) = best {
             if self.verifying != Some(o) {
@@ -1468,6 +1442,35 @@ impl Scratch {
         self.look.clear();
         self.hot.clear();
     }
+}
+
+/// Orders `(operation, score)` pairs: the higher score wins, ties go to the lower index
+/// (file order).
+fn by_score(a: &(usize, f64), b: &(usize, f64)) -> Ordering {
+    a.1.total_cmp(&b.1).then(b.0.cmp(&a.0))
+}
+
+/// The best of `best` and the candidates in `bounded` (each with an upper bound of its
+/// `score`), which are taken out best bound first and scored only while their bound can
+/// still reach the best so far: the same choice as scoring them all. Taken out rather than
+/// sorted: the search mostly ends after one or two, and sorting them all was a sixth of a
+/// decision.
+fn best_bounded(
+    bounded: &mut Vec<(usize, f64)>,
+    mut best: Option<(usize, f64)>,
+    mut score: impl FnMut(usize) -> f64,
+) -> Option<(usize, f64)> {
+    while let Some(i) = (0..bounded.len()).max_by(|&i, &j| by_score(&bounded[i], &bounded[j])) {
+        let (o, bound) = bounded.swap_remove(i);
+        if best.is_some_and(|b| bound < b.1) {
+            break;
+        }
+        let c = (o, score(o));
+        if best.is_none_or(|b| by_score(&c, &b).is_gt()) {
+            best = Some(c);
+        }
+    }
+    best
 }
 
 /// Positions to look at, in the order first wanted, each with the best value of an
