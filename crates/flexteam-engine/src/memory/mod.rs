@@ -21,8 +21,9 @@
 //!    ([`Weights::unknown`]): when it would be the best, its images come first, so the
 //!    critical path is not left to whatever the robot happened to know ready. Without an
 //!    active one, the planner ([`crate::views`]) covers what is
-//!    unknown or due for another look with few images; with nothing due, the robot waits
-//!    until the first belief goes stale (or the world changes) instead of burning images.
+//!    unknown or due for another look with few images; with nothing due, the robot keeps
+//!    watching what others are doing ([`MemoryConfig::idle_look_after_s`]), and waits only
+//!    when there is nothing to watch.
 //!
 //! **Safety.** The conditions at the position the operation starts at (the grasp, or the
 //! stamp) must be seen fulfilled in an image at most [`MemoryConfig::verify_max_age_s`]
@@ -111,6 +112,14 @@ pub struct MemoryConfig {
     /// `near_human_s` and a margin. Camera time near people fell by a quarter with it
     /// (palletizing with 1 human: 1.08 -> 0.92 x `paper`).
     pub clear_of_people_m: f64,
+    /// With nothing to do, a position watched for others' progress is looked at again
+    /// this long after its last image (one that showed a hand there too), whatever its
+    /// freshness, seconds; 0: the camera keeps watching, one image after the other.
+    /// Waiting for the belief to go stale instead (2 s near people, and 1 s after a hand)
+    /// left the robot idle while the last operation, done under its eyes, waited to be
+    /// noticed: assembly with 2 humans, 1,000 seeds, 1.11 -> 1.08 x oracle (0.5 s here
+    /// gave 1.10).
+    pub idle_look_after_s: f64,
     /// Bounds of a wait when nothing is due, seconds.
     pub min_wait_s: f64,
     pub max_wait_s: f64,
@@ -175,6 +184,7 @@ impl Default for MemoryConfig {
             hand_backoff_s: 1.0,
             hand_recent_s: 3.0,
             clear_of_people_m: 0.17,
+            idle_look_after_s: 0.0,
             min_wait_s: 0.25,
             max_wait_s: 5.0,
             speed_hint: 0.5,
@@ -1280,7 +1290,9 @@ impl Memory {
                 if !fresh && self.hand_clear(p, now) {
                     s.look.want(p, value);
                 } else if !fresh || status == Status::Blocked {
-                    next_due = next_due.min(self.due_at(p, now));
+                    let due = self.due_at(p, now);
+                    next_due = next_due.min(due);
+                    s.watched.push((p, due));
                 }
             }
         }
@@ -1377,11 +1389,54 @@ impl Memory {
             let sense = self.sensor_op(pose);
             return self.sense(sense);
         }
+        if s.active.is_empty() {
+            match self.idle_look(s, now) {
+                Ok(sense) => return self.sense(sense),
+                Err(again) => next_due = next_due.min(again),
+            }
+        }
         let wait = (next_due - now).clamp(self.cfg.min_wait_s, self.cfg.max_wait_s);
         self.state = State::Waiting;
         self.sweep_start = None;
         self.verifying = None;
         Command::Wait { max_s: wait }
+    }
+
+    /// With nothing to do: an image of the watched position due first among those not
+    /// seen for [`MemoryConfig::idle_look_after_s`], moved to show as many other watched
+    /// ones as it can and to keep clear of people; else when the first of them may be
+    /// looked at again.
+    fn idle_look(&self, s: &mut Scratch, now: f64) -> Result<SensorOp, f64> {
+        let mut again = f64::INFINITY;
+        let mut first: Option<(usize, f64)> = None;
+        for &(p, due) in &s.watched {
+            // A hand hides the position, so its image leaves no belief: it counts as a look.
+            let seen = match (self.world.belief(p).map(|b| b.t), self.hand_at[p]) {
+                (Some(b), Some(h)) => Some(b.max(h)),
+                (b, h) => b.or(h),
+            };
+            let at = seen.map_or(now, |t| t + self.cfg.idle_look_after_s);
+            if at > now {
+                again = again.min(at);
+            } else if first.is_none_or(|(_, d)| due < d) {
+                first = Some((p, due));
+            }
+        }
+        let Some((p, _)) = first else {
+            return Err(again);
+        };
+        let Some(&pose) = self.tour_for(&[p]).as_ref().and_then(|t| t.first()) else {
+            return Err(again);
+        };
+        self.find_hot(s, now);
+        let keep = self.shown(pose, &[p]);
+        let also: Vec<Point> = s
+            .watched
+            .iter()
+            .map(|&(q, _)| self.world.point(q))
+            .collect();
+        let (pose, keep) = views::widen(pose, &keep, &also, &self.cfg.fov, &self.robot);
+        Ok(self.sensor_op(self.clear_of(pose, &keep, &s.hot)))
     }
 
     /// Fills `s.hot` with where people are likely to put a hand next: the places of what
@@ -1427,6 +1482,9 @@ struct Scratch {
     /// The candidates for [`Memory::fallback`] with the bound of their score.
     alts: Vec<(usize, f64)>,
     look: Wanted,
+    /// Positions watched for others' progress but not due for a look yet, each with when
+    /// it is due.
+    watched: Vec<(usize, f64)>,
     /// Where people are likely to put a hand next.
     hot: Vec<Point>,
 }
@@ -1440,6 +1498,7 @@ impl Scratch {
         self.bounded.clear();
         self.alts.clear();
         self.look.clear();
+        self.watched.clear();
         self.hot.clear();
     }
 }

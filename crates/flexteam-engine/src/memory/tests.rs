@@ -403,3 +403,92 @@ fn wanted_positions_keep_their_best_value_and_are_forgotten_when_cleared() {
     look.want(9, 1.0);
     assert_eq!(look.list, vec![(2, 4.0), (9, 1.0)]);
 }
+
+/// Drives a robot that finds its only operation begun by a person, whose hand is at the
+/// target until `placed_at`; returns when it knew the operation done and how many images
+/// it took.
+fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
+    const ONE: &str = r##"<task name="one" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="in-1" x="0.3" y="0.35"/><position id="fixture-1" x="0.55" y="-0.08"/>
+  </workcell>
+  <object-types><object-type id="plate" color="#3060c0" size="0.06"/></object-types>
+  <objects><object id="p1" type="plate" at="in-1"/></objects>
+  <operations>
+    <operation id="plate-1" template="pick-and-place" object="p1" from="in-1" to="fixture-1"/>
+  </operations>
+</task>"##;
+    let (model, registry) = load(ONE);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    let mut agent = Memory::with_config(plan, robot, cfg);
+    let plate = Observation::Object {
+        object_type: "plate".into(),
+        stamped: false,
+    };
+    let mut t = 0.0;
+    let mut images = 0;
+    let mut cmd = agent.next(None).expect("protocol kept");
+    while t < 60.0 {
+        let fixture = if t < placed_at {
+            Observation::Unknown
+        } else {
+            plate.clone()
+        };
+        let world = [
+            ("in-1".to_string(), Observation::Empty),
+            ("fixture-1".to_string(), fixture),
+        ];
+        let fb = match &cmd {
+            Command::Finished => return (t, images),
+            Command::Sense(_) => {
+                images += 1;
+                t += 0.5;
+                still(&cmd, t, &world)
+            }
+            Command::Wait { max_s } => {
+                t += max_s;
+                still(&cmd, t, &world)
+            }
+            other => panic!("nothing to do but watch, yet: {other:?}"),
+        };
+        cmd = agent.next(fb).expect("protocol kept");
+    }
+    panic!("never noticed the place");
+}
+
+/// With nothing to do but notice a person's work, the robot keeps looking instead of
+/// waiting for its belief to go stale (and for a hand backoff): the last operation of a
+/// task was noticed a second or more after it was done. `idle_look_after_s` spaces the
+/// images when a cell wants fewer.
+#[test]
+fn with_nothing_to_do_it_keeps_looking_at_a_persons_work() {
+    let placed_at = 3.2;
+    let (noticed, _) = notice_a_persons_place(MemoryConfig::default(), placed_at);
+    // The world is read as an image starts, and the image takes 0.5 s: the one under way
+    // at the place misses it, the next one sees it.
+    assert!(
+        noticed - placed_at <= 1.0 + 1e-9,
+        "noticed at {noticed} s a place done at {placed_at} s: not the next image"
+    );
+    let waiting = MemoryConfig {
+        idle_look_after_s: f64::INFINITY,
+        ..MemoryConfig::default()
+    };
+    let (noticed_waiting, _) = notice_a_persons_place(waiting, placed_at);
+    assert!(
+        noticed < noticed_waiting,
+        "looking ({noticed} s) was no sooner than waiting ({noticed_waiting} s)"
+    );
+    let spaced = MemoryConfig {
+        idle_look_after_s: 1.0,
+        ..MemoryConfig::default()
+    };
+    let (noticed_spaced, images) = notice_a_persons_place(spaced, placed_at);
+    // An image takes 0.5 s here and the next follows 1 s after it; the first two verify.
+    assert!(
+        images as f64 <= noticed_spaced / 1.5 + 2.0,
+        "{images} images in {noticed_spaced} s"
+    );
+}
