@@ -65,6 +65,7 @@ pub const HOW_TO_READ: &[&str] = &[
     "Each cell is the median (min–max) over the seeds; a single number when every seed gave the same.",
     "×paper is the median over the seeds of the ratio to `paper` on the same seed (not the ratio of the medians: each pair shares the humans' random durations); a seed where both are 0 counts as 1, one where only `paper` is 0 as ∞. ×oracle is the same against `oracle`, for the makespan.",
     "For stalls, ×paper is the ratio of the counts of stalled runs.",
+    "`verified-oracle` is `oracle` made to take, before each dispatch, the images that show the operation's positions (the grasp last): its ×oracle is what verifying alone costs a robot that otherwise knows everything.",
     "ended early counts the completed runs in which fewer operations were physically done than the task has: a robot took an operation for done that was not (yet), and the makespan of such a run is too short. It must be 0.",
     "A run that did not complete (stalled, or stopped at the time limit) counts with the time it stopped: a lower bound of its makespan.",
     "Simulated time only: no figure depends on the machine, and the same command gives the same tables.",

@@ -24,7 +24,7 @@ const MAX_HUMANS: usize = 100;
 pub struct BenchArgs {
     /// Task models (XML). Default: every model in the workspace's examples/, one per task name.
     tasks: Vec<PathBuf>,
-    /// Comma-separated strategies, in the order of the rows [default: every strategy: paper,memory,oracle].
+    /// Comma-separated strategies, in the order of the rows [default: every strategy: paper,memory,oracle,verified-oracle].
     #[arg(long, value_name = "LIST", value_parser = parse_strategies)]
     strategies: Option<StrategyList>,
     /// Comma-separated team sizes: how many humans work with the one robot.

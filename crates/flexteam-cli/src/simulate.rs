@@ -66,6 +66,7 @@ enum StrategyArg {
     Paper,
     Memory,
     Oracle,
+    VerifiedOracle,
 }
 
 impl From<StrategyArg> for Strategy {
@@ -74,6 +75,7 @@ impl From<StrategyArg> for Strategy {
             StrategyArg::Paper => Strategy::Paper,
             StrategyArg::Memory => Strategy::Memory,
             StrategyArg::Oracle => Strategy::Oracle,
+            StrategyArg::VerifiedOracle => Strategy::VerifiedOracle,
         }
     }
 }

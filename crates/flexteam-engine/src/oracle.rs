@@ -6,12 +6,20 @@
 //! chain ahead of it (the first operation is neither done nor ready), the postconditions
 //! of a few levels of descendants tell it that the chain was done: an oracle must not
 //! stall where `paper` does.
+//!
+//! `verified-oracle` is the same robot bound by `memory`'s safety rule: before each
+//! dispatch it takes the images that show the operation's places (the grasp image last)
+//! and reads the truth again, and dispatches only if the operation is still the one to
+//! do. What it still knows for free is everything else: what people did, when the last
+//! operation is done, which operation is free. It bounds what any strategy that verifies
+//! its dispatches with images can achieve, which `oracle` does not.
 
 use crate::EngineError;
-use crate::plan::{Plan, RobotSpec};
-use crate::port::{Command, Feedback, How, Note, Outcome};
+use crate::plan::{Plan, Point, RobotSpec};
+use crate::port::{Command, Feedback, How, Note, Observation, Outcome, SensorOp};
 use crate::progress::Progress;
 use crate::strategy::{Coordinator, Strategy};
+use crate::views::{self, Fov};
 use flexteam_model::Condition;
 use std::sync::Arc;
 
@@ -34,8 +42,17 @@ enum Role {
 #[derive(Debug)]
 enum State {
     Ready,
-    Peeking { roles: Vec<(Role, usize)> },
-    Executing { op: usize },
+    Peeking {
+        roles: Vec<(Role, usize)>,
+    },
+    Executing {
+        op: usize,
+    },
+    /// Taking the images that verify `op`; the poses still to take, the next last.
+    Verifying {
+        op: usize,
+        poses: Vec<SensorOp>,
+    },
     Waiting,
     Finished,
 }
@@ -47,17 +64,70 @@ pub struct Oracle {
     progress: Progress,
     state: State,
     t: f64,
+    /// Takes the verification images (`verified-oracle`).
+    verify: bool,
+    /// The operation whose verification images were just taken.
+    verified: Option<usize>,
+    /// Where the arm is: the last image's pose, or the last place of the last operation.
+    arm: Point,
 }
 
 impl Oracle {
     pub fn new(plan: Arc<Plan>, robot: RobotSpec) -> Oracle {
         Oracle {
             progress: Progress::new(&plan),
+            arm: robot.base,
             plan,
             robot,
             state: State::Ready,
             t: 0.0,
+            verify: false,
+            verified: None,
         }
+    }
+
+    /// `verified-oracle`: the oracle that verifies every dispatch with images.
+    pub fn verifying(plan: Arc<Plan>, robot: RobotSpec) -> Oracle {
+        Oracle {
+            verify: true,
+            ..Oracle::new(plan, robot)
+        }
+    }
+
+    /// The images showing every place of `op`, in the order they are taken: fewest, the
+    /// nearest first, the one showing the first place (the grasp or the stamp) last, as
+    /// `memory` must.
+    fn verification(&self, op: usize) -> Vec<SensorOp> {
+        let mut ids: Vec<&str> = Vec::new();
+        for p in &self.plan.ops[op].places {
+            if !ids.contains(&p.as_str()) {
+                ids.push(p);
+            }
+        }
+        let ids: Vec<&str> = ids
+            .into_iter()
+            .filter(|p| self.plan.position(p).is_some())
+            .collect();
+        let points: Vec<Point> = ids.iter().filter_map(|p| self.plan.position(p)).collect();
+        let mut plan = views::plan(&points, self.arm, &Fov::default(), &self.robot);
+        if let Some(i) = plan.iter().position(|v| v.covers.contains(&0)) {
+            let grasp = plan.remove(i);
+            plan.push(grasp);
+        }
+        plan.into_iter()
+            .map(|v| SensorOp {
+                camera: v.pose,
+                positions: v.covers.iter().map(|&i| ids[i].to_string()).collect(),
+            })
+            .collect()
+    }
+
+    /// The next verification image of `op`, the last of `poses` (taken in reverse).
+    fn image(&mut self, op: usize, mut poses: Vec<SensorOp>) -> Option<Command> {
+        let sense = poses.pop()?;
+        self.arm = sense.camera;
+        self.state = State::Verifying { op, poses };
+        Some(Command::Sense(sense))
     }
 
     fn reachable(&self, op: usize) -> bool {
@@ -153,6 +223,17 @@ impl Oracle {
             .progress
             .select_among(&self.plan, |o| active(o) && self.reachable(o))
         {
+            if self.verify && self.verified != Some(o) {
+                let mut poses = self.verification(o);
+                poses.reverse();
+                if let Some(cmd) = self.image(o, poses) {
+                    return Ok(Some(cmd));
+                }
+            }
+            self.verified = None;
+            if let Some(p) = self.plan.ops[o].places.last() {
+                self.arm = self.plan.position(p).unwrap_or(self.arm);
+            }
             self.state = State::Executing { op: o };
             return Ok(Some(Command::Execute { op: o }));
         }
@@ -169,6 +250,7 @@ impl Oracle {
             }
             return Ok(None);
         }
+        self.verified = None;
         self.state = State::Waiting;
         Ok(Some(Command::Wait { max_s: WAIT_S }))
     }
@@ -176,7 +258,11 @@ impl Oracle {
 
 impl Coordinator for Oracle {
     fn strategy(&self) -> Strategy {
-        Strategy::Oracle
+        if self.verify {
+            Strategy::VerifiedOracle
+        } else {
+            Strategy::Oracle
+        }
     }
 
     fn next(&mut self, feedback: Option<Feedback>) -> Result<Command, EngineError> {
@@ -207,6 +293,18 @@ impl Coordinator for Oracle {
                     }
                 }
                 (State::Waiting, Feedback::Woke { .. }) => {}
+                (State::Verifying { op, poses }, Feedback::Seen { seen, .. }) => {
+                    // A hand over a place hides it: not verified, as for `memory`; the
+                    // truth is read again and the choice made afresh.
+                    if seen.iter().all(|(_, o)| *o != Observation::Unknown) {
+                        if let Some(cmd) = self.image(op, poses) {
+                            return Ok(cmd);
+                        }
+                        // All taken: the truth is read again right after, at the same
+                        // instant.
+                        self.verified = Some(op);
+                    }
+                }
                 (State::Finished, _) => self.state = State::Finished,
                 (state, fb) => {
                     return Err(EngineError::Protocol(format!(

@@ -42,22 +42,31 @@ pub enum Strategy {
     Memory,
     /// Reads the true world state at no cost: the lower bound. Simulator only.
     Oracle,
+    /// `oracle` bound by `memory`'s safety rule: it takes the images that verify each
+    /// dispatch first. The lower bound of a robot that verifies. Simulator only.
+    VerifiedOracle,
 }
 
 impl Strategy {
-    pub const ALL: &'static [Strategy] = &[Strategy::Paper, Strategy::Memory, Strategy::Oracle];
+    pub const ALL: &'static [Strategy] = &[
+        Strategy::Paper,
+        Strategy::Memory,
+        Strategy::Oracle,
+        Strategy::VerifiedOracle,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Strategy::Paper => "paper",
             Strategy::Memory => "memory",
             Strategy::Oracle => "oracle",
+            Strategy::VerifiedOracle => "verified-oracle",
         }
     }
 
     /// Whether the strategy needs [`Command::Peek`], which only a simulator answers.
     pub fn needs_truth(self) -> bool {
-        matches!(self, Strategy::Oracle)
+        matches!(self, Strategy::Oracle | Strategy::VerifiedOracle)
     }
 
     /// A coordination agent of this strategy for one robot.
@@ -66,6 +75,7 @@ impl Strategy {
             Strategy::Paper => Box::new(Paper::new(plan, robot)),
             Strategy::Memory => Box::new(Memory::new(plan, robot)),
             Strategy::Oracle => Box::new(Oracle::new(plan, robot)),
+            Strategy::VerifiedOracle => Box::new(Oracle::verifying(plan, robot)),
         }
     }
 }

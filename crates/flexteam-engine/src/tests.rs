@@ -40,6 +40,16 @@ struct Run {
     /// (op id, "executed" | "observed" | "failed").
     log: Vec<(String, &'static str)>,
     sensed: Vec<String>,
+    /// The robot's commands in order, but for peeks: the positions of each image, or the
+    /// operation of each dispatch (`None` for a wait).
+    trail: Vec<Trail>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Trail {
+    Image(Vec<String>),
+    Dispatch(usize),
+    Wait,
 }
 
 /// Drives a coordinator against `world`; before every command is carried out, `human`
@@ -74,6 +84,7 @@ fn drive(
             Command::Sense(s) => {
                 run.senses += 1;
                 run.sensed.extend(s.positions.iter().cloned());
+                run.trail.push(Trail::Image(s.positions.clone()));
                 let seen = s
                     .positions
                     .iter()
@@ -95,6 +106,7 @@ fn drive(
                 Feedback::Seen { t, seen }
             }
             Command::Execute { op } => {
+                run.trail.push(Trail::Dispatch(op));
                 let o = &model.task.operations[op];
                 let template = registry.get(&o.template).expect("template");
                 let mut outcome = Outcome::Done;
@@ -111,10 +123,19 @@ fn drive(
                 t,
                 holds: conditions.iter().map(|c| world.holds(c)).collect(),
             },
-            Command::Wait { .. } => Feedback::Woke { t },
+            Command::Wait { .. } => {
+                run.trail.push(Trail::Wait);
+                Feedback::Woke { t }
+            }
         });
     }
     run
+}
+
+/// Drives a coordinator with nobody else in the cell.
+fn alone(strategy: Strategy, model: &ValidModel, registry: &Registry) -> Run {
+    let world = World::initial(&model.task);
+    drive(strategy, model, registry, world, 10_000, |_, _| {})
 }
 
 fn apply_op(model: &ValidModel, registry: &Registry, world: &mut World, id: &str, holder: usize) {
@@ -127,14 +148,7 @@ fn apply_op(model: &ValidModel, registry: &Registry, world: &mut World, id: &str
 #[test]
 fn paper_alone_senses_every_condition_once_and_goes_depth_first() {
     let (m, r) = palletizing(3, true);
-    let run = drive(
-        Strategy::Paper,
-        &m,
-        &r,
-        World::initial(&m.task),
-        10_000,
-        |_, _| {},
-    );
+    let run = alone(Strategy::Paper, &m, &r);
     assert!(run.finished);
     let plan = Plan::new(&m, &r).expect("plan");
     assert_eq!(run.senses, plan.condition_count());
@@ -237,18 +251,53 @@ fn paper_stalls_on_a_chain_done_behind_its_back_and_the_oracle_does_not() {
 #[test]
 fn oracle_alone_executes_everything_without_sensing() {
     let (m, r) = palletizing(2, true);
-    let run = drive(
-        Strategy::Oracle,
-        &m,
-        &r,
-        World::initial(&m.task),
-        10_000,
-        |_, _| {},
-    );
+    let run = alone(Strategy::Oracle, &m, &r);
     assert!(run.finished);
     assert_eq!(run.senses, 0);
     assert_eq!(run.log.len(), 6);
     assert!(run.log.iter().all(|(_, how)| *how == "executed"));
+}
+
+/// `verified-oracle` dispatches only right after images that show every place of the
+/// operation, the one it starts at (the grasp, or the stamp) in the last of them; alone,
+/// it still does everything itself.
+#[test]
+fn verified_oracle_images_every_place_of_an_operation_right_before_dispatching_it() {
+    let (m, r) = palletizing(2, true);
+    let plan = Plan::new(&m, &r).expect("plan");
+    let run = alone(Strategy::VerifiedOracle, &m, &r);
+    assert!(run.finished);
+    assert_eq!(run.log.len(), 6);
+    assert!(run.log.iter().all(|(_, how)| *how == "executed"));
+    let mut dispatches = 0;
+    for (i, step) in run.trail.iter().enumerate() {
+        let Trail::Dispatch(op) = *step else {
+            continue;
+        };
+        dispatches += 1;
+        let images: Vec<&Vec<String>> = run.trail[..i]
+            .iter()
+            .rev()
+            .map_while(|s| match s {
+                Trail::Image(shown) => Some(shown),
+                _ => None,
+            })
+            .collect();
+        let places = &plan.ops[op].places;
+        let id = &plan.ops[op].id;
+        assert!(
+            images.first().is_some_and(|last| last.contains(&places[0])),
+            "{id} dispatched without an image of {} last",
+            places[0]
+        );
+        for p in places {
+            assert!(
+                images.iter().any(|shown| shown.contains(p)),
+                "{id} dispatched without an image of {p}"
+            );
+        }
+    }
+    assert_eq!(dispatches, 6);
 }
 
 #[test]
@@ -293,6 +342,10 @@ fn feedback_out_of_turn_is_a_protocol_error() {
 fn strategies_parse_by_name() {
     assert_eq!("paper".parse::<Strategy>(), Ok(Strategy::Paper));
     assert_eq!("oracle".parse::<Strategy>(), Ok(Strategy::Oracle));
+    assert_eq!(
+        "verified-oracle".parse::<Strategy>(),
+        Ok(Strategy::VerifiedOracle)
+    );
     assert_eq!("memory".parse::<Strategy>(), Ok(Strategy::Memory));
     assert!("bogus".parse::<Strategy>().is_err());
 }

@@ -204,7 +204,7 @@ proptest! {
             .unwrap_or_else(|| (model_seed, model(model_seed)));
         let cell = Cell::new(&m, &registry).expect("cell");
         let s = scenario(&humans);
-        for strategy in [Strategy::Memory, Strategy::Oracle] {
+        for strategy in [Strategy::Memory, Strategy::Oracle, Strategy::VerifiedOracle] {
             let r = run(&cell, &s, strategy, seed);
             let what = format!("{strategy}, model {model_seed}, seed {seed}, {humans:?}");
             prop_assert!(r.report.completed || r.report.stalled, "{} hung", what);
@@ -234,9 +234,15 @@ proptest! {
         let cell = Cell::new(&m, &registry).expect("cell");
         let s = scenario(&humans);
         let what = format!("model {model_seed}, seed {seed}, {humans:?}");
-        let r = run(&cell, &s, Strategy::Oracle, seed);
-        prop_assert_eq!(r.report.invalid_dispatches, 0, "oracle, {}", what);
-        prop_assert!(r.report.completed || r.report.stalled, "oracle hung, {}", what);
+        for oracle in [Strategy::Oracle, Strategy::VerifiedOracle] {
+            let r = run(&cell, &s, oracle, seed);
+            prop_assert_eq!(r.report.invalid_dispatches, 0, "{}, {}", oracle, what);
+            prop_assert!(r.report.completed || r.report.stalled, "{} hung, {}", oracle, what);
+        }
+        let r = run(&cell, &s, Strategy::VerifiedOracle, seed);
+        if let Err(why) = robot_saw_every_precondition(&m, &r) {
+            prop_assert!(false, "verified-oracle, {}: {}", what, why);
+        }
         let r = run(&cell, &s, Strategy::Memory, seed);
         if let Err(why) = robot_saw_every_precondition(&m, &r) {
             prop_assert!(false, "memory, {}: {}", what, why);

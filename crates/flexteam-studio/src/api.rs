@@ -440,7 +440,7 @@ pub struct SimRequest {
     #[serde(default)]
     #[ts(optional = nullable)]
     pub robots: Option<usize>,
-    /// `memory` (default), `paper` or `oracle`.
+    /// `memory` (default), `paper`, `oracle` or `verified-oracle`.
     #[serde(default)]
     #[ts(optional = nullable)]
     pub strategy: Option<String>,

@@ -49,7 +49,10 @@ async fn the_workspace_lists_models_and_scenarios_templates_and_strategies() {
         ws["templates"][0]["params"][0],
         json!({"name": "object", "kind": "object", "help": "the object to move"})
     );
-    assert_eq!(ws["strategies"], json!(["paper", "memory", "oracle"]));
+    assert_eq!(
+        ws["strategies"],
+        json!(["paper", "memory", "oracle", "verified-oracle"])
+    );
 }
 
 #[tokio::test]

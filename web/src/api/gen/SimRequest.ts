@@ -13,7 +13,7 @@ humans?: number | null,
  */
 robots?: number | null, 
 /**
- * `memory` (default), `paper` or `oracle`.
+ * `memory` (default), `paper`, `oracle` or `verified-oracle`.
  */
 strategy?: string | null, 
 /**
