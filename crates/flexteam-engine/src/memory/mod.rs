@@ -1251,6 +1251,11 @@ impl Memory {
                                         s.look.want(p, value * 0.5);
                                     } else {
                                         next_due = next_due.min(due);
+                                        // Watched too when there is nothing to do: the
+                                        // end of the chain is where the part shows up
+                                        // (stamping with 1 human, 1,000 seeds: 1.17 ->
+                                        // 1.16 x oracle).
+                                        s.watched.push((p, due));
                                     }
                                 }
                             }
