@@ -48,10 +48,12 @@ enum State {
     Executing {
         op: usize,
     },
-    /// Taking the images that verify `op`; the poses still to take, the next last.
+    /// Taking the images that verify `op`: the poses still to take (the next last), and
+    /// what the images so far showed.
     Verifying {
         op: usize,
         poses: Vec<SensorOp>,
+        shown: Vec<(String, Observation)>,
     },
     Waiting,
     Finished,
@@ -94,13 +96,15 @@ impl Oracle {
         }
     }
 
-    /// The images showing every place of `op`, in the order they are taken: fewest, the
-    /// nearest first, the one showing the first place (the grasp or the stamp) last, as
-    /// `memory` must.
+    /// The images showing every place and precondition of `op`, in the order they are
+    /// taken: fewest, the nearest first, the one showing the first place (the grasp or
+    /// the stamp) last, as `memory` must.
     fn verification(&self, op: usize) -> Vec<SensorOp> {
+        let info = &self.plan.ops[op];
         let mut ids: Vec<&str> = Vec::new();
-        for p in &self.plan.ops[op].places {
-            if !ids.contains(&p.as_str()) {
+        let places = info.places.iter().map(String::as_str);
+        for p in places.chain(info.pre.iter().map(|c| c.position())) {
+            if !ids.contains(&p) {
                 ids.push(p);
             }
         }
@@ -123,11 +127,28 @@ impl Oracle {
     }
 
     /// The next verification image of `op`, the last of `poses` (taken in reverse).
-    fn image(&mut self, op: usize, mut poses: Vec<SensorOp>) -> Option<Command> {
+    fn image(
+        &mut self,
+        op: usize,
+        mut poses: Vec<SensorOp>,
+        shown: Vec<(String, Observation)>,
+    ) -> Option<Command> {
         let sense = poses.pop()?;
         self.arm = sense.camera;
-        self.state = State::Verifying { op, poses };
+        self.state = State::Verifying { op, poses, shown };
         Some(Command::Sense(sense))
+    }
+
+    /// Whether the images showed every precondition of `op` fulfilled, as `memory` must
+    /// see them: the truth read right after may say more, but no camera saw it.
+    fn shows_ready(&self, op: usize, shown: &[(String, Observation)]) -> bool {
+        self.plan.ops[op].pre.iter().all(|c| {
+            shown
+                .iter()
+                .rev()
+                .find(|(p, _)| p == c.position())
+                .is_some_and(|(_, o)| o.fulfils(c))
+        })
     }
 
     fn reachable(&self, op: usize) -> bool {
@@ -226,7 +247,7 @@ impl Oracle {
             if self.verify && self.verified != Some(o) {
                 let mut poses = self.verification(o);
                 poses.reverse();
-                if let Some(cmd) = self.image(o, poses) {
+                if let Some(cmd) = self.image(o, poses, Vec::new()) {
                     return Ok(Some(cmd));
                 }
             }
@@ -293,16 +314,26 @@ impl Coordinator for Oracle {
                     }
                 }
                 (State::Waiting, Feedback::Woke { .. }) => {}
-                (State::Verifying { op, poses }, Feedback::Seen { seen, .. }) => {
+                (
+                    State::Verifying {
+                        op,
+                        poses,
+                        mut shown,
+                    },
+                    Feedback::Seen { seen, .. },
+                ) => {
                     // A hand over a place hides it: not verified, as for `memory`; the
                     // truth is read again and the choice made afresh.
                     if seen.iter().all(|(_, o)| *o != Observation::Unknown) {
-                        if let Some(cmd) = self.image(op, poses) {
-                            return Ok(cmd);
+                        shown.extend(seen);
+                        if !poses.is_empty() {
+                            if let Some(cmd) = self.image(op, poses, shown) {
+                                return Ok(cmd);
+                            }
+                        } else if self.shows_ready(op, &shown) {
+                            // The truth is read again right after, at the same instant.
+                            self.verified = Some(op);
                         }
-                        // All taken: the truth is read again right after, at the same
-                        // instant.
-                        self.verified = Some(op);
                     }
                 }
                 (State::Finished, _) => self.state = State::Finished,

@@ -282,3 +282,33 @@ proptest! {
         }
     }
 }
+
+/// Found by the property test above: `verified-oracle` took its images, one of them showed
+/// the target still occupied, a person cleared it during the next image, and the truth read
+/// after them let it dispatch on a precondition no image had shown fulfilled.
+#[test]
+fn verified_oracle_dispatched_on_a_place_its_image_showed_occupied() {
+    let humans = [
+        Human {
+            pace: 0.9805483434669959,
+            join_s: 0.0,
+            leave_s: None,
+            breaks: vec![],
+        },
+        Human {
+            pace: 0.5,
+            join_s: 0.0,
+            leave_s: None,
+            breaks: vec![(0.0, 20.908646065590034)],
+        },
+    ];
+    let (model_seed, seed) = (12270231427846055359, 15732876623907824194);
+    let (m, registry) = model(model_seed);
+    let cell = Cell::new(&m, &registry).expect("cell");
+    let r = run(&cell, &scenario(&humans), Strategy::VerifiedOracle, seed);
+    if let Err(why) = robot_saw_every_precondition(&m, &r) {
+        panic!("{why}");
+    }
+    assert_eq!(r.report.invalid_dispatches, 0);
+    assert!(r.report.completed || r.report.stalled);
+}
