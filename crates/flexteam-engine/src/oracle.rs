@@ -102,22 +102,16 @@ impl Oracle {
     fn verification(&self, op: usize) -> Vec<SensorOp> {
         let info = &self.plan.ops[op];
         let mut ids: Vec<&str> = Vec::new();
+        let mut points: Vec<Point> = Vec::new();
         let places = info.places.iter().map(String::as_str);
         for p in places.chain(info.pre.iter().map(|c| c.position())) {
-            if !ids.contains(&p) {
+            if let Some(at) = self.plan.position(p).filter(|_| !ids.contains(&p)) {
                 ids.push(p);
+                points.push(at);
             }
         }
-        let ids: Vec<&str> = ids
-            .into_iter()
-            .filter(|p| self.plan.position(p).is_some())
-            .collect();
-        let points: Vec<Point> = ids.iter().filter_map(|p| self.plan.position(p)).collect();
         let mut plan = views::plan(&points, self.arm, &Fov::default(), &self.robot);
-        if let Some(i) = plan.iter().position(|v| v.covers.contains(&0)) {
-            let grasp = plan.remove(i);
-            plan.push(grasp);
-        }
+        views::end_with(&mut plan, 0);
         plan.into_iter()
             .map(|v| SensorOp {
                 camera: v.pose,

@@ -272,6 +272,15 @@ pub fn widen(
     }
 }
 
+/// Moves the view of `plan` that shows target `last` to the end: the image right before a
+/// dispatch must show where the operation starts (its grasp, or its stamp).
+pub fn end_with(plan: &mut Vec<View>, last: usize) {
+    if let Some(i) = plan.iter().position(|v| v.covers.contains(&last)) {
+        let v = plan.remove(i);
+        plan.push(v);
+    }
+}
+
 /// Orders views by repeatedly going to the nearest one not visited yet.
 pub fn nearest_neighbour(mut views: Vec<View>, from: Point) -> Vec<View> {
     let mut out = Vec::with_capacity(views.len());

@@ -1047,10 +1047,7 @@ impl Memory {
                 // Alone: centred on the grasp position, where the arm goes next anyway.
                 plan[0].pose = self.robot.camera_over(points[g]);
             }
-            if let Some(i) = plan.iter().position(|v| v.covers.contains(&g)) {
-                let v = plan.remove(i);
-                plan.push(v);
-            }
+            views::end_with(&mut plan, g);
         }
         let first = plan.first()?;
         let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();

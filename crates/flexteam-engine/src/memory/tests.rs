@@ -25,6 +25,14 @@ const CHAIN: &str = r##"<task name="chain" format="1">
   <precedence><edge from="a" to="s"/><edge from="s" to="b"/></precedence>
 </task>"##;
 
+/// `memory` with `cfg` for robot-1 of the model in `xml`.
+fn agent(xml: &str, cfg: MemoryConfig) -> Memory {
+    let (model, registry) = load(xml);
+    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
+    let robot = RobotSpec::from_task(&model.task, "robot-1");
+    Memory::with_config(plan, robot, cfg)
+}
+
 #[derive(Debug, Default)]
 struct Run {
     finished: bool,
@@ -190,10 +198,7 @@ fn postconditions_that_held_before_prove_nothing() {
 /// `a` without its own image: a shared sighting helps choose, never verifies (issue 6).
 #[test]
 fn a_shared_observation_never_verifies_a_dispatch() {
-    let (model, registry) = load(CHAIN);
-    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
-    let robot = RobotSpec::from_task(&model.task, "robot-1");
-    let mut agent = Memory::new(plan, robot);
+    let mut agent = agent(CHAIN, MemoryConfig::default());
     let seen = vec![
         (
             "A".to_string(),
@@ -236,10 +241,7 @@ fn still(cmd: &Command, t: f64, world: &[(String, Observation)]) -> Option<Feedb
 /// claim is released.
 #[test]
 fn an_operation_claimed_by_another_robot_is_left_to_it() {
-    let (model, registry) = load(CHAIN);
-    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
-    let robot = RobotSpec::from_task(&model.task, "robot-1");
-    let mut agent = Memory::new(plan, robot);
+    let mut agent = agent(CHAIN, MemoryConfig::default());
     let a = 0;
     agent.claimed_by_other(a, true, 0.0);
     let world = [
@@ -292,10 +294,7 @@ fn an_operation_whose_places_age_fast_near_people_is_still_dispatched() {
   </operations>
   <precedence><edge from="a" to="c"/></precedence>
 </task>"##;
-    let (model, registry) = load(FAR);
-    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
-    let robot = RobotSpec::from_task(&model.task, "robot-1");
-    let mut agent = Memory::new(plan.clone(), robot);
+    let mut agent = agent(FAR, MemoryConfig::default());
     let part = Observation::Object {
         object_type: "part".into(),
         stamped: false,
@@ -344,10 +343,8 @@ fn an_operation_lost_to_a_person_leaves_its_sweep_to_the_next_choice() {
     <operation id="plate-2" template="pick-and-place" object="p2" from="in-2" to="fixture-2"/>
   </operations>
 </task>"##;
-    let (model, registry) = load(TWO);
-    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
-    let robot = RobotSpec::from_task(&model.task, "robot-1");
-    let mut agent = Memory::new(plan.clone(), robot);
+    let mut agent = agent(TWO, MemoryConfig::default());
+    let plan = agent.plan.clone();
     let plate = Observation::Object {
         object_type: "plate".into(),
         stamped: false,
@@ -419,10 +416,7 @@ fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
     <operation id="plate-1" template="pick-and-place" object="p1" from="in-1" to="fixture-1"/>
   </operations>
 </task>"##;
-    let (model, registry) = load(ONE);
-    let plan = Arc::new(Plan::new(&model, &registry).expect("plan"));
-    let robot = RobotSpec::from_task(&model.task, "robot-1");
-    let mut agent = Memory::with_config(plan, robot, cfg);
+    let mut agent = agent(ONE, cfg);
     let plate = Observation::Object {
         object_type: "plate".into(),
         stamped: false,
