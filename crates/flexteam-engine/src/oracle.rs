@@ -318,7 +318,7 @@ impl Coordinator for Oracle {
                 ) => {
                     // A hand over a place hides it: not verified, as for `memory`; the
                     // truth is read again and the choice made afresh.
-                    if seen.iter().all(|(_, o)| *o != Observation::Unknown) {
+                    if seen.iter().all(|(_, o)| !o.is_unknown()) {
                         shown.extend(seen);
                         if !poses.is_empty() {
                             if let Some(cmd) = self.image(op, poses, shown) {

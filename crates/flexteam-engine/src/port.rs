@@ -44,14 +44,23 @@ pub enum Observation {
         object_type: String,
         stamped: bool,
     },
-    /// Occluded (a hand), outside the image or unclear.
+    /// A hand covers the position: someone is working there (perception saw skin over
+    /// it). Judges nothing, as [`Observation::Unknown`].
+    Hand,
+    /// Outside the image or unclear.
     Unknown,
 }
 
 impl Observation {
+    /// Whether the image could not judge the position ([`Observation::Hand`] or
+    /// [`Observation::Unknown`]).
+    pub fn is_unknown(&self) -> bool {
+        matches!(self, Observation::Hand | Observation::Unknown)
+    }
+
     /// Whether this observation shows the condition fulfilled.
     ///
-    /// `Unknown` never fulfils anything, not even `not-stamped`: an occluded position is
+    /// `Hand` and `Unknown` never fulfil anything, not even `not-stamped`: an occluded position is
     /// most likely one a human is working at right now, so believing a precondition there
     /// could dispatch the robot into a hand or onto an object about to vanish, and
     /// believing a postcondition could skip an operation nobody finished. Answering

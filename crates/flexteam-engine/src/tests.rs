@@ -314,6 +314,7 @@ fn unknown_fulfils_nothing() {
         },
     ] {
         assert!(!Observation::Unknown.fulfils(&c), "{c:?}");
+        assert!(!Observation::Hand.fulfils(&c), "{c:?}");
     }
     let lid = Observation::Object {
         object_type: "lid".into(),

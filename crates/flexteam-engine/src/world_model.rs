@@ -92,7 +92,7 @@ pub enum Source {
 /// What the robot believes lies at one position.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Belief {
-    /// Never [`Observation::Unknown`]: an occluded position keeps its last belief, and the
+    /// Never [`Observation::is_unknown`]: an occluded position keeps its last belief, and the
     /// hand is recorded as activity instead.
     pub seen: Observation,
     pub t: f64,
@@ -291,7 +291,7 @@ impl WorldModel {
         if p >= self.len() {
             return;
         }
-        if seen == Observation::Unknown {
+        if seen.is_unknown() {
             self.mark_activity(p, t);
         } else {
             self.beliefs[p] = Some(Belief {
@@ -307,7 +307,7 @@ impl WorldModel {
         if p >= self.len() {
             return;
         }
-        if seen == Observation::Unknown {
+        if seen.is_unknown() {
             self.mark_activity(p, t);
         } else if self.beliefs[p].as_ref().is_none_or(|b| b.t <= t) {
             self.beliefs[p] = Some(Belief {
@@ -320,7 +320,7 @@ impl WorldModel {
 
     /// Sets a belief the robot knows without looking (its own operation's result).
     pub fn assume(&mut self, p: usize, seen: Observation, t: f64) {
-        if p < self.len() && seen != Observation::Unknown {
+        if p < self.len() && !seen.is_unknown() {
             self.beliefs[p] = Some(Belief {
                 seen,
                 t,
@@ -583,7 +583,7 @@ mod tests {
         }
         assert!(w.is_fresh(0, 1.9) && w.is_fresh(3, 1.9));
         // A hand is seen at `a` at t = 1 (the image answers unknown there).
-        w.observe(0, Observation::Unknown, 1.0);
+        w.observe(0, Observation::Hand, 1.0);
         assert_eq!(w.freshness(0, 1.0), 0.0, "a hand right there: stale");
         assert!(w.freshness(1, 1.5) > 0.0, "b, 0.1 m away: still fresh");
         assert!(!w.is_fresh(1, 2.5), "b ages at the near rate");

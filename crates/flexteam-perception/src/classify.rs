@@ -126,6 +126,12 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// Whether a hand covers the position ([`UnknownReason::Occluded`]): someone works
+    /// there, which an unclear patch does not tell.
+    pub fn hand(&self) -> bool {
+        self.unknown == Some(UnknownReason::Occluded)
+    }
+
     fn unknown(reason: UnknownReason, gain: Option<f32>) -> Self {
         Self {
             seen: Seen::Unknown,

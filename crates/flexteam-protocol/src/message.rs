@@ -131,8 +131,14 @@ pub enum Observation {
         object_type: String,
         stamped: bool,
     },
-    /// Occluded (a hand), outside the image or unclear: fulfils no condition.
-    Unknown,
+    /// Occluded, outside the image or unclear: fulfils no condition.
+    Unknown {
+        /// A hand covers the position: someone works there. Absent (false) in messages
+        /// of senders that do not tell a hand from an unclear patch, which is the safe
+        /// reading: coordinators then infer nothing from it.
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        hand: bool,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -405,6 +411,25 @@ mod tests {
             let text = String::from_utf8(bytes).unwrap();
             insta::assert_snapshot!(name, text);
         }
+    }
+
+    /// A hand is told apart from an unclear patch by a field that older senders leave
+    /// out: their `unknown` reads as no hand.
+    #[test]
+    fn unknown_says_hand_only_when_a_hand_was_seen() {
+        let hand = Observation::Unknown { hand: true };
+        let text = serde_json::to_string(&hand).unwrap();
+        assert_eq!(text, r#"{"kind":"unknown","hand":true}"#);
+        assert_eq!(serde_json::from_str::<Observation>(&text).unwrap(), hand);
+        let unclear = Observation::Unknown { hand: false };
+        assert_eq!(
+            serde_json::to_string(&unclear).unwrap(),
+            r#"{"kind":"unknown"}"#
+        );
+        assert_eq!(
+            serde_json::from_str::<Observation>(r#"{"kind":"unknown"}"#).unwrap(),
+            unclear
+        );
     }
 
     #[test]

@@ -1163,7 +1163,7 @@ impl<'c> Sim<'c> {
                 perception::Query::new(p.clone(), at.x, at.y)
             })
             .collect();
-        let seen = perception::classify(
+        let seen = perception::classify_detailed(
             &self.buffer,
             perception::CameraPose::new(pose.x, pose.y),
             &cell.calibration,
@@ -1176,12 +1176,14 @@ impl<'c> Sim<'c> {
             .iter()
             .zip(seen)
             .map(|(p, s)| {
-                let obs = match s {
+                let hand = s.hand();
+                let obs = match s.seen {
                     perception::Seen::Empty => Observation::Empty,
                     perception::Seen::Object { type_id, stamped } => Observation::Object {
                         object_type: type_id,
                         stamped,
                     },
+                    perception::Seen::Unknown if hand => Observation::Hand,
                     perception::Seen::Unknown => Observation::Unknown,
                 };
                 (p.clone(), obs)
@@ -1193,7 +1195,7 @@ impl<'c> Sim<'c> {
                 .map(|(p, o)| {
                     let (saw, stamped) = match o {
                         Observation::Empty => ("empty", false),
-                        Observation::Unknown => ("unknown", false),
+                        Observation::Hand | Observation::Unknown => ("unknown", false),
                         Observation::Object {
                             object_type,
                             stamped,

@@ -179,8 +179,17 @@ fn case() -> impl proptest::strategy::Strategy<Value = (u64, Vec<Human>, u64)> {
     )
 }
 
+/// 48 cases keep CI short; `PROPTEST_CASES` asks for more (a fixed `cases` field would
+/// override it, and a soak run would silently test 48).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(48)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     /// `memory` and `oracle`: no invalid dispatch, a trace the checker accepts, completed
     /// or reported stalled, and `memory` never stalls with cooperative humans.

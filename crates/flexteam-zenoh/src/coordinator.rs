@@ -187,7 +187,8 @@ fn from_protocol(seen: &[SeenAt]) -> Vec<(String, Observation)> {
                     object_type: object_type.clone(),
                     stamped: *stamped,
                 },
-                flexteam_protocol::Observation::Unknown => Observation::Unknown,
+                flexteam_protocol::Observation::Unknown { hand: true } => Observation::Hand,
+                flexteam_protocol::Observation::Unknown { hand: false } => Observation::Unknown,
             };
             (s.position.clone(), o)
         })

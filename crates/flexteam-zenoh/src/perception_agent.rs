@@ -93,7 +93,7 @@ pub fn perceive(task: &LoadedTask, h: &ImageHeader, pixels: Vec<u8>) -> Result<P
         .iter()
         .map(|p| perception::Query::new(p.id.clone(), p.x, p.y))
         .collect();
-    let seen = perception::classify(
+    let seen = perception::classify_detailed(
         &image,
         perception::CameraPose::new(h.camera.x, h.camera.y),
         &task.cell.calibration,
@@ -104,16 +104,19 @@ pub fn perceive(task: &LoadedTask, h: &ImageHeader, pixels: Vec<u8>) -> Result<P
         .positions
         .iter()
         .zip(seen)
-        .map(|(p, s)| SeenAt {
-            position: p.id.clone(),
-            observation: match s {
-                perception::Seen::Empty => Observation::Empty,
-                perception::Seen::Object { type_id, stamped } => Observation::Object {
-                    object_type: type_id,
-                    stamped,
+        .map(|(p, s)| {
+            let hand = s.hand();
+            SeenAt {
+                position: p.id.clone(),
+                observation: match s.seen {
+                    perception::Seen::Empty => Observation::Empty,
+                    perception::Seen::Object { type_id, stamped } => Observation::Object {
+                        object_type: type_id,
+                        stamped,
+                    },
+                    perception::Seen::Unknown => Observation::Unknown { hand },
                 },
-                perception::Seen::Unknown => Observation::Unknown,
-            },
+            }
         })
         .collect();
     Ok(Perceived {

@@ -107,6 +107,14 @@ pub struct MemoryConfig {
     /// How long a hand seen at a place counts as a sign that people work there, for the
     /// camera to keep clear of it, seconds.
     pub hand_recent_s: f64,
+    /// A hand seen at a position with no other position this close works there, metres
+    /// (0: a hand proves nothing): once an image shows the place clear again, the
+    /// position has gone at least one state further than it was known to be (see
+    /// [`Memory::track`]). Closer to another position, the hand may be working there
+    /// instead: the simulated hand hides what lies within 0.08 m of it. It takes people to
+    /// put a hand over a place only to work there, as the simulated ones do; where they
+    /// reach across other places, set 0.
+    pub hand_works_within_m: f64,
     /// How far images keep from where people are likely to put a hand next, when the
     /// positions they must show allow it, metres (0: they do not): the 0.15 m of
     /// `near_human_s` and a margin. Camera time near people fell by a quarter with it
@@ -183,6 +191,7 @@ impl Default for MemoryConfig {
             begun_done_after_s: 20.0,
             hand_backoff_s: 1.0,
             hand_recent_s: 3.0,
+            hand_works_within_m: 0.08,
             clear_of_people_m: 0.17,
             idle_look_after_s: 0.0,
             min_wait_s: 0.25,
@@ -268,6 +277,12 @@ pub struct Memory {
     /// brought by anyone but this robot, which knows what it did ([`Memory::unresolved`]).
     others_seen: bool,
     anchor: Vec<usize>,
+    /// Per position: a hand was seen working there (see
+    /// [`MemoryConfig::hand_works_within_m`]) since its `anchor` was last set, so its next
+    /// clear sighting is at least one state further on.
+    worked: Vec<bool>,
+    /// Per position: no other position within [`MemoryConfig::hand_works_within_m`].
+    alone: Vec<bool>,
     /// Per operation: its last state at each of its places.
     last_step: Vec<Vec<(usize, usize)>>,
     /// Per operation: someone else has begun it (its object left its place): never
@@ -347,6 +362,21 @@ impl Memory {
             })
             .collect();
         let world = WorldModel::new(positions, cfg.ageing.clone());
+        let r = cfg.hand_works_within_m;
+        let square = Fov {
+            half_x: r,
+            half_y: r,
+        };
+        let alone: Vec<bool> = (0..world.len())
+            .map(|p| {
+                let at = world.point(p);
+                r > 0.0
+                    && world
+                        .within(at, &square)
+                        .iter()
+                        .all(|&q| q == p || world.point(q).distance(at) > r)
+            })
+            .collect();
         let mut ops_at = vec![Vec::new(); world.len()];
         for (o, ps) in per_op.iter().enumerate() {
             for &p in ps {
@@ -432,6 +462,8 @@ impl Memory {
             foreign: vec![false; n],
             given_up_at: vec![0.0; n],
             anchor: vec![0; chain.len()],
+            worked: vec![false; chain.len()],
+            alone,
             others_seen: false,
             chain,
             last_step,
@@ -497,7 +529,11 @@ impl Memory {
         let added = self.progress.complete(&self.plan, op, how, t);
         self.completed_at[op] = t;
         for &(p, j) in &self.last_step[op] {
-            self.anchor[p] = self.anchor[p].max(j);
+            if j > self.anchor[p] {
+                // The hand may have been this very step.
+                self.anchor[p] = j;
+                self.worked[p] = false;
+            }
         }
         self.blocked_since[op] = None;
         self.last_completed = Some(op);
@@ -547,8 +583,9 @@ impl Memory {
     }
 
     /// Matches a sighting of position `p` against the states the position goes through in
-    /// a correct execution, from the one it is known to have reached on: the first match
-    /// is the least progress the sighting proves. If that state was brought by an effect
+    /// a correct execution, from the one it is known to have reached on (or the one after,
+    /// when a hand worked there since: its effect is done once the place shows clear
+    /// again): the first match is the least progress the sighting proves. If that state was brought by an effect
     /// of operation X, X has begun (so its ancestors, among them every earlier operation
     /// at `p`, are done), and if it was X's last effect, X is done. Returns X and whether
     /// it is done.
@@ -559,11 +596,13 @@ impl Memory {
                 object_type,
                 stamped,
             } => Some((object_type.clone(), *stamped)),
-            Observation::Unknown => return None,
+            Observation::Hand | Observation::Unknown => return None,
         };
         let steps = &self.chain[p];
         let from = self.anchor[p];
-        let j = (from..steps.len()).find(|&j| steps[j].top == top)?;
+        // A hand worked here since: its effect is done now that the place shows clear.
+        let start = from + usize::from(std::mem::take(&mut self.worked[p]));
+        let j = (start..steps.len()).find(|&j| steps[j].top == top)?;
         if j == from {
             return None;
         }
@@ -578,9 +617,14 @@ impl Memory {
             let Some(p) = self.world.index(&id) else {
                 continue;
             };
-            if obs == Observation::Unknown {
+            if obs.is_unknown() {
                 self.hand_at[p] = Some(t);
                 self.others_seen = true;
+            }
+            // A hand, not an unclear image: that one shows nobody at work.
+            if obs == Observation::Hand && self.alone[p] && self.anchor[p] + 1 < self.chain[p].len()
+            {
+                self.worked[p] = true;
             }
             implied.extend(self.track(p, &obs));
             self.world.observe(p, obs, t);
@@ -853,7 +897,7 @@ impl Memory {
                             && self.sweep_start.is_some_and(|s| b.t >= s)
                             && self.world.is_fresh(q, now)
                             && b.seen.fulfils(c) == holds
-                            && b.seen != Observation::Unknown
+                            && !b.seen.is_unknown()
                     })
                 })
             });
@@ -1752,7 +1796,7 @@ impl Coordinator for Memory {
     fn share(&mut self, seen: Vec<(String, Observation)>, t: f64) {
         for (id, obs) in seen {
             if let Some(p) = self.world.index(&id) {
-                if obs == Observation::Unknown {
+                if obs.is_unknown() {
                     self.hand_at[p] = Some(self.hand_at[p].map_or(t, |h| h.max(t)));
                     self.others_seen = true;
                 }

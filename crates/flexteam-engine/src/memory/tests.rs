@@ -426,7 +426,7 @@ fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
     let mut cmd = agent.next(None).expect("protocol kept");
     while t < 60.0 {
         let fixture = if t < placed_at {
-            Observation::Unknown
+            Observation::Hand
         } else {
             plate.clone()
         };
@@ -485,4 +485,79 @@ fn with_nothing_to_do_it_keeps_looking_at_a_persons_work() {
         images as f64 <= noticed_spaced / 1.5 + 2.0,
         "{images} images in {noticed_spaced} s"
     );
+}
+
+/// Two parts pass one after the other through station S, far from every other place;
+/// `extra` adds to the workcell and the operations.
+fn through_one_station(extra_positions: &str, extra_ops: &str) -> String {
+    format!(
+        r##"<task name="station" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="in-1" x="0.3" y="-0.4"/><position id="in-2" x="0.4" y="-0.4"/>
+    <position id="S" x="0.55" y="0"/>
+    <position id="out-1" x="0.3" y="0.4"/><position id="out-2" x="0.4" y="0.4"/>
+    {extra_positions}
+  </workcell>
+  <object-types><object-type id="part" color="#e0a040" size="0.06"/></object-types>
+  <objects>
+    <object id="p1" type="part" at="in-1"/><object id="p2" type="part" at="in-2"/>
+  </objects>
+  <operations>
+    <operation id="load-1" template="pick-and-place" object="p1" from="in-1" to="S"/>
+    <operation id="unload-1" template="pick-and-place" object="p1" from="S" to="out-1"/>
+    <operation id="load-2" template="pick-and-place" object="p2" from="in-2" to="S"/>
+    <operation id="unload-2" template="pick-and-place" object="p2" from="S" to="out-2"/>
+    {extra_ops}
+  </operations>
+  <precedence>
+    <edge from="load-1" to="unload-1"/><edge from="unload-1" to="load-2"/>
+    <edge from="load-2" to="unload-2"/>
+  </precedence>
+</task>"##
+    )
+}
+
+/// Station S seen as `first` and then empty: what the robot then knows of the first part
+/// (`load-1` done, `unload-1` begun by someone).
+fn after_station(xml: &str, first: Observation) -> (bool, bool) {
+    let mut agent = agent(xml, MemoryConfig::default());
+    agent.observe(vec![("S".to_string(), first)], 1.0);
+    agent.observe(vec![("S".to_string(), Observation::Empty)], 4.0);
+    let op = |id: &str| agent.plan.op_index(id).expect("op");
+    (
+        agent.progress.is_completed(op("load-1")),
+        agent.started[op("unload-1")],
+    )
+}
+
+/// Empty at first and empty again is what S shows before the first part comes and after
+/// it has left: only a hand seen working there in between tells the two apart. Without
+/// it the robot watched the station while the last part of the stamping example was put
+/// away, the person's chain long done (stamping with 1 human, 1,000 seeds: 1.16 -> 1.13 x
+/// oracle).
+#[test]
+fn a_hand_at_a_place_then_the_place_clear_again_proves_the_work_there_moved_on() {
+    let xml = through_one_station("", "");
+    assert_eq!(after_station(&xml, Observation::Hand), (true, true));
+    assert_eq!(
+        after_station(&xml, Observation::Empty),
+        (false, false),
+        "no hand, no progress"
+    );
+    assert_eq!(
+        after_station(&xml, Observation::Unknown),
+        (false, false),
+        "an unclear image shows nobody at work"
+    );
+    // A place 5 cm from S: the hand may have been working there instead.
+    let crowded = through_one_station(
+        r#"<position id="T" x="0.55" y="0.05"/><position id="in-3" x="0.5" y="-0.4"/>"#,
+        r#"<operation id="other" template="pick-and-place" object="p3" from="in-3" to="T"/>"#,
+    )
+    .replace(
+        r#"<object id="p2" type="part" at="in-2"/>"#,
+        r#"<object id="p2" type="part" at="in-2"/><object id="p3" type="part" at="in-3"/>"#,
+    );
+    assert_eq!(after_station(&crowded, Observation::Hand), (false, false));
 }
