@@ -1476,11 +1476,15 @@ impl Memory {
         };
         self.find_hot(s, now);
         let keep = self.shown(pose, &[p]);
-        let also: Vec<Point> = s
-            .watched
-            .iter()
-            .map(|&(q, _)| self.world.point(q))
-            .collect();
+        // Once each: a position watched for two operations would count twice in the
+        // choice of pose.
+        let mut also: Vec<Point> = Vec::with_capacity(s.watched.len());
+        for &(q, _) in &s.watched {
+            let q = self.world.point(q);
+            if !also.contains(&q) {
+                also.push(q);
+            }
+        }
         let (pose, keep) = views::widen(pose, &keep, &also, &self.cfg.fov, &self.robot);
         Ok(self.sensor_op(self.clear_of(pose, &keep, &s.hot)))
     }
