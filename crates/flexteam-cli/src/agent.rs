@@ -222,6 +222,7 @@ pub fn run(args: AgentArgs) -> Result<u8> {
                 Keys::new(&cell.name)?,
                 &id,
                 task,
+                cell.hands_at_work,
                 &mut log("perception"),
             )?;
             Ok(0)

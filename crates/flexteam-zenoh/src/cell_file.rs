@@ -19,6 +19,10 @@ pub struct CellFile {
     pub network: Network,
     pub virtual_cell: Option<VirtualCell>,
     pub journal: Option<PathBuf>,
+    /// Whether perception tells the coordinators that a hand over a position means someone
+    /// works there (`[perception] hands_at_work`): true unless people here reach across
+    /// other places.
+    pub hands_at_work: bool,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +76,13 @@ struct Raw {
     #[serde(rename = "virtual")]
     virtual_cell: Option<RawVirtual>,
     journal: Option<RawJournal>,
+    perception: Option<RawPerception>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPerception {
+    hands_at_work: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -193,6 +204,7 @@ impl CellFile {
             network,
             virtual_cell,
             journal: raw.journal.and_then(|j| j.path).map(rel),
+            hands_at_work: raw.perception.and_then(|p| p.hands_at_work).unwrap_or(true),
         })
     }
 }
@@ -239,6 +251,18 @@ mod tests {
     }
 
     #[test]
+    fn hands_count_as_work_unless_the_cell_says_people_reach_across() {
+        let parse = |text: &str| {
+            CellFile::parse(text, "cell.toml", Path::new("."))
+                .unwrap()
+                .hands_at_work
+        };
+        assert!(parse(""));
+        assert!(parse("[perception]\nhands_at_work = true"));
+        assert!(!parse("[perception]\nhands_at_work = false"));
+    }
+
+    #[test]
     fn bad_cell_files_say_what_to_fix() {
         for (text, says) in [
             ("robots = []", "at least one robot"),
@@ -253,6 +277,8 @@ mod tests {
                 "[virtual] hardware = \"python\": write \"spawn\"",
             ),
             ("colour = 1", "unknown field"),
+            ("[perception]\nhands_at_work = \"no\"", "line 2"),
+            ("[perception]\nhands = true", "unknown field"),
             ("name = ", "line 1"),
         ] {
             let err = CellFile::parse(text, "cell.toml", Path::new(".")).unwrap_err();

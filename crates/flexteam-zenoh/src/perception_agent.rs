@@ -22,6 +22,7 @@ pub fn run(
     keys: Keys,
     id: &str,
     mut task: Arc<LoadedTask>,
+    hands_at_work: bool,
     log: Log<'_>,
 ) -> Result<(), ZenohError> {
     let (tx, rx) = mpsc::channel();
@@ -61,7 +62,7 @@ pub fn run(
                     continue;
                 };
                 match ImageHeader::decode(&header) {
-                    Ok(h) => match perceive(&task, &h, payload) {
+                    Ok(h) => match perceive(&task, &h, payload, hands_at_work) {
                         Ok(p) => bus.publish(&keys.seen(&h.robot), &p)?,
                         Err(why) => log(&format!("image {} of {}: {why}", h.seq, h.robot)),
                     },
@@ -75,8 +76,15 @@ pub fn run(
     Ok(())
 }
 
-/// Classifies one image at the positions its header asks about.
-pub fn perceive(task: &LoadedTask, h: &ImageHeader, pixels: Vec<u8>) -> Result<Perceived, String> {
+/// Classifies one image at the positions its header asks about; a hand over a position is
+/// reported as one (`unknown` with `hand`) only when `hands_at_work` (the cell file's
+/// `[perception] hands_at_work`): the coordinators then take it for someone working there.
+pub fn perceive(
+    task: &LoadedTask,
+    h: &ImageHeader,
+    pixels: Vec<u8>,
+    hands_at_work: bool,
+) -> Result<Perceived, String> {
     let want = (h.width as usize) * (h.height as usize) * 3;
     if pixels.len() != want {
         return Err(format!(
@@ -105,7 +113,7 @@ pub fn perceive(task: &LoadedTask, h: &ImageHeader, pixels: Vec<u8>) -> Result<P
         .iter()
         .zip(seen)
         .map(|(p, s)| {
-            let hand = s.hand();
+            let hand = hands_at_work && s.hand();
             SeenAt {
                 position: p.id.clone(),
                 observation: match s.seen {
@@ -128,4 +136,60 @@ pub fn perceive(task: &LoadedTask, h: &ImageHeader, pixels: Vec<u8>) -> Result<P
         camera: h.camera,
         seen,
     })
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use flexteam_protocol::{PositionRef, VERSION, XY};
+
+    const ONE: &str = r##"<task name="one" format="1">
+  <workcell><position id="a" x="0.4" y="0"/><position id="b" x="0.6" y="0"/></workcell>
+  <object-types><object-type id="part" color="#e0a040" size="0.06"/></object-types>
+  <objects><object id="p" type="part" at="a"/></objects>
+  <operations><operation id="m" template="pick-and-place" object="p" from="a" to="b"/></operations>
+</task>"##;
+
+    /// What perception reports at `a`, under the camera, with a skin-coloured hand over it.
+    fn hand_over_a(hands_at_work: bool) -> Observation {
+        let task = LoadedTask::from_xml("one.xml", ONE).unwrap();
+        let (w, h) = (320u32, 240u32);
+        let mut pixels = Vec::with_capacity((w * h * 3) as usize);
+        for r in 0..h {
+            for c in 0..w {
+                let hand = (130..190).contains(&c) && (90..150).contains(&r);
+                pixels.extend(if hand {
+                    [214, 164, 132]
+                } else {
+                    [120, 122, 125]
+                });
+            }
+        }
+        let header = ImageHeader {
+            v: VERSION,
+            session: "s".into(),
+            seq: 1,
+            robot: "r1".into(),
+            t: 1.0,
+            camera: XY { x: 0.4, y: 0.0 },
+            width: w,
+            height: h,
+            positions: vec![PositionRef {
+                id: "a".into(),
+                x: 0.4,
+                y: 0.0,
+            }],
+        };
+        let p = perceive(&task, &header, pixels, hands_at_work).unwrap();
+        p.seen[0].observation.clone()
+    }
+
+    /// A cell whose people reach across other places says so, and its hands then tell the
+    /// coordinators nothing but "cannot see".
+    #[test]
+    fn a_hand_is_reported_as_one_unless_the_cell_says_hands_prove_no_work() {
+        assert_eq!(hand_over_a(true), Observation::Unknown { hand: true });
+        assert_eq!(hand_over_a(false), Observation::Unknown { hand: false });
+    }
 }

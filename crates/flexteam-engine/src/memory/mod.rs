@@ -113,7 +113,8 @@ pub struct MemoryConfig {
     /// [`Memory::track`]). Closer to another position, the hand may be working there
     /// instead: the simulated hand hides what lies within 0.08 m of it. It takes people to
     /// put a hand over a place only to work there, as the simulated ones do; where they
-    /// reach across other places, set 0.
+    /// reach across other places, set 0 (or have perception report no hands: a cell
+    /// file's `[perception] hands_at_work = false`).
     pub hand_works_within_m: f64,
     /// How far images keep from where people are likely to put a hand next, when the
     /// positions they must show allow it, metres (0: they do not): the 0.15 m of
