@@ -57,7 +57,9 @@ fn stamping_with_people_never_does_an_operation_twice() {
 /// Stamping with one person: when the person carried a part on from the station (unload
 /// after stamp), the robot began to look for the chain's end only after the stamp had looked
 /// stuck for 3 s, and saw the last unload a median 3.4 s after it was done (seeds 1..20).
-/// It now starts after 1 s: 1.8 s.
+/// Starting after 1 s made it 1.8 s; watching with nothing to do, 1.1 s. It still went back
+/// to the station after the part had left, since an empty station looks the same before
+/// the part comes: a hand seen working there in between now tells the two apart, 0.67 s.
 #[test]
 fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
     let model = common::model("stamping.xml");
@@ -86,7 +88,7 @@ fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
     tails.sort_by(f64::total_cmp);
     let median = (tails[9] + tails[10]) / 2.0;
     assert!(
-        median <= 2.5,
+        median <= 0.9,
         "the run's end was seen a median {median:.2} s after the last operation was done: {tails:?}"
     );
 }
