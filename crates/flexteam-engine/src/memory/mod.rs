@@ -586,10 +586,10 @@ impl Memory {
     /// Matches a sighting of position `p` against the states the position goes through in
     /// a correct execution, from the one it is known to have reached on (or the one after,
     /// when a hand worked there since: its effect is done once the place shows clear
-    /// again): the first match is the least progress the sighting proves. If that state was brought by an effect
-    /// of operation X, X has begun (so its ancestors, among them every earlier operation
-    /// at `p`, are done), and if it was X's last effect, X is done. Returns X and whether
-    /// it is done.
+    /// again): the first match is the least progress the sighting proves. If that state
+    /// was brought by an effect of operation X, X has begun (so its ancestors, among them
+    /// every earlier operation at `p`, are done), and if it was X's last effect, X is done.
+    /// Returns X and whether it is done.
     fn track(&mut self, p: usize, seen: &Observation) -> Option<(usize, bool)> {
         let top = match seen {
             Observation::Empty => None,
