@@ -170,30 +170,10 @@ pub fn shy(
     if near.is_empty() || here >= clear2 || keep.is_empty() {
         return pose;
     }
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MIN, f64::MAX, f64::MIN, f64::MAX);
-    for k in keep {
-        x0 = x0.max(k.x - fov.half_x);
-        x1 = x1.min(k.x + fov.half_x);
-        y0 = y0.max(k.y - fov.half_y);
-        y1 = y1.min(k.y + fov.half_y);
-    }
-    // Within the tolerance of `Fov::covers`, a window exactly as wide as the positions'
-    // spread (the assembly fixtures) is a line, not empty.
-    if x0 > x1 + 1e-9 || y0 > y1 + 1e-9 {
+    let Some(Window { x0, x1, y0, y1 }) = Window::showing(keep, fov) else {
         return pose;
-    }
-    let (x0, x1) = if x0 > x1 {
-        ((x0 + x1) / 2.0, (x0 + x1) / 2.0)
-    } else {
-        (x0, x1)
-    };
-    let (y0, y1) = if y0 > y1 {
-        ((y0 + y1) / 2.0, (y0 + y1) / 2.0)
-    } else {
-        (y0, y1)
     };
     const STEPS: usize = 8;
-    let mm = |v: f64| (v * 1000.0).round() / 1000.0;
     let mut best = (pose, here, 0.0);
     for i in 0..=STEPS {
         for j in 0..=STEPS {
@@ -201,16 +181,7 @@ pub fn shy(
                 x0 + (x1 - x0) * i as f64 / STEPS as f64,
                 y0 + (y1 - y0) * j as f64 / STEPS as f64,
             );
-            // To the millimetre where that still shows them all, as the model gives
-            // positions: the trace then reads 0.55, not 0.5499999999999999. Not always:
-            // the bundled fixtures are exactly one window apart, and only the exact pose
-            // between them shows both.
-            let rounded = Point::new(mm(exact.x), mm(exact.y));
-            let p = if keep.iter().all(|&k| fov.covers(rounded, k)) {
-                rounded
-            } else {
-                exact
-            };
+            let p = to_the_mm(exact, keep, fov);
             if !robot.reaches(p) {
                 continue;
             }
@@ -222,6 +193,166 @@ pub fn shy(
         }
     }
     best.0
+}
+
+/// The camera points from which every point of some set is in view: a rectangle, or
+/// none when they do not fit in one image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Window {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+impl Window {
+    fn showing(keep: &[Point], fov: &Fov) -> Option<Window> {
+        if keep.is_empty() {
+            return None;
+        }
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MIN, f64::MAX, f64::MIN, f64::MAX);
+        for k in keep {
+            x0 = x0.max(k.x - fov.half_x);
+            x1 = x1.min(k.x + fov.half_x);
+            y0 = y0.max(k.y - fov.half_y);
+            y1 = y1.min(k.y + fov.half_y);
+        }
+        // Within the tolerance of `Fov::covers`, a window exactly as wide as the
+        // positions' spread (the assembly fixtures) is a line, not empty.
+        if x0 > x1 + 1e-9 || y0 > y1 + 1e-9 {
+            return None;
+        }
+        let mid = |a: f64, b: f64| {
+            if a > b {
+                ((a + b) / 2.0, (a + b) / 2.0)
+            } else {
+                (a, b)
+            }
+        };
+        let (x0, x1) = mid(x0, x1);
+        let (y0, y1) = mid(y0, y1);
+        Some(Window { x0, x1, y0, y1 })
+    }
+
+    /// The part `[t0, t1]` of the segment `a + t (b - a)`, `t` in `[0, 1]`, inside the
+    /// window (Liang-Barsky clipping); `None` when it misses it.
+    fn clip(&self, a: Point, b: Point) -> Option<(f64, f64)> {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let d = (b.x - a.x, b.y - a.y);
+        let sides = [
+            (-d.0, a.x - self.x0),
+            (d.0, self.x1 - a.x),
+            (-d.1, a.y - self.y0),
+            (d.1, self.y1 - a.y),
+        ];
+        for (p, q) in sides {
+            if p.abs() < 1e-12 {
+                if q < -1e-9 {
+                    return None;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        (t0 <= t1 + 1e-12).then_some((t0, t1.max(t0)))
+    }
+
+    /// The point of the window's border nearest to lie on a way from `a` to `b`: on each
+    /// edge the length of the way is convex, so its minimum on the edge's line (where the
+    /// straight way, or the way to `b` mirrored in that line, crosses it) clamped to the
+    /// edge is the edge's best.
+    fn best_on_border(&self, a: Point, b: Point) -> Point {
+        let way = |p: Point| a.distance(p) + p.distance(b);
+        // (fixed coordinate, its value, range of the other), for x = c and y = c edges.
+        let mut best: Option<(Point, f64)> = None;
+        for (vertical, c, lo, hi) in [
+            (true, self.x0, self.y0, self.y1),
+            (true, self.x1, self.y0, self.y1),
+            (false, self.y0, self.x0, self.x1),
+            (false, self.y1, self.x0, self.x1),
+        ] {
+            // In the edge's frame: u across the line, v along it.
+            let (au, av, bu, bv) = if vertical {
+                (a.x - c, a.y, b.x - c, b.y)
+            } else {
+                (a.y - c, a.x, b.y - c, b.x)
+            };
+            let bu = if au * bu > 0.0 { -bu } else { bu };
+            let v = if (au - bu).abs() < 1e-12 {
+                (av + bv) / 2.0
+            } else {
+                av + (bv - av) * au / (au - bu)
+            };
+            let v = v.clamp(lo, hi);
+            let p = if vertical {
+                Point::new(c, v)
+            } else {
+                Point::new(v, c)
+            };
+            let w = way(p);
+            if best.is_none_or(|(_, bw)| w < bw - 1e-12) {
+                best = Some((p, w));
+            }
+        }
+        best.map_or(a, |(p, _)| p)
+    }
+}
+
+/// `exact` to the millimetre where that still shows all of `keep`, as the model gives
+/// positions: the trace then reads 0.55, not 0.5499999999999999. Not always: the bundled
+/// fixtures are exactly one window apart, and only the exact pose between them shows both.
+fn to_the_mm(exact: Point, keep: &[Point], fov: &Fov) -> Point {
+    let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+    let rounded = Point::new(mm(exact.x), mm(exact.y));
+    if keep.iter().all(|&k| fov.covers(rounded, k)) {
+        rounded
+    } else {
+        exact
+    }
+}
+
+/// `pose` slid, keeping every point of `keep` in view, to where the camera's way from
+/// `from` to `to` through it is shortest: an image on the way to the next one need not
+/// be centred on what it shows (palletizing: the image of the next pallet place is
+/// taken from where the last place left the arm, inside its window). On the straight way
+/// when that crosses the window, at the point of it nearest `pose` (what it shows stays as
+/// central as that allows); `pose` itself when no pose shows `keep` or the best one is out
+/// of reach.
+pub fn on_the_way(
+    pose: Point,
+    keep: &[Point],
+    from: Point,
+    to: Point,
+    fov: &Fov,
+    robot: &RobotSpec,
+) -> Point {
+    let Some(w) = Window::showing(keep, fov) else {
+        return pose;
+    };
+    let exact = match w.clip(from, to) {
+        Some((t0, t1)) => {
+            let d = (to.x - from.x, to.y - from.y);
+            let len2 = d.0 * d.0 + d.1 * d.1;
+            let t = if len2 < 1e-18 {
+                t0
+            } else {
+                (((pose.x - from.x) * d.0 + (pose.y - from.y) * d.1) / len2).clamp(t0, t1)
+            };
+            Point::new(from.x + t * d.0, from.y + t * d.1)
+        }
+        None => w.best_on_border(from, to),
+    };
+    let p = to_the_mm(exact, keep, fov);
+    let way = |p: Point| from.distance(p) + p.distance(to);
+    if !robot.reaches(p) || way(p) >= way(pose) - 1e-9 {
+        return pose;
+    }
+    p
 }
 
 /// `pose` moved, keeping every point of `keep` in view, to where it also shows as many
@@ -441,5 +572,98 @@ mod tests {
             widen(pose, &keep, &also, &fov, &free()),
             (pose, keep.to_vec())
         );
+    }
+
+    /// The length of the camera's way from `a` to `b` through `p`.
+    fn way(a: Point, p: Point, b: Point) -> f64 {
+        a.distance(p) + p.distance(b)
+    }
+
+    #[test]
+    fn the_next_pallet_place_is_imaged_from_where_the_last_place_left_the_arm() {
+        // The bundled palletizing example: the arm has put a bottle on pallet-2, the next
+        // bottle goes on pallet-4, and its grasp is at bottle-in-4.
+        let fov = Fov::default();
+        let (arm, pallet_4, grasp) = (
+            Point::new(0.55, 0.05),
+            Point::new(0.65, 0.05),
+            Point::new(0.60, -0.40),
+        );
+        let pose = on_the_way(pallet_4, &[pallet_4], arm, grasp, &fov, &free());
+        assert!(fov.covers(pose, pallet_4), "{pose:?}");
+        // On the straight way: no detour at all, where the centred image cost 0.1 m.
+        assert!(
+            (way(arm, pose, grasp) - arm.distance(grasp)).abs() < 2e-3,
+            "{pose:?}"
+        );
+        assert!(way(arm, pallet_4, grasp) - way(arm, pose, grasp) > 0.09);
+    }
+
+    #[test]
+    fn off_the_straight_way_the_image_is_taken_from_the_nearest_edge_of_its_window() {
+        // The assembly trays: a cap place to show, far from the way between two fixtures.
+        let fov = Fov::default();
+        let cap = Point::new(0.50, 0.45);
+        let (from, to) = (Point::new(0.55, -0.08), Point::new(0.55, 0.08));
+        let pose = on_the_way(cap, &[cap], from, to, &fov, &free());
+        assert!(fov.covers(pose, cap), "{pose:?}");
+        // The bottom edge of its window (y = 0.45 - half_y), on the line between them.
+        assert!((pose.y - (0.45 - fov.half_y)).abs() < 1e-3, "{pose:?}");
+        assert!((pose.x - 0.55).abs() < 1e-3, "{pose:?}");
+    }
+
+    #[test]
+    fn an_image_that_cannot_show_its_places_or_be_reached_is_not_moved() {
+        let fov = Fov::default();
+        let pose = Point::new(0.3, 0.0);
+        let apart = [Point::new(0.0, 0.0), Point::new(0.6, 0.0)];
+        let (from, to) = (Point::new(0.3, -1.0), Point::new(0.3, 1.0));
+        assert_eq!(on_the_way(pose, &apart, from, to, &fov, &free()), pose);
+        assert_eq!(on_the_way(pose, &[], from, to, &fov, &free()), pose);
+        // The best pose lies beyond the reach of an arm at the origin.
+        let short = RobotSpec {
+            id: "r".into(),
+            base: Point::default(),
+            reach: Some(0.5),
+        };
+        let keep = [Point::new(0.45, 0.0)];
+        let (from, to) = (Point::new(0.45, 0.0), Point::new(2.0, 0.0));
+        assert_eq!(on_the_way(keep[0], &keep, from, to, &fov, &short), keep[0]);
+    }
+
+    proptest::proptest! {
+        /// Wherever the camera comes from and goes, the slid pose shows what it must, and
+        /// its way is never longer than through the pose it was given, nor longer than
+        /// the best of a fine grid over the window (less the rounding to the millimetre).
+        #[test]
+        fn on_the_way_shows_what_it_must_on_a_way_no_longer_than_any(
+            kx in -1.0f64..1.0, ky in -1.0f64..1.0,
+            spread in proptest::collection::vec((-0.1f64..0.1, -0.07f64..0.07), 0..3),
+            fx in -1.0f64..1.0, fy in -1.0f64..1.0,
+            tx in -1.0f64..1.0, ty in -1.0f64..1.0,
+        ) {
+            let fov = Fov::default();
+            let mut keep = vec![Point::new(kx, ky)];
+            keep.extend(spread.iter().map(|&(dx, dy)| Point::new(kx + dx, ky + dy)));
+            let (from, to) = (Point::new(fx, fy), Point::new(tx, ty));
+            let Some(w) = Window::showing(&keep, &fov) else {
+                return Ok(());
+            };
+            let pose = Point::new((w.x0 + w.x1) / 2.0, (w.y0 + w.y1) / 2.0);
+            let p = on_the_way(pose, &keep, from, to, &fov, &free());
+            proptest::prop_assert!(keep.iter().all(|&k| fov.covers(p, k)), "{:?}", p);
+            proptest::prop_assert!(way(from, p, to) <= way(from, pose, to) + 1e-9);
+            let mut best = f64::INFINITY;
+            for i in 0..=100 {
+                for j in 0..=100 {
+                    let q = Point::new(
+                        w.x0 + (w.x1 - w.x0) * i as f64 / 100.0,
+                        w.y0 + (w.y1 - w.y0) * j as f64 / 100.0,
+                    );
+                    best = best.min(way(from, q, to));
+                }
+            }
+            proptest::prop_assert!(way(from, p, to) <= best + 2e-3, "{:?} {} {}", p, way(from, p, to), best);
+        }
     }
 }

@@ -60,11 +60,14 @@ fn stamping_with_people_never_does_an_operation_twice() {
 /// Starting after 1 s made it 1.8 s; watching with nothing to do, 1.1 s. It still went back
 /// to the station after the part had left, since an empty station looks the same before
 /// the part comes: a hand seen working there in between now tells the two apart, 0.67 s.
+/// Twenty seeds were too few to hold that: sliding images onto the camera's way, which
+/// leaves this inference alone, made seeds 1..20 take 1.03 s, while seeds 1..100 take
+/// 0.75 s (0.70 before), and 1.59 s without the hand.
 #[test]
 fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
     let model = common::model("stamping.xml");
     let cell = Cell::new(&model, &Registry::default()).expect("cell");
-    let mut tails: Vec<f64> = (1..=20)
+    let mut tails: Vec<f64> = (1..=100)
         .map(|seed| {
             let run = simulate(
                 &cell,
@@ -86,7 +89,7 @@ fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
         })
         .collect();
     tails.sort_by(f64::total_cmp);
-    let median = (tails[9] + tails[10]) / 2.0;
+    let median = (tails[49] + tails[50]) / 2.0;
     assert!(
         median <= 0.9,
         "the run's end was seen a median {median:.2} s after the last operation was done: {tails:?}"

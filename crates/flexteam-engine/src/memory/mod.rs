@@ -1097,12 +1097,36 @@ impl Memory {
         let first = plan.first()?;
         let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();
         let (pose, keep) = views::widen(first.pose, &keep, also, &self.cfg.fov, &self.robot);
+        // Where the camera goes after this image: the next one, or the grasp.
+        let next = match (plan.get(1), last) {
+            (Some(v), _) => Some(v.pose),
+            (None, Some(g)) => Some(self.world.point(g)),
+            (None, None) => None,
+        };
+        let pose = self.on_the_way(pose, next);
         // The grasp image too keeps clear of people, though the arm goes to the grasp right
         // after: left centred, it showed the tray of the assembly example with a hand in
         // the next row, and the 0.1 m more travel did not make runs longer (palletizing
         // with 2 humans: near people 0.97 -> 0.92 x paper, makespan 1.24 -> 1.25 x
         // oracle, 400 seeds).
         Some(self.sensor_op(self.clear_of(pose, &keep, hot)))
+    }
+
+    /// `pose` slid to shorten the camera's way to `next`, still showing every task
+    /// position it shows (see [`views::on_the_way`]): keeping only the targets lost the
+    /// others it showed, and the robot took more images to see them again (stamping with 1
+    /// human, 1,000 seeds: 1.153 x oracle instead of 1.090).
+    fn on_the_way(&self, pose: Point, next: Option<Point>) -> Point {
+        let Some(to) = next else {
+            return pose;
+        };
+        let shown: Vec<Point> = self
+            .world
+            .within(pose, &self.cfg.fov)
+            .into_iter()
+            .map(|p| self.world.point(p))
+            .collect();
+        views::on_the_way(pose, &shown, self.arm, to, &self.cfg.fov, &self.robot)
     }
 
     /// `pose` slid, keeping `keep` in view, away from the places in `hot` it does not have
@@ -1424,6 +1448,7 @@ impl Memory {
             let pose = self.tour.remove(0);
             let shown = self.shown(pose, &targets);
             if !shown.is_empty() {
+                let pose = self.on_the_way(pose, self.tour.first().copied());
                 let pose = self.clear_of(pose, &shown, &s.hot);
                 let sense = self.sensor_op(pose);
                 return self.sense(sense);
@@ -1432,7 +1457,8 @@ impl Memory {
         if let Some(mut tour) = self.tour_for(&targets) {
             let first = tour.remove(0);
             self.tour = tour;
-            let pose = self.clear_of(first, &self.shown(first, &targets), &s.hot);
+            let pose = self.on_the_way(first, self.tour.first().copied());
+            let pose = self.clear_of(pose, &self.shown(first, &targets), &s.hot);
             let sense = self.sensor_op(pose);
             return self.sense(sense);
         }
