@@ -626,6 +626,14 @@ impl Memory {
             if obs == Observation::Hand && self.alone[p] && self.anchor[p] + 1 < self.chain[p].len()
             {
                 self.worked[p] = true;
+                // Where the next state comes from taking the object away, the hand is
+                // taking it: that operation is under way (see the test
+                // `a_hand_where_an_object_is_taken_next_shows_its_operation_begun` for
+                // why only a taking).
+                let next = &self.chain[p][self.anchor[p] + 1];
+                if let (Some(x), false) = (next.op, next.finishes) {
+                    implied.push((x, false));
+                }
             }
             implied.extend(self.track(p, &obs));
             self.world.observe(p, obs, t);

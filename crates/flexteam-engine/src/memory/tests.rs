@@ -561,3 +561,47 @@ fn a_hand_at_a_place_then_the_place_clear_again_proves_the_work_there_moved_on()
     );
     assert_eq!(after_station(&crowded, Observation::Hand), (false, false));
 }
+
+/// A hand at the place an object lies, where the model has that object taken next, is a
+/// person taking it: the operation is under way, so the robot neither reaches for it nor
+/// looks again for its object, and looks where it goes instead. Without it the robot went
+/// back to the palletizing example's lid feeder, where it had seen the hand, while the
+/// person was putting the last lid on the pallet (palletizing with 2 humans, 1,000 seeds:
+/// 1.235 -> 1.194 x oracle). A hand over a place things are put on proves no taking, and
+/// is left to the next clear image (see the test above): taken as the put under way, it
+/// kept the camera over people's work while they did it (stamping with 2 humans: near
+/// people 1.01 -> 1.16 x paper).
+#[test]
+fn a_hand_where_an_object_is_taken_next_shows_its_operation_begun() {
+    let begun_after = |xml: &str, at: &str, obs: Observation| {
+        let mut agent = agent(xml, MemoryConfig::default());
+        agent.observe(vec![(at.to_string(), obs)], 1.0);
+        let load = agent.plan.op_index("load-1").expect("op");
+        (agent.started[load], agent.dispatchable(load))
+    };
+    let xml = through_one_station("", "");
+    assert_eq!(begun_after(&xml, "in-1", Observation::Hand), (true, false));
+    assert_eq!(
+        begun_after(&xml, "in-1", Observation::Unknown),
+        (false, true),
+        "an unclear image shows nobody at work"
+    );
+    assert_eq!(
+        begun_after(&xml, "S", Observation::Hand),
+        (false, true),
+        "a hand where the part is put proves no taking"
+    );
+    // A place 5 cm from in-1: the hand may be taking from there instead.
+    let crowded = through_one_station(
+        r#"<position id="T" x="0.3" y="-0.35"/><position id="U" x="0.2" y="0.5"/>"#,
+        r#"<operation id="other" template="pick-and-place" object="p3" from="T" to="U"/>"#,
+    )
+    .replace(
+        r#"<object id="p2" type="part" at="in-2"/>"#,
+        r#"<object id="p2" type="part" at="in-2"/><object id="p3" type="part" at="T"/>"#,
+    );
+    assert_eq!(
+        begun_after(&crowded, "in-1", Observation::Hand),
+        (false, true)
+    );
+}
