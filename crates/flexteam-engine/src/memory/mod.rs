@@ -284,6 +284,10 @@ pub struct Memory {
     worked: Vec<bool>,
     /// Per position: no other position within [`MemoryConfig::hand_works_within_m`].
     alone: Vec<bool>,
+    /// Per position: the operation taken for begun because a hand was seen where it takes
+    /// its object, until an image shows the place clear: if the object is still there,
+    /// the hand took nothing, and the operation is free again.
+    taking: Vec<Option<usize>>,
     /// Per operation: its last state at each of its places.
     last_step: Vec<Vec<(usize, usize)>>,
     /// Per operation: someone else has begun it (its object left its place): never
@@ -464,6 +468,7 @@ impl Memory {
             given_up_at: vec![0.0; n],
             anchor: vec![0; chain.len()],
             worked: vec![false; chain.len()],
+            taking: vec![None; chain.len()],
             alone,
             others_seen: false,
             chain,
@@ -591,14 +596,10 @@ impl Memory {
     /// every earlier operation at `p`, are done), and if it was X's last effect, X is done.
     /// Returns X and whether it is done.
     fn track(&mut self, p: usize, seen: &Observation) -> Option<(usize, bool)> {
-        let top = match seen {
-            Observation::Empty => None,
-            Observation::Object {
-                object_type,
-                stamped,
-            } => Some((object_type.clone(), *stamped)),
-            Observation::Hand | Observation::Unknown => return None,
-        };
+        if seen.is_unknown() {
+            return None;
+        }
+        let top = Self::top_of(seen);
         let steps = &self.chain[p];
         let from = self.anchor[p];
         // A hand worked here since: its effect is done now that the place shows clear.
@@ -609,6 +610,17 @@ impl Memory {
         }
         self.anchor[p] = j;
         steps[j].op.map(|x| (x, steps[j].finishes))
+    }
+
+    /// What a clear sighting shows on top, as the position's states say it.
+    fn top_of(seen: &Observation) -> crate::evidence::Top {
+        match seen {
+            Observation::Object {
+                object_type,
+                stamped,
+            } => Some((object_type.clone(), *stamped)),
+            _ => None,
+        }
     }
 
     fn observe(&mut self, seen: Vec<(String, Observation)>, t: f64) {
@@ -629,13 +641,33 @@ impl Memory {
                 // Where the next state comes from taking the object away, the hand is
                 // taking it: that operation is under way (see the test
                 // `a_hand_where_an_object_is_taken_next_shows_its_operation_begun` for
-                // why only a taking).
+                // why only a taking). Only one ready to be done: a hand proves less than
+                // the object gone, and must not complete what comes before.
                 let next = &self.chain[p][self.anchor[p] + 1];
                 if let (Some(x), false) = (next.op, next.finishes) {
-                    implied.push((x, false));
+                    let ready = self.plan.ops[x]
+                        .pred
+                        .iter()
+                        .all(|&q| self.progress.is_completed(q));
+                    if ready && !self.started[x] && !self.progress.is_completed(x) {
+                        self.started[x] = true;
+                        self.started_at[x] = Some(t);
+                        self.begun.push(x);
+                        self.taking[p] = Some(x);
+                    }
                 }
             }
+            let anchor = self.anchor[p];
             implied.extend(self.track(p, &obs));
+            if let Some(x) = self.taking[p].take_if(|_| !obs.is_unknown()) {
+                let unchanged =
+                    self.anchor[p] == anchor && self.chain[p][anchor].top == Self::top_of(&obs);
+                if unchanged && !self.progress.is_completed(x) {
+                    self.started[x] = false;
+                    self.started_at[x] = None;
+                    self.begun.retain(|&o| o != x);
+                }
+            }
             self.world.observe(p, obs, t);
             changed.push(p);
         }

@@ -567,7 +567,7 @@ fn a_hand_at_a_place_then_the_place_clear_again_proves_the_work_there_moved_on()
 /// looks again for its object, and looks where it goes instead. Without it the robot went
 /// back to the palletizing example's lid feeder, where it had seen the hand, while the
 /// person was putting the last lid on the pallet (palletizing with 2 humans, 1,000 seeds:
-/// 1.235 -> 1.194 x oracle). A hand over a place things are put on proves no taking, and
+/// 1.235 -> 1.197 x oracle). A hand over a place things are put on proves no taking, and
 /// is left to the next clear image (see the test above): taken as the put under way, it
 /// kept the camera over people's work while they did it (stamping with 2 humans: near
 /// people 1.01 -> 1.16 x paper).
@@ -603,5 +603,27 @@ fn a_hand_where_an_object_is_taken_next_shows_its_operation_begun() {
     assert_eq!(
         begun_after(&crowded, "in-1", Observation::Hand),
         (false, true)
+    );
+    // The hand left the part where it was: it took nothing, and the part is free again.
+    let mut robot = agent(&xml, MemoryConfig::default());
+    robot.observe(vec![("in-1".to_string(), Observation::Hand)], 1.0);
+    let part = Observation::Object {
+        object_type: "part".into(),
+        stamped: false,
+    };
+    robot.observe(vec![("in-1".to_string(), part)], 2.0);
+    let load = robot.plan.op_index("load-1").expect("op");
+    assert!(!robot.started[load] && robot.dispatchable(load));
+    assert!(!robot.begun.contains(&load));
+    // Nor is a hand where an object lies that is not to be taken yet a taking: what must
+    // come first is not known done.
+    let mut robot = agent(&xml, MemoryConfig::default());
+    robot.observe(vec![("in-2".to_string(), Observation::Hand)], 1.0);
+    let load_2 = robot.plan.op_index("load-2").expect("op");
+    assert!(!robot.started[load_2]);
+    assert!(
+        !robot
+            .progress
+            .is_completed(robot.plan.op_index("load-1").expect("op"))
     );
 }
