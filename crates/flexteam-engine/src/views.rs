@@ -267,8 +267,7 @@ impl Window {
     /// straight way, or the way to `b` mirrored in that line, crosses it) clamped to the
     /// edge is the edge's best.
     fn best_on_border(&self, a: Point, b: Point) -> Point {
-        let way = |p: Point| a.distance(p) + p.distance(b);
-        // (fixed coordinate, its value, range of the other), for x = c and y = c edges.
+        // (the edge is x = c, else y = c; c; the range of the other coordinate).
         let mut best: Option<(Point, f64)> = None;
         for (vertical, c, lo, hi) in [
             (true, self.x0, self.y0, self.y1),
@@ -294,13 +293,18 @@ impl Window {
             } else {
                 Point::new(v, c)
             };
-            let w = way(p);
+            let w = way(a, p, b);
             if best.is_none_or(|(_, bw)| w < bw - 1e-12) {
                 best = Some((p, w));
             }
         }
         best.map_or(a, |(p, _)| p)
     }
+}
+
+/// The length of the camera's way from `a` to `b` through `p`.
+fn way(a: Point, p: Point, b: Point) -> f64 {
+    a.distance(p) + p.distance(b)
 }
 
 /// `exact` to the millimetre where that still shows all of `keep`, as the model gives
@@ -348,8 +352,7 @@ pub fn on_the_way(
         None => w.best_on_border(from, to),
     };
     let p = to_the_mm(exact, keep, fov);
-    let way = |p: Point| from.distance(p) + p.distance(to);
-    if !robot.reaches(p) || way(p) >= way(pose) - 1e-9 {
+    if !robot.reaches(p) || way(from, p, to) >= way(from, pose, to) - 1e-9 {
         return pose;
     }
     p
@@ -572,11 +575,6 @@ mod tests {
             widen(pose, &keep, &also, &fov, &free()),
             (pose, keep.to_vec())
         );
-    }
-
-    /// The length of the camera's way from `a` to `b` through `p`.
-    fn way(a: Point, p: Point, b: Point) -> f64 {
-        a.distance(p) + p.distance(b)
     }
 
     #[test]

@@ -191,21 +191,14 @@ fn every_calibrated_skin_colour_counts_as_a_hand() {
         CameraPose::new(0.0, 0.0),
         &gloves,
         &palette,
-        &[Query::new("lid", 0.0, 0.0)],
+        &[Query::new("lid", 0.0, 0.0), Query::new("far", 1.0, 1.0)],
     );
     assert_eq!(seen[0].seen, Seen::Unknown);
     assert_eq!(seen[0].unknown, Some(UnknownReason::Occluded));
     assert!(seen[0].hand(), "what the coordinators are told: a hand");
     // Outside the image: unknown too, but no hand, so nobody is taken to work there.
-    let far = classify_detailed(
-        &image,
-        CameraPose::new(0.0, 0.0),
-        &gloves,
-        &palette,
-        &[Query::new("far", 1.0, 1.0)],
-    );
-    assert_eq!(far[0].seen, Seen::Unknown);
-    assert!(!far[0].hand());
+    assert_eq!(seen[1].seen, Seen::Unknown);
+    assert!(!seen[1].hand());
 }
 
 #[test]

@@ -612,6 +612,17 @@ impl Memory {
         steps[j].op.map(|x| (x, steps[j].finishes))
     }
 
+    /// Someone else has begun `x`: never dispatch it, wait for it to be seen done (or for
+    /// [`MemoryConfig::begun_done_after_s`]).
+    fn begin(&mut self, x: usize, t: f64) {
+        self.started[x] = true;
+        self.others_seen = true;
+        if self.started_at[x].is_none() {
+            self.started_at[x] = Some(t);
+            self.begun.push(x);
+        }
+    }
+
     /// What a clear sighting shows on top, as the position's states say it.
     fn top_of(seen: &Observation) -> crate::evidence::Top {
         match seen {
@@ -650,9 +661,7 @@ impl Memory {
                         .iter()
                         .all(|&q| self.progress.is_completed(q));
                     if ready && !self.started[x] && !self.progress.is_completed(x) {
-                        self.started[x] = true;
-                        self.started_at[x] = Some(t);
-                        self.begun.push(x);
+                        self.begin(x, t);
                         self.taking[p] = Some(x);
                     }
                 }
@@ -676,12 +685,7 @@ impl Memory {
             if done {
                 self.complete_with_ancestors(x, How::Observed, t, &mut work);
             } else {
-                self.started[x] = true;
-                self.others_seen = true;
-                if self.started_at[x].is_none() {
-                    self.started_at[x] = Some(t);
-                    self.begun.push(x);
-                }
+                self.begin(x, t);
                 for q in self.plan.ops[x].pred.clone() {
                     self.complete_with_ancestors(q, How::Observed, t, &mut work);
                 }
