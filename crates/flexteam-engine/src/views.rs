@@ -145,13 +145,20 @@ pub fn plan(targets: &[Point], from: Point, fov: &Fov, robot: &RobotSpec) -> Vec
 /// `pose` slid, keeping every point of `keep` in view, to where it is farthest from the
 /// nearest point of `avoid` that is not one of `keep` (it has to be shown, however near),
 /// up to `clear` (farther does not matter); `pose` itself when
-/// nothing is within `clear` of it or no other pose does better. Ties go to the pose
-/// nearest the original, so that travel grows no more than needed.
+/// nothing is within `clear` of it, no other pose does better, or the best one lies more
+/// than `max_slide` away. Ties go to the pose nearest the original, so that travel grows
+/// no more than needed.
+///
+/// Beyond `max_slide` the pose stays put rather than going part of the way: a slide cut
+/// short leaves the camera near the hand anyway, and still costs the travel and what the
+/// image no longer shows (palletizing with 1 human, 1,000 seeds, 0.1 m: 1.181 x oracle and
+/// 0.91 x `paper` near people cut short, 1.162 and 0.90 left put).
 pub fn shy(
     pose: Point,
     keep: &[Point],
     avoid: &[Point],
     clear: f64,
+    max_slide: f64,
     fov: &Fov,
     robot: &RobotSpec,
 ) -> Point {
@@ -191,6 +198,9 @@ pub fn shy(
                 best = (p, m, d);
             }
         }
+    }
+    if best.2 > max_slide * max_slide {
+        return pose;
     }
     best.0
 }
@@ -509,6 +519,19 @@ mod tests {
         assert_eq!(xs, [1.0, 2.0, 3.0]);
     }
 
+    /// [`shy`] with the margin `memory` uses and no bound on the slide.
+    fn shy_anywhere(pose: Point, keep: &[Point], avoid: &[Point]) -> Point {
+        shy(
+            pose,
+            keep,
+            avoid,
+            0.17,
+            f64::INFINITY,
+            &Fov::default(),
+            &free(),
+        )
+    }
+
     #[test]
     fn shy_slides_away_from_a_hand_and_keeps_what_it_must_show() {
         let fov = Fov::default();
@@ -516,13 +539,30 @@ mod tests {
         // station-2.
         let keep = [Point::new(0.55, -0.06)];
         let hand = [Point::new(0.55, 0.06)];
-        let pose = shy(keep[0], &keep, &hand, 0.17, &fov, &free());
+        let pose = shy_anywhere(keep[0], &keep, &hand);
         assert!(fov.covers(pose, keep[0]), "{pose:?}");
         assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
         // Clear already, or nothing to avoid: unmoved.
         let far = [Point::new(2.0, 2.0)];
-        assert_eq!(shy(keep[0], &keep, &far, 0.17, &fov, &free()), keep[0]);
-        assert_eq!(shy(keep[0], &keep, &[], 0.17, &fov, &free()), keep[0]);
+        assert_eq!(shy_anywhere(keep[0], &keep, &far), keep[0]);
+        assert_eq!(shy_anywhere(keep[0], &keep, &[]), keep[0]);
+    }
+
+    #[test]
+    fn shy_stays_put_when_getting_clear_takes_a_longer_slide_than_allowed() {
+        let fov = Fov::default();
+        // The bundled pallet: pallet-2 to show, hands may come to pallet-1 and pallet-4.
+        let keep = [Point::new(0.55, 0.05)];
+        let hands = [Point::new(0.55, -0.05), Point::new(0.65, 0.05)];
+        let free_slide = shy_anywhere(keep[0], &keep, &hands);
+        let slide = free_slide.distance(keep[0]);
+        assert!(slide > 0.05, "{free_slide:?}");
+        // Not even part of the way when the slide is longer than allowed.
+        let short = shy(keep[0], &keep, &hands, 0.17, slide - 0.01, &fov, &free());
+        assert_eq!(short, keep[0]);
+        // All of it when it is not.
+        let enough = shy(keep[0], &keep, &hands, 0.17, slide + 0.01, &fov, &free());
+        assert_eq!(enough, free_slide);
     }
 
     #[test]
@@ -531,7 +571,7 @@ mod tests {
         // Two positions to show, a hand between them: any pose showing both is near it.
         let keep = [Point::new(0.0, 0.0), Point::new(0.2, 0.0)];
         let hand = [Point::new(0.1, 0.0)];
-        let pose = shy(Point::new(0.1, 0.0), &keep, &hand, 0.17, &fov, &free());
+        let pose = shy_anywhere(Point::new(0.1, 0.0), &keep, &hand);
         assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
         assert!(
             (pose.distance(hand[0]) - 0.02f64.hypot(fov.half_y)).abs() < 1e-9,
@@ -545,7 +585,7 @@ mod tests {
         let fov = Fov::default();
         let keep = [Point::new(0.55, -0.08), Point::new(0.55, 0.08)];
         let hand = [Point::new(0.45, 0.0)];
-        let pose = shy(Point::new(0.55, 0.0), &keep, &hand, 0.17, &fov, &free());
+        let pose = shy_anywhere(Point::new(0.55, 0.0), &keep, &hand);
         assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
         assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
     }

@@ -121,6 +121,12 @@ pub struct MemoryConfig {
     /// `near_human_s` and a margin. Camera time near people fell by a quarter with it
     /// (palletizing with 1 human: 1.08 -> 0.92 x `paper`).
     pub clear_of_people_m: f64,
+    /// The farthest an image is slid to keep clear of people, metres: farther, the travel
+    /// and the positions the image no longer shows cost more than the time near people
+    /// saved (1,000 seeds, palletizing with 1 human: 1.191 -> 1.162 x oracle, near people
+    /// 0.82 -> 0.90 x `paper`; with 2 humans 1.197 -> 1.184, 0.86 -> 0.87; 0.085 m cost
+    /// more near people for no shorter runs, 0.12 m gave 1.170 with 1 human).
+    pub clear_of_people_max_slide_m: f64,
     /// With nothing to do, a position watched for others' progress is looked at again
     /// this long after its last image (one that showed a hand there too), whatever its
     /// freshness, seconds; 0: the camera keeps watching, one image after the other.
@@ -194,6 +200,7 @@ impl Default for MemoryConfig {
             hand_recent_s: 3.0,
             hand_works_within_m: 0.08,
             clear_of_people_m: 0.17,
+            clear_of_people_max_slide_m: 0.1,
             idle_look_after_s: 0.0,
             min_wait_s: 0.25,
             max_wait_s: 5.0,
@@ -1185,6 +1192,7 @@ impl Memory {
             keep,
             hot,
             self.cfg.clear_of_people_m,
+            self.cfg.clear_of_people_max_slide_m,
             &self.cfg.fov,
             &self.robot,
         )
