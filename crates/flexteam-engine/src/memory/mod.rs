@@ -124,8 +124,9 @@ pub struct MemoryConfig {
     /// The farthest an image is slid to keep clear of people, metres: farther, the travel
     /// and the positions the image no longer shows cost more than the time near people
     /// saved (1,000 seeds, palletizing with 1 human: 1.191 -> 1.162 x oracle, near people
-    /// 0.82 -> 0.90 x `paper`; with 2 humans 1.197 -> 1.184, 0.86 -> 0.87; 0.085 m cost
-    /// more near people for no shorter runs, 0.12 m gave 1.170 with 1 human).
+    /// 0.82 -> 0.90 x `paper`; with 2 humans 1.197 -> 1.184, 0.86 -> 0.87; 0.085 m did
+    /// about as well, 1.158 and 0.89 with 1 human but 0.89 near people with 2; 0.07 m
+    /// brought near people to 0.97 with 1 human, 0.12 m the makespan to 1.170).
     pub clear_of_people_max_slide_m: f64,
     /// With nothing to do, a position watched for others' progress is looked at again
     /// this long after its last image (one that showed a hand there too), whatever its
