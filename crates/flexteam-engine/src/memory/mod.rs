@@ -101,6 +101,14 @@ pub struct MemoryConfig {
     /// finish what they began (a human leaving finishes the operation in hand first), and
     /// its result may be hidden for good under the next one (a lid on the bottle).
     pub begun_done_after_s: f64,
+    /// An operation seen begun by someone else is most likely done this long after, and a
+    /// verification image shows where it ends when it can (see [`Memory::likely_done`]),
+    /// seconds: in the simulated cell a person's pick and place take 2.8 s, 3.4 s at one
+    /// spread's length. Sooner, the image showed the place while the hand was still on
+    /// its way there (1,000 seeds, assembly with 1 human: near people 0.81 -> 0.87 x
+    /// `paper` at 3 s); 5 s: makespan x oracle 1.169 -> 1.164 there, palletizing with 1
+    /// human 1.162 -> 1.158, with 2 humans 1.184 -> 1.182, near people unchanged.
+    pub begun_shown_after_s: f64,
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
     pub hand_backoff_s: f64,
@@ -197,6 +205,7 @@ impl Default for MemoryConfig {
             probe_depth: 8,
             max_probes: 24,
             begun_done_after_s: 20.0,
+            begun_shown_after_s: 5.0,
             hand_backoff_s: 1.0,
             hand_recent_s: 3.0,
             hand_works_within_m: 0.08,
@@ -1123,6 +1132,31 @@ impl Memory {
         out
     }
 
+    /// Adds to `also` where the operations someone else began have most likely ended by
+    /// now: begun [`MemoryConfig::begun_shown_after_s`] ago (or their duration hint, if
+    /// longer). An image of a verification then also shows them when it can at no further
+    /// image, and the robot learns they are done without a look of its own, so that what
+    /// follows them is its to choose sooner (the lid of a bottle a person put onto the
+    /// pallet). Not the runs' ends: the time from the last completion to the end of a run
+    /// did not change (200 seeds, palletizing with 1 human: 0.71 s and 0.70 s).
+    fn likely_done(&self, now: f64, also: &mut Vec<Point>) {
+        for &b in &self.begun {
+            let after = self.plan.ops[b]
+                .expected_s
+                .map_or(self.cfg.begun_shown_after_s, |d| {
+                    self.cfg.begun_shown_after_s.max(d)
+                });
+            if self.started_at[b].is_some_and(|t| now - t >= after) {
+                for &p in self.post_at[b].iter().flatten() {
+                    let q = self.world.point(p);
+                    if !also.contains(&q) {
+                        also.push(q);
+                    }
+                }
+            }
+        }
+    }
+
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
     /// final image of the plan (the verification image must be the one right before the
     /// dispatch). The image also shows as many points of `also` as it can (see
@@ -1479,7 +1513,8 @@ impl Memory {
             }
             let targets = self.to_verify(o, now);
             self.find_hot(s, now);
-            let also = self.fallback(o, s, now, &targets);
+            let mut also = self.fallback(o, s, now, &targets);
+            self.likely_done(now, &mut also);
             if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot, &also) {
                 return self.sense(sense);
             }

@@ -627,3 +627,49 @@ fn a_hand_where_an_object_is_taken_next_shows_its_operation_begun() {
             .is_completed(robot.plan.op_index("load-1").expect("op"))
     );
 }
+
+/// Where an operation a person began should have ended is shown by the next verification
+/// image once they have most likely finished it, and not while their hand is on its way
+/// there; an operation said to take longer is given its duration.
+#[test]
+fn a_persons_operation_begun_long_ago_is_looked_for_in_the_next_image() {
+    let slow = CHAIN.replace(
+        r#"<operation id="b" template="pick-and-place""#,
+        r#"<operation id="b" human-duration-s="9" template="pick-and-place""#,
+    );
+    let mut agent = agent(&slow, MemoryConfig::default());
+    let id = |agent: &Memory, name: &str| {
+        agent
+            .plan
+            .ops
+            .iter()
+            .position(|o| o.id == name)
+            .expect("operation")
+    };
+    let (a, b) = (id(&agent, "a"), id(&agent, "b"));
+    let shown = |agent: &Memory, now: f64| {
+        let mut also = Vec::new();
+        agent.likely_done(now, &mut also);
+        also
+    };
+    let after = agent.config().begun_shown_after_s;
+    agent.begin(a, 1.0);
+    assert!(
+        shown(&agent, 1.0 + after - 0.1).is_empty(),
+        "looked while the hand was on its way"
+    );
+    let point =
+        |agent: &Memory, p: &str| agent.world.point(agent.world.index(p).expect("position"));
+    assert_eq!(
+        shown(&agent, 1.0 + after),
+        vec![point(&agent, "B")],
+        "not where `a` ends"
+    );
+    agent.begin(b, 1.0);
+    let c = point(&agent, "C");
+    assert!(
+        !shown(&agent, 1.0 + after).contains(&c),
+        "a 9 s operation looked for after {after} s"
+    );
+    assert!(shown(&agent, 10.0).contains(&c), "nor after its 9 s");
+}
