@@ -118,11 +118,19 @@ fn fulfils(c: &Condition, saw: &str, stamped: bool) -> bool {
     }
 }
 
-/// The robot-side invariant of `paper`, from the trace: every dispatch follows sightings,
-/// by the robot itself and since its previous dispatch, completion or failure, that show
-/// every precondition of the operation fulfilled (the latest sighting of each position).
-fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), String> {
-    let mut since: BTreeMap<String, (String, bool)> = BTreeMap::new();
+/// What robot-1 did, from the trace, as the two checks below read it.
+enum Step {
+    /// An image: each position it showed, what was seen there and whether stamped.
+    Sense(Vec<(String, String, bool)>),
+    /// A dispatch of the operation at this index, with its trace line.
+    Dispatch(usize, String),
+    /// An action of the robot's own (a completion it executed, a failure): it changes
+    /// what it saw. A completion it merely observed (in the same image) does not.
+    Acted,
+}
+
+fn robot_steps(m: &ValidModel, r: &RunResult) -> Result<Vec<Step>, String> {
+    let mut steps = Vec::new();
     for line in &r.trace {
         let e: Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
         if e["agent"].as_str() != Some("robot-1") {
@@ -130,15 +138,17 @@ fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), Str
         }
         match e["kind"].as_str() {
             Some("sense") => {
-                for s in e["seen"].as_array().into_iter().flatten() {
-                    since.insert(
-                        s["position"].as_str().unwrap_or_default().to_string(),
+                let seen = e["seen"].as_array().into_iter().flatten();
+                steps.push(Step::Sense(
+                    seen.map(|s| {
                         (
+                            s["position"].as_str().unwrap_or_default().to_string(),
                             s["saw"].as_str().unwrap_or_default().to_string(),
                             s["stamped"].as_bool().unwrap_or(false),
-                        ),
-                    );
-                }
+                        )
+                    })
+                    .collect(),
+                ));
             }
             Some("dispatch") => {
                 let id = e["op"].as_str().unwrap_or_default();
@@ -148,6 +158,30 @@ fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), Str
                     .iter()
                     .position(|o| o.id == id)
                     .ok_or_else(|| format!("unknown operation in {line}"))?;
+                steps.push(Step::Dispatch(i, line.clone()));
+            }
+            Some("complete") if e["how"].as_str() == Some("observed") => {}
+            Some("complete") | Some("fail") => steps.push(Step::Acted),
+            _ => {}
+        }
+    }
+    Ok(steps)
+}
+
+/// The robot-side invariant of `memory` and `verified-oracle`, from the trace: every
+/// dispatch follows sightings, by the robot itself and since its previous dispatch or
+/// action, that show every precondition of the operation fulfilled (the latest sighting
+/// of each position).
+fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), String> {
+    let mut since: BTreeMap<String, (String, bool)> = BTreeMap::new();
+    for step in robot_steps(m, r)? {
+        match step {
+            Step::Sense(seen) => {
+                for (position, saw, stamped) in seen {
+                    since.insert(position, (saw, stamped));
+                }
+            }
+            Step::Dispatch(i, line) => {
                 for c in &m.conditions[i].pre {
                     let ok = since
                         .get(c.position())
@@ -161,11 +195,46 @@ fn robot_saw_every_precondition(m: &ValidModel, r: &RunResult) -> Result<(), Str
                 }
                 since.clear();
             }
-            // The robot's own actions change what it saw; a completion it merely
-            // observed (in the same image) does not.
-            Some("complete") if e["how"].as_str() == Some("observed") => {}
-            Some("complete") | Some("fail") => since.clear(),
-            _ => {}
+            Step::Acted => since.clear(),
+        }
+    }
+    Ok(())
+}
+
+/// `paper`'s own promise, from the trace (execution.md): right before each dispatch, one
+/// image per precondition, in the order the model lists them, each showing its condition
+/// fulfilled. Not the latest image of each position: `paper` does not look back at a
+/// condition it found true, so a later image of the same place, taken for the next
+/// condition, may show it changed since (see
+/// `paper_dispatched_on_a_condition_a_later_image_of_its_place_no_longer_showed`).
+fn paper_saw_each_precondition_in_its_own_image(
+    m: &ValidModel,
+    r: &RunResult,
+) -> Result<(), String> {
+    let mut images: Vec<(String, String, bool)> = Vec::new();
+    for step in robot_steps(m, r)? {
+        match step {
+            Step::Sense(seen) => {
+                let Ok([one]) = <[_; 1]>::try_from(seen) else {
+                    return Err("an image of `paper` showed other than one position".into());
+                };
+                images.push(one);
+            }
+            Step::Dispatch(i, line) => {
+                let pre = &m.conditions[i].pre;
+                let Some(first) = images.len().checked_sub(pre.len()) else {
+                    return Err(format!("{line}: fewer images than preconditions before it"));
+                };
+                for (c, (position, saw, stamped)) in pre.iter().zip(&images[first..]) {
+                    if position != c.position() || !fulfils(c, saw, *stamped) {
+                        return Err(format!(
+                            "{line}: the image for `{c}` showed {saw:?} at {position}"
+                        ));
+                    }
+                }
+                images.clear();
+            }
+            Step::Acted => images.clear(),
         }
     }
     Ok(())
@@ -266,8 +335,9 @@ proptest! {
         }
     }
 
-    /// `paper` promises less: each dispatch comes right after the robot itself saw every
-    /// precondition fulfilled. A human can still act between two of its images, so its
+    /// `paper` promises less: each dispatch comes right after one image per precondition,
+    /// each showing its condition fulfilled (not necessarily the latest image of its
+    /// place: see `paper_saw_each_precondition_in_its_own_image`). A human can still act between two of its images, so its
     /// ground-truth invalid dispatches are counted, not asserted (they are why `memory`
     /// exists).
     #[test]
@@ -277,7 +347,7 @@ proptest! {
         let (m, registry) = model(model_seed);
         let cell = Cell::new(&m, &registry).expect("cell");
         let r = run(&cell, &scenario(&humans), Strategy::Paper, seed);
-        if let Err(why) = robot_saw_every_precondition(&m, &r) {
+        if let Err(why) = paper_saw_each_precondition_in_its_own_image(&m, &r) {
             prop_assert!(false, "model {}, seed {}: {}", model_seed, seed, why);
         }
         prop_assert!(r.report.completed || r.report.stalled);
@@ -290,6 +360,19 @@ proptest! {
             );
         }
     }
+}
+
+/// A case the property tests found, run again: the model and the run.
+fn rerun(
+    model_seed: u64,
+    humans: &[Human],
+    strategy: Strategy,
+    seed: u64,
+) -> (ValidModel, RunResult) {
+    let (m, registry) = model(model_seed);
+    let cell = Cell::new(&m, &registry).expect("cell");
+    let r = run(&cell, &scenario(humans), strategy, seed);
+    (m, r)
 }
 
 /// Found by the property test above: `verified-oracle` took its images, one of them showed
@@ -311,13 +394,45 @@ fn verified_oracle_dispatched_on_a_place_its_image_showed_occupied() {
             breaks: vec![(0.0, 20.908646065590034)],
         },
     ];
-    let (model_seed, seed) = (12270231427846055359, 15732876623907824194);
-    let (m, registry) = model(model_seed);
-    let cell = Cell::new(&m, &registry).expect("cell");
-    let r = run(&cell, &scenario(&humans), Strategy::VerifiedOracle, seed);
+    let (m, r) = rerun(
+        12270231427846055359,
+        &humans,
+        Strategy::VerifiedOracle,
+        15732876623907824194,
+    );
     if let Err(why) = robot_saw_every_precondition(&m, &r) {
         panic!("{why}");
     }
     assert_eq!(r.report.invalid_dispatches, 0);
     assert!(r.report.completed || r.report.stalled);
+}
+
+/// Found by the property test above (20,000 cases): a person took the lid off a stamping
+/// place between `paper`'s image for "a lid on top" and its image for "not stamped" there.
+/// Each image showed its own condition fulfilled, so `paper`, as execution.md specifies
+/// it, dispatched; the test had asked of it what only `memory` promises (the latest image
+/// of the place showing every condition there), and failed a faithful run.
+#[test]
+fn paper_dispatched_on_a_condition_a_later_image_of_its_place_no_longer_showed() {
+    let humans: Vec<Human> = [0.5258195029176131, 0.18130944667786045, 0.0]
+        .into_iter()
+        .map(|join_s| Human {
+            pace: 0.5,
+            join_s,
+            leave_s: None,
+            breaks: vec![],
+        })
+        .collect();
+    let (m, r) = rerun(
+        3492839972589054280,
+        &humans,
+        Strategy::Paper,
+        12144653767578630917,
+    );
+    if let Err(why) = paper_saw_each_precondition_in_its_own_image(&m, &r) {
+        panic!("{why}");
+    }
+    // The case itself: the latest image of the place showed the lid gone.
+    assert!(robot_saw_every_precondition(&m, &r).is_err());
+    assert!(r.report.invalid_dispatches > 0);
 }
