@@ -337,9 +337,9 @@ proptest! {
 
     /// `paper` promises less: each dispatch comes right after one image per precondition,
     /// each showing its condition fulfilled (not necessarily the latest image of its
-    /// place: see `paper_saw_each_precondition_in_its_own_image`). A human can still act between two of its images, so its
-    /// ground-truth invalid dispatches are counted, not asserted (they are why `memory`
-    /// exists).
+    /// place: see `paper_saw_each_precondition_in_its_own_image`). A human can still act
+    /// between two of its images, so its ground-truth invalid dispatches are counted, not
+    /// asserted (they are why `memory` exists).
     #[test]
     fn paper_dispatches_only_right_after_seeing_its_preconditions_invalid_ones_recorded_not_asserted(
         (model_seed, humans, seed) in case()

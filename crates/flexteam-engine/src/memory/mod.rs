@@ -1141,12 +1141,7 @@ impl Memory {
     /// did not change (200 seeds, palletizing with 1 human: 0.71 s and 0.70 s).
     fn likely_done(&self, now: f64, also: &mut Vec<Point>) {
         for &b in &self.begun {
-            let after = self.plan.ops[b]
-                .expected_s
-                .map_or(self.cfg.begun_shown_after_s, |d| {
-                    self.cfg.begun_shown_after_s.max(d)
-                });
-            if self.started_at[b].is_some_and(|t| now - t >= after) {
+            if self.begun_for(b, self.cfg.begun_shown_after_s, 1.0, now) {
                 for &p in self.post_at[b].iter().flatten() {
                     let q = self.world.point(p);
                     if !also.contains(&q) {
@@ -1155,6 +1150,15 @@ impl Memory {
                 }
             }
         }
+    }
+
+    /// Whether `op`, seen begun by someone else, was seen so at least `at_least` seconds
+    /// before `now`, and at least `hints` times its duration hint, if it has one.
+    fn begun_for(&self, op: usize, at_least: f64, hints: f64, now: f64) -> bool {
+        let after = self.plan.ops[op]
+            .expected_s
+            .map_or(at_least, |d| at_least.max(hints * d));
+        self.started_at[op].is_some_and(|t| now - t >= after)
     }
 
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
@@ -1328,16 +1332,9 @@ impl Memory {
             .begun
             .iter()
             .copied()
-            .filter(|&o| {
-                // An operation known to take long (a duration hint) is given three times
-                // its duration before it is taken for done.
-                let after = self.plan.ops[o]
-                    .expected_s
-                    .map_or(self.cfg.begun_done_after_s, |d| {
-                        self.cfg.begun_done_after_s.max(3.0 * d)
-                    });
-                self.started_at[o].is_some_and(|s| now - s >= after)
-            })
+            // An operation known to take long (a duration hint) is given three times its
+            // duration before it is taken for done.
+            .filter(|&o| self.begun_for(o, self.cfg.begun_done_after_s, 3.0, now))
             .collect();
         if !overdue.is_empty() {
             self.begun.retain(|o| !overdue.contains(o));

@@ -638,15 +638,8 @@ fn a_persons_operation_begun_long_ago_is_looked_for_in_the_next_image() {
         r#"<operation id="b" human-duration-s="9" template="pick-and-place""#,
     );
     let mut agent = agent(&slow, MemoryConfig::default());
-    let id = |agent: &Memory, name: &str| {
-        agent
-            .plan
-            .ops
-            .iter()
-            .position(|o| o.id == name)
-            .expect("operation")
-    };
-    let (a, b) = (id(&agent, "a"), id(&agent, "b"));
+    let id = |name: &str| agent.plan.op_index(name).expect("operation");
+    let (a, b) = (id("a"), id("b"));
     let shown = |agent: &Memory, now: f64| {
         let mut also = Vec::new();
         agent.likely_done(now, &mut also);
