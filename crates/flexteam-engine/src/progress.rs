@@ -57,6 +57,11 @@ impl Progress {
         self.n_completed == self.completed.len()
     }
 
+    /// How many operations are not completed yet.
+    pub fn remaining(&self) -> usize {
+        self.completed.len() - self.n_completed
+    }
+
     pub fn i1_is_empty(&self) -> bool {
         self.i1.is_empty()
     }

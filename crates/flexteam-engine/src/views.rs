@@ -177,26 +177,15 @@ pub fn shy(
     if near.is_empty() || here >= clear2 || keep.is_empty() {
         return pose;
     }
-    let Some(Window { x0, x1, y0, y1 }) = Window::showing(keep, fov) else {
+    let Some(w) = Window::showing(keep, fov) else {
         return pose;
     };
-    const STEPS: usize = 8;
     let mut best = (pose, here, 0.0);
-    for i in 0..=STEPS {
-        for j in 0..=STEPS {
-            let exact = Point::new(
-                x0 + (x1 - x0) * i as f64 / STEPS as f64,
-                y0 + (y1 - y0) * j as f64 / STEPS as f64,
-            );
-            let p = to_the_mm(exact, keep, fov);
-            if !robot.reaches(p) {
-                continue;
-            }
-            let m = margin(p);
-            let d = d2(p, pose);
-            if m > best.1 + 1e-9 || (m > best.1 - 1e-9 && d < best.2) {
-                best = (p, m, d);
-            }
+    for p in w.grid(keep, fov, robot) {
+        let m = margin(p);
+        let d = d2(p, pose);
+        if m > best.1 + 1e-9 || (m > best.1 - 1e-9 && d < best.2) {
+            best = (p, m, d);
         }
     }
     if best.2 > max_slide * max_slide {
@@ -242,6 +231,29 @@ impl Window {
         let (x0, x1) = mid(x0, x1);
         let (y0, y1) = mid(y0, y1);
         Some(Window { x0, x1, y0, y1 })
+    }
+
+    /// A 9 x 9 grid of poses over the window (to the millimetre where that still shows
+    /// `keep`, see [`to_the_mm`]), those the arm reaches, row by row from `(x0, y0)`: the
+    /// candidates of a slide within it.
+    fn grid<'a>(
+        &self,
+        keep: &'a [Point],
+        fov: &'a Fov,
+        robot: &'a RobotSpec,
+    ) -> impl Iterator<Item = Point> + 'a {
+        const STEPS: usize = 8;
+        let w = *self;
+        (0..=STEPS)
+            .flat_map(|i| (0..=STEPS).map(move |j| (i, j)))
+            .map(move |(i, j)| {
+                let exact = Point::new(
+                    w.x0 + (w.x1 - w.x0) * i as f64 / STEPS as f64,
+                    w.y0 + (w.y1 - w.y0) * j as f64 / STEPS as f64,
+                );
+                to_the_mm(exact, keep, fov)
+            })
+            .filter(|&p| robot.reaches(p))
     }
 
     /// The part `[t0, t1]` of the segment `a + t (b - a)`, `t` in `[0, 1]`, inside the
@@ -310,6 +322,99 @@ impl Window {
         }
         best.map_or(a, |(p, _)| p)
     }
+}
+
+/// Where people work, for [`clear_way`]: the camera's way should keep `clear` metres from
+/// each of `hands`, each metre of it closer counting `weight` metres more.
+#[derive(Debug, Clone, Copy)]
+pub struct Hands<'a> {
+    pub at: &'a [Point],
+    pub clear: f64,
+    pub weight: f64,
+}
+
+impl Hands<'_> {
+    /// How much of the straight way from `a` to `b` passes within `clear` of a hand,
+    /// metres; where two hands' stretches overlap, once.
+    fn near_length(&self, a: Point, b: Point) -> f64 {
+        let d = (b.x - a.x, b.y - a.y);
+        let len2 = d.0 * d.0 + d.1 * d.1;
+        if len2 < 1e-18 {
+            return 0.0;
+        }
+        let r2 = self.clear * self.clear;
+        let mut spans: Vec<(f64, f64)> = Vec::new();
+        for h in self.at {
+            // |a - h + t d| = clear, solved for t and clipped to the segment.
+            let f = (a.x - h.x, a.y - h.y);
+            let half_b = f.0 * d.0 + f.1 * d.1;
+            let disc = half_b * half_b - len2 * (f.0 * f.0 + f.1 * f.1 - r2);
+            if disc <= 0.0 {
+                continue;
+            }
+            let root = disc.sqrt();
+            let t0 = ((-half_b - root) / len2).max(0.0);
+            let t1 = ((-half_b + root) / len2).min(1.0);
+            if t1 > t0 {
+                spans.push((t0, t1));
+            }
+        }
+        spans.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let (mut covered, mut end) = (0.0, 0.0f64);
+        for (t0, t1) in spans {
+            let t0 = t0.max(end);
+            if t1 > t0 {
+                covered += t1 - t0;
+                end = t1;
+            }
+        }
+        covered * len2.sqrt()
+    }
+
+    /// How much of the camera's way from `from` through `p` (and on to `to`, if given)
+    /// passes near a hand, metres.
+    pub fn near_way(&self, from: Point, p: Point, to: Option<Point>) -> f64 {
+        self.near_length(from, p) + to.map_or(0.0, |t| self.near_length(p, t))
+    }
+
+    /// The camera's way from `from` through `p` (and on to `to`, if given), with what
+    /// passes near a hand weighted.
+    fn cost(&self, from: Point, p: Point, to: Option<Point>) -> f64 {
+        let leg = |a: Point, b: Point| a.distance(b) + self.weight * self.near_length(a, b);
+        leg(from, p) + to.map_or(0.0, |t| leg(p, t))
+    }
+}
+
+/// `pose` slid, keeping every point of `keep` in view, to where the camera's way from
+/// `from` through it (and on to `to`, if given) is shortest, the metres of it near
+/// people's hands weighted (see [`Hands`]); `pose` itself when its way passes near none.
+/// An image's pose decides the straight way the arm takes to it and on: across the
+/// stamping example's table it ran past the stations people stamp at. A way that cannot
+/// avoid a hand is at least made short.
+pub fn clear_way(
+    pose: Point,
+    keep: &[Point],
+    from: Point,
+    to: Option<Point>,
+    hands: &Hands,
+    fov: &Fov,
+    robot: &RobotSpec,
+) -> Point {
+    if hands.near_way(from, pose, to) <= 1e-12 {
+        return pose;
+    }
+    let here = hands.cost(from, pose, to);
+    let Some(w) = Window::showing(keep, fov) else {
+        return pose;
+    };
+    let mut best = (pose, here);
+    for p in w.grid(keep, fov, robot) {
+        let c = hands.cost(from, p, to);
+        if c < best.1 - 1e-9 {
+            best = (p, c);
+        }
+    }
+    best.0
 }
 
 /// The length of the camera's way from `a` to `b` through `p`.
@@ -453,6 +558,60 @@ mod tests {
             base: Point::default(),
             reach: None,
         }
+    }
+
+    #[test]
+    fn a_way_through_a_hand_is_near_it_for_twice_the_clearance_and_overlaps_count_once() {
+        fn hands(at: &[Point]) -> Hands<'_> {
+            Hands {
+                at,
+                clear: 0.1,
+                weight: 1.0,
+            }
+        }
+        let (a, b) = (Point::new(0.0, 0.0), Point::new(1.0, 0.0));
+        let near = |at: &[Point]| hands(at).near_length(a, b);
+        assert!((near(&[Point::new(0.5, 0.0)]) - 0.2).abs() < 1e-9);
+        // Passing 0.06 m from it: the chord, 2 * sqrt(0.1^2 - 0.06^2).
+        assert!((near(&[Point::new(0.5, 0.06)]) - 0.16).abs() < 1e-9);
+        assert_eq!(near(&[Point::new(0.5, 0.2)]), 0.0);
+        // Ending at a hand: only the part of the way that gets there.
+        assert!((near(&[Point::new(1.0, 0.0)]) - 0.1).abs() < 1e-9);
+        assert!((near(&[Point::new(0.5, 0.0), Point::new(0.55, 0.0)]) - 0.25).abs() < 1e-9);
+    }
+
+    #[test]
+    fn clear_way_bends_a_way_past_a_hand_as_far_as_the_window_allows() {
+        let fov = Fov::default();
+        // From one side of the table to an image on the other, a hand half way.
+        let target = Point::new(0.4, 0.4);
+        let from = Point::new(0.4, -0.4);
+        let hand = [Point::new(0.47, 0.0)];
+        let hands = Hands {
+            at: &hand,
+            clear: 0.15,
+            weight: 1.0,
+        };
+        let p = clear_way(target, &[target], from, None, &hands, &fov, &free());
+        assert!(fov.covers(p, target));
+        assert!(hands.near_length(from, p) < hands.near_length(from, target) - 0.05);
+        assert!(hands.cost(from, p, None) < hands.cost(from, target, None));
+        // Nobody near the way: the pose stays.
+        let far = [Point::new(1.5, 0.0)];
+        let nobody = Hands { at: &far, ..hands };
+        assert_eq!(
+            clear_way(target, &[target], from, None, &nobody, &fov, &free()),
+            target
+        );
+        // A way that passes the hand whatever the pose: the shortest then, the nearest
+        // edge of the window.
+        let on_it = [from];
+        let stuck = Hands {
+            at: &on_it,
+            ..hands
+        };
+        let p = clear_way(target, &[target], from, None, &stuck, &fov, &free());
+        assert!(p.distance(Point::new(0.4, 0.4 - fov.half_y)) < 1e-9);
     }
 
     #[test]

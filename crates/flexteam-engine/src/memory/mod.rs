@@ -136,6 +136,13 @@ pub struct MemoryConfig {
     /// about as well, 1.158 and 0.89 with 1 human but 0.89 near people with 2; 0.07 m
     /// brought near people to 0.97 with 1 human, 0.12 m the makespan to 1.170).
     pub clear_of_people_max_slide_m: f64,
+    /// Each metre of the camera's way to a verification image and on that passes within
+    /// the ageing's `near_m` of where people work counts this many metres more (see
+    /// [`views::clear_way`]; 0: the way is not looked at). 10,000 seeds: stamping with 2
+    /// humans, near people 1.009 -> 0.982 x `paper`, makespan 1.057 -> 1.052 x oracle;
+    /// palletizing with 1 human 1.149 -> 1.143 x oracle (near people 0.90 -> 0.92); 0.5,
+    /// 2 and 4 did about as well (1,000 seeds).
+    pub near_way_weight: f64,
     /// With nothing to do, a position watched for others' progress is looked at again
     /// this long after its last image (one that showed a hand there too), whatever its
     /// freshness, seconds; 0: the camera keeps watching, one image after the other.
@@ -211,6 +218,7 @@ impl Default for MemoryConfig {
             hand_works_within_m: 0.08,
             clear_of_people_m: 0.17,
             clear_of_people_max_slide_m: 0.1,
+            near_way_weight: 1.0,
             idle_look_after_s: 0.0,
             min_wait_s: 0.25,
             max_wait_s: 5.0,
@@ -1194,6 +1202,7 @@ impl Memory {
             (None, None) => None,
         };
         let pose = self.on_the_way(pose, next);
+        let pose = self.clear_way(pose, next);
         // The grasp image too keeps clear of people, though the arm goes to the grasp right
         // after: left centred, it showed the tray of the assembly example with a hand in
         // the next row, and the 0.1 m more travel did not make runs longer (palletizing
@@ -1210,13 +1219,69 @@ impl Memory {
         let Some(to) = next else {
             return pose;
         };
-        let shown: Vec<Point> = self
+        let shown = self.shown_from(pose);
+        views::on_the_way(pose, &shown, self.arm, to, &self.cfg.fov, &self.robot)
+    }
+
+    /// `pose` slid, still showing every task position it shows, so that the camera's way
+    /// to it and on to `next` keeps clear of where people work (see
+    /// [`views::clear_way`]): the places a hand was seen at, or someone was seen at work
+    /// at, within [`MemoryConfig::hand_recent_s`].
+    fn clear_way(&self, pose: Point, next: Option<Point>) -> Point {
+        if self.cfg.near_way_weight <= 0.0 {
+            return pose;
+        }
+        let since = self.t - self.cfg.hand_recent_s;
+        let clear = self.cfg.ageing.near_m;
+        // Only the hands any way through the image's window could pass: a large cell has
+        // people at work far from it.
+        let (dx, dy) = (
+            2.0 * self.cfg.fov.half_x + clear,
+            2.0 * self.cfg.fov.half_y + clear,
+        );
+        let ends = [Some(self.arm), Some(pose), next];
+        let ends = ends.iter().flatten();
+        let (x0, x1) = ends
+            .clone()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
+        let (y0, y1) = ends.fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
+        let at: Vec<Point> = self
             .world
+            .active_since(since)
+            .map(|p| self.world.point(p))
+            .filter(|h| h.x >= x0 - dx && h.x <= x1 + dx && h.y >= y0 - dy && h.y <= y1 + dy)
+            .collect();
+        if at.is_empty() {
+            return pose;
+        }
+        let hands = views::Hands {
+            at: &at,
+            clear,
+            weight: self.cfg.near_way_weight,
+        };
+        // What the image shows only when it may move: most ways pass near no one.
+        if hands.near_way(self.arm, pose, next) <= 1e-12 {
+            return pose;
+        }
+        let shown = self.shown_from(pose);
+        views::clear_way(
+            pose,
+            &shown,
+            self.arm,
+            next,
+            &hands,
+            &self.cfg.fov,
+            &self.robot,
+        )
+    }
+
+    /// Every task position an image from `pose` shows.
+    fn shown_from(&self, pose: Point) -> Vec<Point> {
+        self.world
             .within(pose, &self.cfg.fov)
             .into_iter()
             .map(|p| self.world.point(p))
-            .collect();
-        views::on_the_way(pose, &shown, self.arm, to, &self.cfg.fov, &self.robot)
+            .collect()
     }
 
     /// `pose` slid, keeping `keep` in view, away from the places in `hot` it does not have
@@ -1542,7 +1607,15 @@ impl Memory {
         if let Some(mut tour) = self.tour_for(&targets) {
             let first = tour.remove(0);
             self.tour = tour;
-            let pose = self.on_the_way(first, self.tour.first().copied());
+            // Waiting only to see others finish the last operations, the camera goes on
+            // nowhere after its image: taken from the nearest pose that shows the same, it
+            // sees them done sooner. Not while there is more to come: sooner images then
+            // meant more images of people's hands (stamping with 2 humans, 1,000 seeds:
+            // near people 1.005 -> 1.06 x `paper`). 10,000 seeds: assembly with 1 human
+            // 1.157 -> 1.151 x oracle, stamping with 2 humans 1.067 -> 1.057.
+            let next = self.tour.first().copied();
+            let next = next.or_else(|| self.only_others_left(s).then_some(self.arm));
+            let pose = self.on_the_way(first, next);
             let pose = self.clear_of(pose, &self.shown(first, &targets), &s.hot);
             let sense = self.sensor_op(pose);
             return self.sense(sense);
@@ -1618,6 +1691,15 @@ impl Memory {
         let since = now - self.cfg.hand_recent_s;
         s.hot
             .extend(self.world.active_since(since).map(|p| self.world.point(p)));
+    }
+
+    /// Whether every operation not completed is one someone else has begun (or another
+    /// robot has claimed): all that is left is to see them done.
+    fn only_others_left(&self, s: &Scratch) -> bool {
+        s.frontier.len() == self.progress.remaining()
+            && s.frontier
+                .iter()
+                .all(|&o| self.started[o] || self.foreign[o])
     }
 
     fn sense(&mut self, op: SensorOp) -> Command {

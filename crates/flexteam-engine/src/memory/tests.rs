@@ -401,11 +401,8 @@ fn wanted_positions_keep_their_best_value_and_are_forgotten_when_cleared() {
     assert_eq!(look.list, vec![(2, 4.0), (9, 1.0)]);
 }
 
-/// Drives a robot that finds its only operation begun by a person, whose hand is at the
-/// target until `placed_at`; returns when it knew the operation done and how many images
-/// it took.
-fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
-    const ONE: &str = r##"<task name="one" format="1">
+/// One plate to put into a fixture.
+const ONE_PLATE: &str = r##"<task name="one" format="1">
   <workcell>
     <robot id="robot-1" x="0" y="0" reach="0.85"/>
     <position id="in-1" x="0.3" y="0.35"/><position id="fixture-1" x="0.55" y="-0.08"/>
@@ -416,7 +413,12 @@ fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
     <operation id="plate-1" template="pick-and-place" object="p1" from="in-1" to="fixture-1"/>
   </operations>
 </task>"##;
-    let mut agent = agent(ONE, cfg);
+
+/// Drives a robot that finds its only operation begun by a person, whose hand is at the
+/// target until `placed_at`; returns when it knew the operation done and how many images
+/// it took.
+fn notice_a_persons_place(cfg: MemoryConfig, placed_at: f64) -> (f64, usize) {
+    let mut agent = agent(ONE_PLATE, cfg);
     let plate = Observation::Object {
         object_type: "plate".into(),
         stamped: false,
@@ -485,6 +487,48 @@ fn with_nothing_to_do_it_keeps_looking_at_a_persons_work() {
         images as f64 <= noticed_spaced / 1.5 + 2.0,
         "{images} images in {noticed_spaced} s"
     );
+}
+
+/// Once all that is left is to see a person finish the last operation, the image of
+/// where it ends is taken from the nearest pose that shows it, not from above it: the
+/// camera goes nowhere after it.
+#[test]
+fn waiting_for_a_persons_last_operation_the_camera_stops_where_it_first_sees_its_end() {
+    let mut agent = agent(ONE_PLATE, MemoryConfig::default());
+    let fov = agent.config().fov;
+    // Someone has the plate in hand, on its way to the fixture.
+    let world = [
+        ("in-1".to_string(), Observation::Empty),
+        ("fixture-1".to_string(), Observation::Empty),
+    ];
+    let fixture = agent
+        .world
+        .point(agent.world.index("fixture-1").expect("position"));
+    let mut from = agent.arm;
+    let mut cmd = agent.next(None).expect("protocol kept");
+    let mut t = 0.0;
+    for _ in 0..20 {
+        if let Command::Sense(op) = &cmd {
+            let begun = agent.started[agent.plan.op_index("plate-1").expect("op")];
+            if begun && op.positions.iter().any(|p| p == "fixture-1") {
+                let nearest = Point::new(
+                    from.x.clamp(fixture.x - fov.half_x, fixture.x + fov.half_x),
+                    from.y.clamp(fixture.y - fov.half_y, fixture.y + fov.half_y),
+                );
+                assert!(
+                    op.camera.distance(nearest) < 2e-3,
+                    "from {from:?} the fixture at {fixture:?} was imaged from {:?}, not {nearest:?}",
+                    op.camera
+                );
+                assert!(op.camera.distance(fixture) > 0.05, "imaged from above it");
+                return;
+            }
+            from = op.camera;
+        }
+        t += 0.5;
+        cmd = agent.next(still(&cmd, t, &world)).expect("protocol kept");
+    }
+    panic!("never looked for the plate in the fixture");
 }
 
 /// Two parts pass one after the other through station S, far from every other place;
