@@ -138,10 +138,11 @@ pub struct MemoryConfig {
     pub clear_of_people_max_slide_m: f64,
     /// Each metre of the camera's way to a verification image and on that passes within
     /// the ageing's `near_m` of where people work counts this many metres more (see
-    /// [`views::clear_way`]; 0: the way is not looked at). 10,000 seeds: stamping with 2
-    /// humans, near people 1.009 -> 0.982 x `paper`, makespan 1.057 -> 1.052 x oracle;
-    /// palletizing with 1 human 1.149 -> 1.143 x oracle (near people 0.90 -> 0.92); 0.5,
-    /// 2 and 4 did about as well (1,000 seeds).
+    /// [`views::clear_way`]; 0: the way is not looked at). Against 0, with the final-wait
+    /// looks (`only_others_left`), 10,000 seeds: stamping with 2 humans, near
+    /// people 1.009 -> 0.982 x `paper`, makespan 1.057 -> 1.052 x oracle; palletizing
+    /// with 1 human 1.149 -> 1.143 x oracle (near people 0.90 -> 0.92). 0.5 and 2 did
+    /// about as well, 4 made assembly with 1 human slower (1,000 seeds: 1.166, not 1.154).
     pub near_way_weight: f64,
     /// With nothing to do, a position watched for others' progress is looked at again
     /// this long after its last image (one that showed a hand there too), whatever its
