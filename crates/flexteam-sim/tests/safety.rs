@@ -344,9 +344,7 @@ proptest! {
     fn paper_dispatches_only_right_after_seeing_its_preconditions_invalid_ones_recorded_not_asserted(
         (model_seed, humans, seed) in case()
     ) {
-        let (m, registry) = model(model_seed);
-        let cell = Cell::new(&m, &registry).expect("cell");
-        let r = run(&cell, &scenario(&humans), Strategy::Paper, seed);
+        let (m, r) = run_case(model_seed, &humans, Strategy::Paper, seed);
         if let Err(why) = paper_saw_each_precondition_in_its_own_image(&m, &r) {
             prop_assert!(false, "model {}, seed {}: {}", model_seed, seed, why);
         }
@@ -362,8 +360,9 @@ proptest! {
     }
 }
 
-/// A case the property tests found, run again: the model and the run.
-fn rerun(
+/// The model of `model_seed` and one run of `strategy` on it with `humans`: a case of the
+/// properties above, or one they found, run again.
+fn run_case(
     model_seed: u64,
     humans: &[Human],
     strategy: Strategy,
@@ -394,7 +393,7 @@ fn verified_oracle_dispatched_on_a_place_its_image_showed_occupied() {
             breaks: vec![(0.0, 20.908646065590034)],
         },
     ];
-    let (m, r) = rerun(
+    let (m, r) = run_case(
         12270231427846055359,
         &humans,
         Strategy::VerifiedOracle,
@@ -423,7 +422,7 @@ fn paper_dispatched_on_a_condition_a_later_image_of_its_place_no_longer_showed()
             breaks: vec![],
         })
         .collect();
-    let (m, r) = rerun(
+    let (m, r) = run_case(
         3492839972589054280,
         &humans,
         Strategy::Paper,

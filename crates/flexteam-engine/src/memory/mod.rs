@@ -1240,17 +1240,16 @@ impl Memory {
             2.0 * self.cfg.fov.half_x + clear,
             2.0 * self.cfg.fov.half_y + clear,
         );
-        let ends = [Some(self.arm), Some(pose), next];
-        let ends = ends.iter().flatten();
-        let (x0, x1) = ends
-            .clone()
-            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.x), b.max(p.x)));
-        let (y0, y1) = ends.fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in [Some(self.arm), Some(pose), next].into_iter().flatten() {
+            (x0, x1) = (x0.min(p.x - dx), x1.max(p.x + dx));
+            (y0, y1) = (y0.min(p.y - dy), y1.max(p.y + dy));
+        }
         let at: Vec<Point> = self
             .world
             .active_since(since)
             .map(|p| self.world.point(p))
-            .filter(|h| h.x >= x0 - dx && h.x <= x1 + dx && h.y >= y0 - dy && h.y <= y1 + dy)
+            .filter(|h| h.x >= x0 && h.x <= x1 && h.y >= y0 && h.y <= y1)
             .collect();
         if at.is_empty() {
             return pose;
