@@ -11,8 +11,11 @@
 //! dispatch it takes the images that show the operation's places (the grasp image last)
 //! and reads the truth again, and dispatches only if the operation is still the one to
 //! do. What it still knows for free is everything else: what people did, when the last
-//! operation is done, which operation is free. It bounds what any strategy that verifies
-//! its dispatches with images can achieve, which `oracle` does not.
+//! operation is done, which operation is free. Its distance from `oracle` is what the
+//! safety rule costs the oracle's choices. It is not a bound on strategies that verify:
+//! it chooses as `paper` does and starts its images afresh when a person takes the
+//! operation meanwhile, and `memory`, which keeps a second choice in view, is faster with
+//! people in four of the six bundled cells (docs/benchmarks.md).
 
 use crate::EngineError;
 use crate::plan::{Plan, Point, RobotSpec};

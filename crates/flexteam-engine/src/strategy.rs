@@ -43,7 +43,8 @@ pub enum Strategy {
     /// Reads the true world state at no cost: the lower bound. Simulator only.
     Oracle,
     /// `oracle` bound by `memory`'s safety rule: it takes the images that verify each
-    /// dispatch first. The lower bound of a robot that verifies. Simulator only.
+    /// dispatch first. What verifying costs the oracle's choices, not a bound on
+    /// strategies that verify (see [`crate::oracle`]). Simulator only.
     VerifiedOracle,
 }
 
