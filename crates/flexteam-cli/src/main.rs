@@ -1,4 +1,7 @@
 //! `flexteam`: the command line of the flexteam task-model tools.
+// The doc comments of the clap types are the `--help` text, where `<pre>` and
+// `<workspace>` are meant literally, not as HTML.
+#![allow(rustdoc::invalid_html_tags)]
 
 mod agent;
 mod bench;

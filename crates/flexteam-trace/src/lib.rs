@@ -1,7 +1,7 @@
 //! flexteam-trace: the simulation trace format (JSON Lines) and an independent checker.
 //!
 //! [`event`] types every line of a trace exactly as `simulation.md` ("Trace") specifies,
-//! for the simulator to write and for any tool to read. [`check`] replays the physical
+//! for the simulator to write and for any tool to read. [`check()`] replays the physical
 //! events (`pick`, `place`, `stamp`) from the task's initial state with its own
 //! [`World`], never the simulator's, and reports every violation located by trace line:
 //! impossible picks and places, dispatches whose preconditions were false in the true

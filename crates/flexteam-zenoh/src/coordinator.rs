@@ -9,7 +9,7 @@
 //! liveliness token `claim/<op>/<robot>` (so that the other robots see it at once) and
 //! asks the hub's claim arbiter ([`crate::arbiter`]) for the operation. It goes ahead only
 //! when the arbiter names it as the holder; otherwise, or when no answer comes within
-//! [`CLAIM_QUERY`], it withdraws and the engine hears [`Outcome::Yielded`]. It gives the
+//! `CLAIM_QUERY`, it withdraws and the engine hears [`Outcome::Yielded`]. It gives the
 //! operation back when the result is in; a robot whose coordinator crashes loses its
 //! holds with its session. An earlier version decided from the tokens alone (declare,
 //! wait 50 ms, look for others): on a loaded machine two robots both went ahead

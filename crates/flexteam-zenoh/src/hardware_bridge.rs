@@ -23,7 +23,7 @@ const CUT_OFF: Duration = Duration::from_secs(2);
 /// A link that was cut (a frozen process, a cable) and comes back is not taken up again
 /// by the old session: it stays linked to the agents it meshed with, but not to the hub,
 /// and so is invisible to the coordinator. When the bridge has not been linked to the hub
-/// for [`CUT_OFF`] it closes its session and opens a new one, which joins afresh.
+/// for `CUT_OFF` it closes its session and opens a new one, which joins afresh.
 pub fn run(
     network: &Network,
     keys: Keys,

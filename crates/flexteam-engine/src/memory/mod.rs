@@ -34,7 +34,7 @@
 //! the operation was chosen, the grasp image last. When the operation a run was taken for
 //! is lost mid-run (a person took its object), the run goes on for the next choice: its
 //! images are as recent for that one, and they show its places too when one image can
-//! ([`Memory::fallback`]). Without it, the other preconditions
+//! (`Memory::fallback`). Without it, the other preconditions
 //! may come from older images taken after the predecessors were known done: the model
 //! says only this operation touches those positions then, but a world that has drifted
 //! from the model (two same-type objects swapped unseen) breaks that, and the safety
@@ -102,7 +102,7 @@ pub struct MemoryConfig {
     /// its result may be hidden for good under the next one (a lid on the bottle).
     pub begun_done_after_s: f64,
     /// An operation seen begun by someone else is most likely done this long after, and a
-    /// verification image shows where it ends when it can (see [`Memory::likely_done`]),
+    /// verification image shows where it ends when it can (see `Memory::likely_done`),
     /// seconds: in the simulated cell a person's pick and place take 2.8 s, 3.4 s at one
     /// spread's length. Sooner, the image showed the place while the hand was still on
     /// its way there (1,000 seeds, assembly with 1 human: near people 0.81 -> 0.87 x
@@ -118,7 +118,7 @@ pub struct MemoryConfig {
     /// A hand seen at a position with no other position this close works there, metres
     /// (0: a hand proves nothing): once an image shows the place clear again, the
     /// position has gone at least one state further than it was known to be (see
-    /// [`Memory::track`]). Closer to another position, the hand may be working there
+    /// `Memory::track`). Closer to another position, the hand may be working there
     /// instead: the simulated hand hides what lies within 0.08 m of it. It takes people to
     /// put a hand over a place only to work there, as the simulated ones do; where they
     /// reach across other places, set 0 (or have perception report no hands: a cell
