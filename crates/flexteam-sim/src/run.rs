@@ -505,6 +505,13 @@ impl<'c> Sim<'c> {
         sim
     }
 
+    /// `ev` in `d` ms. Saturating: a duration a scenario makes astronomically long (a
+    /// break of 1e17 s, a robot at 1e-300 m/s) is an event that never comes, where a
+    /// wrapping sum made it come at once (`a_break_too_long_to_count_never_ends`).
+    fn schedule_in(&mut self, d: u64, ev: Ev) {
+        self.schedule(self.now.saturating_add(d), ev);
+    }
+
     fn schedule(&mut self, t: u64, ev: Ev) {
         self.seq += 1;
         self.queue.push(Scheduled {
@@ -884,7 +891,7 @@ impl<'c> Sim<'c> {
         robot.motion = Motion {
             from: robot.arm,
             start: self.now,
-            end: self.now + travel,
+            end: self.now.saturating_add(travel),
         };
         robot.arm = to;
         self.camera_travel += d;
@@ -898,9 +905,9 @@ impl<'c> Sim<'c> {
         match cmd {
             Command::Sense(op) => {
                 let travel = self.move_arm(r, op.camera);
-                let d = travel + ms(self.robots[r].cfg.capture_s);
+                let d = travel.saturating_add(ms(self.robots[r].cfg.capture_s));
                 self.robots[r].activity = Activity::Sensing(op);
-                self.schedule(self.now + d, Ev::RobotDone { robot: r, token });
+                self.schedule_in(d, Ev::RobotDone { robot: r, token });
             }
             Command::Execute { op } => {
                 let agent = self.agent_name(r);
@@ -925,10 +932,7 @@ impl<'c> Sim<'c> {
             }
             Command::Wait { max_s } => {
                 self.robots[r].activity = Activity::Waiting;
-                self.schedule(
-                    self.now + ms(max_s).max(1),
-                    Ev::RobotDone { robot: r, token },
-                );
+                self.schedule_in(ms(max_s).max(1), Ev::RobotDone { robot: r, token });
             }
             Command::Finished => {
                 self.robots[r].activity = Activity::Idle;
@@ -955,10 +959,10 @@ impl<'c> Sim<'c> {
             // A duration hint replaces the distance-based timing: the arm still moves (and
             // its travel is counted), but the operation takes the hinted time in all.
             Some(hint) => ms(share(&nominal, step, hint)),
-            None => travel + ms(act_of(e.kind)),
+            None => travel.saturating_add(ms(act_of(e.kind))),
         };
         let token = self.robots[r].token;
-        self.schedule(self.now + d, Ev::RobotDone { robot: r, token });
+        self.schedule_in(d, Ev::RobotDone { robot: r, token });
     }
 
     fn robot_done(&mut self, r: usize) -> Result<(), SimError> {
@@ -1437,7 +1441,7 @@ impl<'c> Sim<'c> {
         self.humans[h].hand = None;
         let agent = &self.scenario.humans[h].id;
         self.trace.push(self.now, Event::BreakStart { agent });
-        self.schedule(self.now + for_ms, Ev::HumanBreakEnd(h));
+        self.schedule_in(for_ms, Ev::HumanBreakEnd(h));
     }
 
     /// An idle human: leave or take a break if due, else start an active operation nobody
@@ -1528,13 +1532,15 @@ impl<'c> Sim<'c> {
         };
         let d = self.duration(h, base);
         let hand_from = match e.kind {
-            EffectKind::Put => self.now + ((1.0 - PLACE_HAND_SHARE) * d as f64).round() as u64,
+            EffectKind::Put => self
+                .now
+                .saturating_add(((1.0 - PLACE_HAND_SHARE) * d as f64).round() as u64),
             _ => self.now,
         };
         self.humans[h].hand = Some((e.at, hand_from));
         self.humans[h].token += 1;
         let token = self.humans[h].token;
-        self.schedule(self.now + d, Ev::HumanStep { human: h, token });
+        self.schedule_in(d, Ev::HumanStep { human: h, token });
     }
 
     fn human_step(&mut self, h: usize) {

@@ -9,6 +9,11 @@ use serde::Deserialize;
 /// Defaults from simulation.md.
 pub const DEFAULT_STALL_AFTER_S: f64 = 120.0;
 pub const DEFAULT_MAX_TIME_S: f64 = 3600.0;
+/// The most simulated time a scenario file's `stall_after_s` and `max_time_s` may give a
+/// run, about 11 days. With both out of reach, `paper` cycling on a chain (the stall
+/// execution.md names), or any robot that keeps looking or waiting, made the simulator
+/// run on for ever; at this limit such a run ends within half a minute.
+pub const MAX_RUN_S: f64 = 1e6;
 pub const DEFAULT_SEED: u64 = 1;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -194,6 +199,18 @@ impl Scenario {
             humans,
         };
         s.validate()?;
+        // Only a file's limits: a real-time cell sets them out of reach on purpose, since
+        // the wall clock paces it and a person stops it.
+        for (key, v) in [
+            ("stall_after_s", s.stall_after_s),
+            ("max_time_s", s.max_time_s),
+        ] {
+            if v > MAX_RUN_S {
+                return Err(SimError::Scenario(format!(
+                    "`{key}` is {v:e} s; a run can simulate at most 1e6 s (about 11 days): give a smaller limit"
+                )));
+            }
+        }
         Ok(s)
     }
 
@@ -202,17 +219,15 @@ impl Scenario {
         let bad = |m: String| Err(SimError::Scenario(m));
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
-        if !positive(self.stall_after_s) {
-            return bad(format!(
-                "`stall_after_s` must be a positive number of seconds, not {}",
-                self.stall_after_s
-            ));
-        }
-        if !positive(self.max_time_s) {
-            return bad(format!(
-                "`max_time_s` must be a positive number of seconds, not {}",
-                self.max_time_s
-            ));
+        for (key, v) in [
+            ("stall_after_s", self.stall_after_s),
+            ("max_time_s", self.max_time_s),
+        ] {
+            if !positive(v) {
+                return bad(format!(
+                    "`{key}` must be a positive number of seconds, not {v}"
+                ));
+            }
         }
         if self.robots.is_empty() && self.humans.is_empty() {
             return bad(
@@ -352,12 +367,27 @@ for_s = 20.0
             ("leave_s = 90.0", "leave_s = -1.0"),
             ("id = \"human-1\"", "id = \"robot-1\""),
             ("stall_after_s = 120", "stall_after_s = 0"),
+            // Regression: with both limits this large, a robot that kept waiting made the
+            // simulator run on for ever.
+            ("stall_after_s = 120", "stall_after_s = 1e300"),
+            ("max_time_s = 3600", "max_time_s = 1e8"),
         ] {
             assert!(
                 Scenario::from_toml(&SPEC.replace(from, to)).is_err(),
                 "{to}"
             );
         }
+    }
+
+    #[test]
+    fn a_limit_too_large_is_named_with_the_largest_allowed() {
+        let e = Scenario::from_toml(&SPEC.replace("max_time_s = 3600", "max_time_s = 1e300"))
+            .expect_err("too large")
+            .to_string();
+        assert!(
+            e.contains("`max_time_s` is 1e300 s") && e.contains("at most 1e6 s"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -95,3 +95,35 @@ fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
         "the run's end was seen a median {median:.2} s after the last operation was done: {tails:?}"
     );
 }
+
+/// A run of `scenario` (TOML) on the palletizing example with `memory`.
+fn run_toml(scenario: &str) -> flexteam_sim::RunReport {
+    let cell = Cell::new(&common::model("palletizing.xml"), &Registry::default()).expect("cell");
+    let scenario = Scenario::from_toml(scenario).expect("scenario");
+    simulate(
+        &cell,
+        &scenario,
+        Strategy::Memory,
+        1,
+        &RunOptions::default(),
+    )
+    .expect("run")
+    .report
+}
+
+/// A break of 1e17 s ended at once: its length in ms saturated to `u64::MAX`, and the
+/// sum with the current time wrapped round (in a debug build, it panicked). The only
+/// person now never comes back, and nobody else works: the run stalls.
+#[test]
+fn a_break_too_long_to_count_never_ends() {
+    let report = run_toml("[[human]]\nid = \"h\"\n[[human.break]]\nat_s = 1.0\nfor_s = 1e17\n");
+    assert!(!report.completed && report.stalled, "{report:?}");
+}
+
+/// A robot at 1e-300 m/s finished palletizing in 24 s: its travel times wrapped round as
+/// the break did. It now never gets anywhere.
+#[test]
+fn a_robot_too_slow_to_count_never_arrives() {
+    let report = run_toml("[[robot]]\nid = \"robot-1\"\nspeed = 1e-300\n");
+    assert!(!report.completed && report.stalled, "{report:?}");
+}

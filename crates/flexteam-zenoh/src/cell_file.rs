@@ -178,9 +178,10 @@ impl CellFile {
             None => None,
             Some(v) => {
                 let speed = v.speed.unwrap_or(1.0);
-                if !(speed.is_finite() && speed > 0.0 && speed <= 1000.0) {
+                // Not just above 0: at 1e-300 the cell never got to its first second.
+                if !(speed.is_finite() && (0.01..=1000.0).contains(&speed)) {
                     return Err(bad(format!(
-                        "[virtual] speed = {speed}: give a number above 0 and at most 1000"
+                        "[virtual] speed = {speed}: give a number from 0.01 (a hundred times slower than real time) to 1000"
                     )));
                 }
                 let spawn_agents = spawn_or_external("agents", v.agents.as_deref()).map_err(bad)?;
@@ -270,7 +271,8 @@ mod tests {
             ("robots = [\"r/1\"]", "key expression"),
             ("name = \"a b\"", "key expression"),
             ("[network]\nlisten = [\"127.0.0.1:7447\"]", "tcp/HOST:PORT"),
-            ("[virtual]\nspeed = 0", "above 0"),
+            ("[virtual]\nspeed = 0", "from 0.01"),
+            ("[virtual]\nspeed = 1e-300", "from 0.01"),
             ("[virtual]\nagents = \"maybe\"", "spawn"),
             (
                 "[virtual]\nhardware = \"python\"",
