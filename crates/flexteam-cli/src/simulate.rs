@@ -106,6 +106,13 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             }
         }
         None => {
+            if args.humans == 0 && args.robots == 0 {
+                // Said in the flags' terms: the scenario's message names file sections the
+                // user never wrote.
+                bail!(
+                    "--robots 0 with no --humans: nobody would work; give --humans N, or leave --robots at 1"
+                );
+            }
             // Published task times run to thousands of seconds: with the hints, the default
             // limits grow with them, as in `bench --imported`, so that a long operation is
             // not taken for a stall.

@@ -232,6 +232,10 @@ fn bad_inputs_exit_non_zero_with_a_message() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("single run"), "{err}");
+
+    let (code, _, err) = flexteam(&["simulate", "examples/palletizing.xml", "--robots", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--robots 0 with no --humans"), "{err}");
 }
 
 #[test]
