@@ -119,8 +119,7 @@ pub(crate) fn scenario(cell: &CellFile) -> Result<Scenario> {
     )?;
     let mut s = match &v.scenario {
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read the scenario {}", p.display()))?;
+            let text = crate::files::read_scenario(p)?;
             Scenario::from_toml(&text).with_context(|| format!("scenario {}", p.display()))?
         }
         None => Scenario::team(v.humans as usize, 0),

@@ -6,23 +6,35 @@ use std::path::Path;
 /// Larger files are refused before reading: no task model comes near this, and it keeps
 /// a mistaken argument (a disk image, a log) from exhausting memory.
 pub const MAX_MODEL_BYTES: u64 = 256 * 1024 * 1024;
+/// The same for a scenario file, which lists a team in a few hundred bytes: a 400 MiB one
+/// was read whole.
+pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 
 /// Reads a model as UTF-8 text, with a message that says what to do when it can't.
 pub fn read_model(path: &Path) -> Result<String> {
+    read_text(path, "a task model", MAX_MODEL_BYTES)
+}
+
+/// Reads a scenario file as [`read_model`] reads a model.
+pub fn read_scenario(path: &Path) -> Result<String> {
+    read_text(path, "a scenario", MAX_SCENARIO_BYTES)
+}
+
+fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
     let meta = std::fs::metadata(path)
         .with_context(|| format!("cannot read {}: check the path", path.display()))?;
     if meta.is_dir() {
         bail!(
-            "{} is a folder; give the path of a task model file",
+            "{} is a folder; give the path of {what} file",
             path.display()
         );
     }
-    if meta.len() > MAX_MODEL_BYTES {
+    if meta.len() > max_bytes {
         bail!(
-            "{} is {} MiB, larger than the {} MiB a task model may have; is it the right file?",
+            "{} is {} MiB, larger than the {} MiB {what} may have; is it the right file?",
             path.display(),
             meta.len() / (1024 * 1024),
-            MAX_MODEL_BYTES / (1024 * 1024)
+            max_bytes / (1024 * 1024)
         );
     }
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;

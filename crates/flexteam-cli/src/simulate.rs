@@ -95,8 +95,7 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     }
     let scenario = match &args.scenario {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read scenario {}", path.display()))?;
+            let text = crate::files::read_scenario(path)?;
             match Scenario::from_toml(&text) {
                 Ok(s) => s,
                 Err(e) => {

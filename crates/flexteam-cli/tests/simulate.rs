@@ -233,6 +233,26 @@ fn bad_inputs_exit_non_zero_with_a_message() {
     assert_eq!(code, 2);
     assert!(err.contains("single run"), "{err}");
 
+    // A scenario is a few hundred bytes: a huge one is refused before it is read (a sparse
+    // file here), and a folder is named as one.
+    let huge = dir.path().join("huge.toml");
+    std::fs::File::create(&huge)
+        .and_then(|f| f.set_len(17 * 1024 * 1024))
+        .expect("sparse file");
+    for (path, says) in [
+        (&huge, "larger than the 16 MiB"),
+        (&dir.path().to_path_buf(), "is a folder"),
+    ] {
+        let (code, _, err) = flexteam(&[
+            "simulate",
+            "examples/palletizing.xml",
+            "--scenario",
+            &s(path),
+        ]);
+        assert_eq!(code, 2);
+        assert!(err.contains(says), "{err}");
+    }
+
     let (code, _, err) = flexteam(&["simulate", "examples/palletizing.xml", "--robots", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("--robots 0 with no --humans"), "{err}");

@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 
 /// The bundled default cell: one robot, one simulated person, everything on loopback.
 pub const DEFAULT_CELL: &str = include_str!("default-cell.toml");
+/// The largest cell file [`CellFile::read`] reads.
+pub const MAX_CELL_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// A cell as the agents need it.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,10 +121,24 @@ impl CellFile {
 
     /// Reads a cell file; paths inside it are relative to its folder.
     pub fn read(path: &Path) -> Result<CellFile, ZenohError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ZenohError::Io {
+        let io = |source| ZenohError::Io {
             path: path.display().to_string(),
             source,
-        })?;
+        };
+        // A cell file is a page of settings: a mistaken argument (a disk image) is refused
+        // before it is read whole.
+        let len = std::fs::metadata(path).map_err(io)?.len();
+        if len > MAX_CELL_FILE_BYTES {
+            return Err(ZenohError::Cell {
+                file: path.display().to_string(),
+                message: format!(
+                    "the file is {} MiB; a cell file may have at most {} MiB: is it the right file?",
+                    len / (1024 * 1024),
+                    MAX_CELL_FILE_BYTES / (1024 * 1024)
+                ),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         CellFile::parse(&text, &path.display().to_string(), dir)
     }
@@ -288,5 +304,17 @@ mod tests {
             assert!(msg.starts_with("cell file cell.toml: "), "{msg}");
             assert!(msg.contains(says), "{text:?}: {msg}");
         }
+    }
+
+    #[test]
+    fn a_huge_file_is_refused_before_it_is_read() {
+        let path =
+            std::env::temp_dir().join(format!("flexteam-huge-cell-{}.toml", std::process::id()));
+        // Sparse: no disk is used for its 17 MiB.
+        let made = std::fs::File::create(&path).and_then(|f| f.set_len(17 * 1024 * 1024));
+        let err = made.map(|()| CellFile::read(&path));
+        let _ = std::fs::remove_file(&path);
+        let msg = err.expect("sparse file").unwrap_err().to_string();
+        assert!(msg.contains("at most 16 MiB"), "{msg}");
     }
 }
