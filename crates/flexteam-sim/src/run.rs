@@ -905,7 +905,12 @@ impl<'c> Sim<'c> {
         match cmd {
             Command::Sense(op) => {
                 let travel = self.move_arm(r, op.camera);
-                let d = travel.saturating_add(ms(self.robots[r].cfg.capture_s));
+                // At least 1 ms, as a wait: with `capture_s = 0` a robot that looked again
+                // where it stood took picture after picture while no time passed, and the
+                // people it waited for never moved (found by the `scenario` fuzz target).
+                let d = travel
+                    .saturating_add(ms(self.robots[r].cfg.capture_s))
+                    .max(1);
                 self.robots[r].activity = Activity::Sensing(op);
                 self.schedule_in(d, Ev::RobotDone { robot: r, token });
             }

@@ -127,3 +127,13 @@ fn a_robot_too_slow_to_count_never_arrives() {
     let report = run_toml("[[robot]]\nid = \"robot-1\"\nspeed = 1e-300\n");
     assert!(!report.completed && report.stalled, "{report:?}");
 }
+
+/// With `capture_s = 0` and one person, a robot that looked again where its camera stood
+/// took picture after picture while no simulated time passed, so the person never moved
+/// and the run never ended (the `scenario` fuzz target found it). A picture now takes at
+/// least 1 ms.
+#[test]
+fn an_instant_camera_still_lets_time_pass() {
+    let report = run_toml("[[robot]]\nid = \"robot-1\"\ncapture_s = 0.0\n[[human]]\nid = \"a\"\n");
+    assert!(report.completed, "{report:?}");
+}
