@@ -253,6 +253,16 @@ fn bad_inputs_exit_non_zero_with_a_message() {
         assert!(err.contains(says), "{err}");
     }
 
+    // A billion people was an allocation of 104 GB and an abort.
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--humans",
+        "1000000000",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not in 0..=10000"), "{err}");
+
     let (code, _, err) = flexteam(&["simulate", "examples/palletizing.xml", "--robots", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("--robots 0 with no --humans"), "{err}");

@@ -200,11 +200,18 @@ impl CellFile {
                         "[virtual] speed = {speed}: give a number from 0.01 (a hundred times slower than real time) to 1000"
                     )));
                 }
+                let humans = v.humans.unwrap_or(1);
+                // As `simulate --humans`: four billion people were an allocation, not a cell.
+                if humans > 10_000 {
+                    return Err(bad(format!(
+                        "[virtual] humans = {humans}: give at most 10000 (or a scenario file)"
+                    )));
+                }
                 let spawn_agents = spawn_or_external("agents", v.agents.as_deref()).map_err(bad)?;
                 let spawn_hardware =
                     spawn_or_external("hardware", v.hardware.as_deref()).map_err(bad)?;
                 Some(VirtualCell {
-                    humans: v.humans.unwrap_or(1),
+                    humans,
                     scenario: v.scenario.map(rel),
                     seed: v.seed.unwrap_or(1),
                     speed,
@@ -289,6 +296,7 @@ mod tests {
             ("[network]\nlisten = [\"127.0.0.1:7447\"]", "tcp/HOST:PORT"),
             ("[virtual]\nspeed = 0", "from 0.01"),
             ("[virtual]\nspeed = 1e-300", "from 0.01"),
+            ("[virtual]\nhumans = 4000000000", "at most 10000"),
             ("[virtual]\nagents = \"maybe\"", "spawn"),
             (
                 "[virtual]\nhardware = \"python\"",
