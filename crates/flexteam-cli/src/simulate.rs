@@ -18,11 +18,10 @@ pub struct SimulateArgs {
     #[arg(long, conflicts_with_all = ["humans", "robots"])]
     scenario: Option<PathBuf>,
     /// Without --scenario: this many simulated humans (human-1, ...), present the whole time (at most 10000).
-    // Bounded: a billion people was an allocation of 104 GB and an abort, not a message.
-    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=10_000))]
+    #[arg(long, default_value_t = 0, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=flexteam_sim::MAX_TEAM_HUMANS as u64))]
     humans: usize,
     /// Without --scenario: this many robots (robot-1, ...; at most 1000).
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=1_000))]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=flexteam_sim::MAX_TEAM_ROBOTS as u64))]
     robots: usize,
     /// How the robot coordinates: `memory` (remembers and forgets, verified dispatches), `paper` (the paper's algorithm) or `oracle` (reads the true state: a lower bound).
     #[arg(long, value_enum, default_value_t = StrategyArg::Memory)]

@@ -14,6 +14,11 @@ pub const DEFAULT_MAX_TIME_S: f64 = 3600.0;
 /// execution.md names), or any robot that keeps looking or waiting, made the simulator
 /// run on for ever; at this limit such a run ends within half a minute.
 pub const MAX_RUN_S: f64 = 1e6;
+/// The largest team a user's count may ask [`Scenario::team`] for (`simulate --humans`,
+/// `--robots`, a cell file's `[virtual] humans`): a billion people was an allocation of
+/// 104 GB and an abort, not a message.
+pub const MAX_TEAM_HUMANS: usize = 10_000;
+pub const MAX_TEAM_ROBOTS: usize = 1_000;
 pub const DEFAULT_SEED: u64 = 1;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -201,17 +206,22 @@ impl Scenario {
         s.validate()?;
         // Only a file's limits: a real-time cell sets them out of reach on purpose, since
         // the wall clock paces it and a person stops it.
-        for (key, v) in [
-            ("stall_after_s", s.stall_after_s),
-            ("max_time_s", s.max_time_s),
-        ] {
+        for (key, v) in s.limits() {
             if v > MAX_RUN_S {
                 return Err(SimError::Scenario(format!(
-                    "`{key}` is {v:e} s; a run can simulate at most 1e6 s (about 11 days): give a smaller limit"
+                    "`{key}` is {v:e} s; a run can simulate at most {MAX_RUN_S:e} s (about 11 days): give a smaller limit"
                 )));
             }
         }
         Ok(s)
+    }
+
+    /// The run's two time limits, by their keys.
+    fn limits(&self) -> [(&'static str, f64); 2] {
+        [
+            ("stall_after_s", self.stall_after_s),
+            ("max_time_s", self.max_time_s),
+        ]
     }
 
     /// Checks the values a file or a caller gave: positive durations and speeds, unique ids.
@@ -219,10 +229,7 @@ impl Scenario {
         let bad = |m: String| Err(SimError::Scenario(m));
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
-        for (key, v) in [
-            ("stall_after_s", self.stall_after_s),
-            ("max_time_s", self.max_time_s),
-        ] {
+        for (key, v) in self.limits() {
             if !positive(v) {
                 return bad(format!(
                     "`{key}` must be a positive number of seconds, not {v}"

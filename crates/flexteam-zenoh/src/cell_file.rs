@@ -201,10 +201,10 @@ impl CellFile {
                     )));
                 }
                 let humans = v.humans.unwrap_or(1);
-                // As `simulate --humans`: four billion people were an allocation, not a cell.
-                if humans > 10_000 {
+                let most = flexteam_sim::MAX_TEAM_HUMANS;
+                if usize::try_from(humans).map_or(true, |h| h > most) {
                     return Err(bad(format!(
-                        "[virtual] humans = {humans}: give at most 10000 (or a scenario file)"
+                        "[virtual] humans = {humans}: give at most {most} (or a scenario file)"
                     )));
                 }
                 let spawn_agents = spawn_or_external("agents", v.agents.as_deref()).map_err(bad)?;
