@@ -144,6 +144,31 @@ export async function centre(page, selector) {
   return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
 }
 
+/**
+ * Waits until every element of `selectors` is on the page and stands still for a few
+ * animation frames. A click on "Fit" only queues the fit (React Flow applies it in a
+ * later render), so a handle measured at once may be where it stood before: a drag
+ * from there starts on the empty pane and pans the view instead of connecting.
+ */
+export async function settled(page, selectors, frames = 3) {
+  await page.waitForFunction(
+    ([sels, want]) => {
+      const boxes = sels.map((s) => document.querySelector(s)?.getBoundingClientRect());
+      if (boxes.some((b) => !b || b.width === 0)) return false;
+      const key = boxes.map((b) => `${b.x},${b.y},${b.width},${b.height}`).join(';');
+      const w = window;
+      if (w.__settledKey === key) w.__settledFrames += 1;
+      else {
+        w.__settledKey = key;
+        w.__settledFrames = 0;
+      }
+      return w.__settledFrames >= want;
+    },
+    [selectors, frames],
+    { polling: 'raf', timeout: 10_000 },
+  );
+}
+
 /** A mouse drag in small steps, so pointer-move handlers see the way. */
 export async function drag(page, from, to, steps = 12) {
   await page.mouse.move(from.x, from.y);

@@ -2,7 +2,7 @@
 //! the UI alone, undo and redo the edge, save it, and `flexteam check` the saved file.
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { assert, byTestId, centre, drag, flexteam, screenshot, session, tableToClient, tempDir, waitValid, assertNoPageErrors } from '../lib.mjs';
+import { assert, byTestId, centre, drag, flexteam, screenshot, session, settled, tableToClient, tempDir, waitValid, assertNoPageErrors } from '../lib.mjs';
 
 const POSITIONS = [
   { x: 0.35, y: -0.25 },
@@ -79,8 +79,11 @@ export default async function buildModel(ctx) {
 
   // The edge: drag from place-1's output handle to place-2's input handle, both in view.
   await page.click(byTestId('fit-view'));
-  const out = await centre(page, `${byTestId('op-node')}[data-op="place-1"] ${byTestId('handle-out')}`);
-  const into = await centre(page, `${byTestId('op-node')}[data-op="place-2"] ${byTestId('handle-in')}`);
+  const outSel = `${byTestId('op-node')}[data-op="place-1"] ${byTestId('handle-out')}`;
+  const intoSel = `${byTestId('op-node')}[data-op="place-2"] ${byTestId('handle-in')}`;
+  await settled(page, [outSel, intoSel]);
+  const out = await centre(page, outSel);
+  const into = await centre(page, intoSel);
   await drag(page, out, into, 20);
   const edge = '[data-testid="rf__edge-edge:place-1->place-2"]';
   await page.waitForSelector(edge, { state: 'attached', timeout: 10_000 });
