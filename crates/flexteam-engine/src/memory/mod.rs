@@ -109,6 +109,19 @@ pub struct MemoryConfig {
     /// `paper` at 3 s); 5 s: makespan x oracle 1.169 -> 1.164 there, palletizing with 1
     /// human 1.162 -> 1.158, with 2 humans 1.184 -> 1.182, near people unchanged.
     pub begun_shown_after_s: f64,
+    /// Near a run's end, when at most this many operations are left that nobody else has
+    /// begun, a verification image also shows where every operation someone else began
+    /// ends, however recently it was begun, when it can after what it must show and the
+    /// places [`MemoryConfig::begun_shown_after_s`] puts in it (see `Memory::view`). The
+    /// run ends when the robot has seen the others' last operations done, and an image
+    /// that shows them with no image more ends it sooner: palletizing with 2 humans, a
+    /// person's lid went on 0.1 s before the robot's own, and the image after it showed
+    /// two pallet places of four when 7 cm further it showed all four, which took another
+    /// image 0.64 s later. Throughout the run, the images off their centre made assembly
+    /// with 1 human slower (3,000 seeds: makespan x oracle 1.150 -> 1.165, median); at
+    /// 2, only the ends of runs change (palletizing with 1 human 1.139 -> 1.135, with 2
+    /// 1.186 -> 1.183, the others unchanged; at 4, assembly's 1.165 again).
+    pub endgame_ops: usize,
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
     pub hand_backoff_s: f64,
@@ -214,6 +227,7 @@ impl Default for MemoryConfig {
             max_probes: 24,
             begun_done_after_s: 20.0,
             begun_shown_after_s: 5.0,
+            endgame_ops: 2,
             hand_backoff_s: 1.0,
             hand_recent_s: 3.0,
             hand_works_within_m: 0.08,
@@ -1173,7 +1187,8 @@ impl Memory {
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
     /// final image of the plan (the verification image must be the one right before the
     /// dispatch). The image also shows as many points of `also` as it can (see
-    /// [`views::widen`]), and keeps clear of `hot` (see [`Memory::clear_of`]).
+    /// [`views::widen`]), then, near the run's end, of where others' begun operations end
+    /// (`Memory::widen_at_the_end`), and keeps clear of `hot` (see [`Memory::clear_of`]).
     fn view(
         &self,
         targets: &[usize],
@@ -1196,6 +1211,7 @@ impl Memory {
         let first = plan.first()?;
         let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();
         let (pose, keep) = views::widen(first.pose, &keep, also, &self.cfg.fov, &self.robot);
+        let (pose, keep) = self.widen_at_the_end(pose, keep);
         // Where the camera goes after this image: the next one, or the grasp.
         let next = match (plan.get(1), last) {
             (Some(v), _) => Some(v.pose),
@@ -1210,6 +1226,26 @@ impl Memory {
         // with 2 humans: near people 0.97 -> 0.92 x paper, makespan 1.24 -> 1.25 x
         // oracle, 400 seeds).
         Some(self.sensor_op(self.clear_of(pose, &keep, hot)))
+    }
+
+    /// `pose` moved, keeping `keep` in view, to also show where the operations someone else
+    /// began end, as many as one image can, once the run is near its end (see
+    /// [`MemoryConfig::endgame_ops`]); `pose` and `keep` themselves before that.
+    fn widen_at_the_end(&self, pose: Point, keep: Vec<Point>) -> (Point, Vec<Point>) {
+        let not_begun = self.progress.remaining().saturating_sub(self.begun.len());
+        if self.begun.is_empty() || not_begun > self.cfg.endgame_ops {
+            return (pose, keep);
+        }
+        let mut ends: Vec<Point> = Vec::new();
+        for &b in &self.begun {
+            for &p in self.post_at[b].iter().flatten() {
+                let q = self.world.point(p);
+                if !ends.contains(&q) {
+                    ends.push(q);
+                }
+            }
+        }
+        views::widen(pose, &keep, &ends, &self.cfg.fov, &self.robot)
     }
 
     /// `pose` slid to shorten the camera's way to `next`, still showing every task

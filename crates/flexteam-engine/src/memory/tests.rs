@@ -710,3 +710,43 @@ fn a_persons_operation_begun_long_ago_is_looked_for_in_the_next_image() {
     );
     assert!(shown(&agent, 10.0).contains(&c), "nor after its 9 s");
 }
+
+const FOUR: &str = r##"<task name="four" format="1">
+  <workcell>
+    <robot id="robot-1" x="0" y="0" reach="0.85"/>
+    <position id="I1" x="0.3" y="-0.45"/><position id="I2" x="0.3" y="-0.3"/>
+    <position id="I3" x="0.3" y="0.3"/><position id="I4" x="0.3" y="0.45"/>
+    <position id="O1" x="0.5" y="0"/><position id="O2" x="0.5" y="0.14"/>
+    <position id="O3" x="0.7" y="-0.3"/><position id="O4" x="0.7" y="0.3"/>
+  </workcell>
+  <object-types><object-type id="part" color="#e0a040" size="0.06"/></object-types>
+  <objects>
+    <object id="p1" type="part" at="I1"/><object id="p2" type="part" at="I2"/>
+    <object id="p3" type="part" at="I3"/><object id="p4" type="part" at="I4"/>
+  </objects>
+  <operations>
+    <operation id="x1" template="pick-and-place" object="p1" from="I1" to="O1"/>
+    <operation id="x2" template="pick-and-place" object="p2" from="I2" to="O2"/>
+    <operation id="x3" template="pick-and-place" object="p3" from="I3" to="O3"/>
+    <operation id="x4" template="pick-and-place" object="p4" from="I4" to="O4"/>
+  </operations>
+</task>"##;
+
+/// Near the end of a run, an image also shows where an operation someone began just now
+/// ends, when it can: seeing it done there ends the run with no image more. Earlier in the
+/// run, the image stays where its own places put it.
+#[test]
+fn near_the_end_an_image_also_shows_where_a_persons_operation_ends() {
+    let mut agent = agent(FOUR, MemoryConfig::default());
+    let point =
+        |agent: &Memory, p: &str| agent.world.point(agent.world.index(p).expect("position"));
+    let (o1, o2) = (point(&agent, "O1"), point(&agent, "O2"));
+    let pose = agent.robot.camera_over(o1);
+    agent.begin(agent.plan.op_index("x2").expect("operation"), 1.0);
+    // Three of four operations nobody has begun: not the end yet.
+    assert_eq!(agent.widen_at_the_end(pose, vec![o1]), (pose, vec![o1]));
+    agent.cfg.endgame_ops = 3;
+    let (moved, shown) = agent.widen_at_the_end(pose, vec![o1]);
+    assert_eq!(shown, vec![o1, o2], "O2, where x2 ends, is not shown");
+    assert!(agent.cfg.fov.covers(moved, o1) && agent.cfg.fov.covers(moved, o2));
+}
