@@ -1163,12 +1163,19 @@ impl Memory {
     /// pallet). Not the runs' ends: the time from the last completion to the end of a run
     /// did not change (200 seeds, palletizing with 1 human: 0.71 s and 0.70 s).
     fn likely_done(&self, now: f64, also: &mut Vec<Point>) {
+        let after = self.cfg.begun_shown_after_s;
+        self.ends_of_begun(|b| self.begun_for(b, after, 1.0, now), also);
+    }
+
+    /// Adds to `out`, once each, where the operations someone else began and `which`
+    /// picks end.
+    fn ends_of_begun(&self, which: impl Fn(usize) -> bool, out: &mut Vec<Point>) {
         for &b in &self.begun {
-            if self.begun_for(b, self.cfg.begun_shown_after_s, 1.0, now) {
+            if which(b) {
                 for &p in self.post_at[b].iter().flatten() {
                     let q = self.world.point(p);
-                    if !also.contains(&q) {
-                        also.push(q);
+                    if !out.contains(&q) {
+                        out.push(q);
                     }
                 }
             }
@@ -1236,15 +1243,9 @@ impl Memory {
         if self.begun.is_empty() || not_begun > self.cfg.endgame_ops {
             return (pose, keep);
         }
+        // However recently begun: every begun one's.
         let mut ends: Vec<Point> = Vec::new();
-        for &b in &self.begun {
-            for &p in self.post_at[b].iter().flatten() {
-                let q = self.world.point(p);
-                if !ends.contains(&q) {
-                    ends.push(q);
-                }
-            }
-        }
+        self.ends_of_begun(|_| true, &mut ends);
         views::widen(pose, &keep, &ends, &self.cfg.fov, &self.robot)
     }
 
