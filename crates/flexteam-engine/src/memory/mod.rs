@@ -122,6 +122,17 @@ pub struct MemoryConfig {
     /// 2, only the ends of runs change (palletizing with 1 human 1.139 -> 1.135, with 2
     /// 1.186 -> 1.183, the others unchanged; at 4, assembly's 1.165 again).
     pub endgame_ops: usize,
+    /// A verification image also shows, last, where the robot's other candidates start
+    /// and where every operation someone else began ends, as many as one image can after
+    /// what [`MemoryConfig::begun_shown_after_s`] and [`MemoryConfig::endgame_ops`] put in
+    /// it, when that makes the camera's way to the image and on from it at most this much
+    /// longer than for the image of its targets alone, metres. Free of that bound, the
+    /// images off their centre made assembly with 1 human slower (3,000 seeds: makespan x
+    /// oracle 1.150 -> 1.165, median); within 0.08 m (10,000 seeds): assembly with 1
+    /// human 1.150 -> 1.144, palletizing with 1 human 1.136 -> 1.128, with 2 humans
+    /// 1.181 -> 1.175, the three other cells with people unchanged. Within 0.02 m almost
+    /// no image widens; 0.06 m to 0.12 m measured the same (1,000 seeds).
+    pub glance_detour_m: f64,
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
     pub hand_backoff_s: f64,
@@ -228,6 +239,7 @@ impl Default for MemoryConfig {
             begun_done_after_s: 20.0,
             begun_shown_after_s: 5.0,
             endgame_ops: 2,
+            glance_detour_m: 0.08,
             hand_backoff_s: 1.0,
             hand_recent_s: 3.0,
             hand_works_within_m: 0.08,
@@ -1191,17 +1203,78 @@ impl Memory {
         self.started_at[op].is_some_and(|t| now - t >= after)
     }
 
+    /// Where the robot's other candidates start and where the operations someone else
+    /// began end, less `targets` and `also`: what a verification image of `op` shows last,
+    /// when it can at little more travel (see [`MemoryConfig::glance_detour_m`]). Only
+    /// those an image of `targets` could show, and nothing while the robot works alone, as
+    /// for [`Memory::fallback`].
+    fn glance(&self, op: usize, s: &Scratch, targets: &[usize], also: &[Point]) -> Vec<Point> {
+        if self.cfg.glance_detour_m <= 0.0 || (!self.others_seen && self.last_completed.is_some()) {
+            return Vec::new();
+        }
+        let fov = &self.cfg.fov;
+        let targets: Vec<Point> = targets.iter().map(|&t| self.world.point(t)).collect();
+        // As in [`views::widen`], within a rounding error: the bundled fixtures are exactly
+        // one window apart.
+        let near = |q: &Point| {
+            targets.iter().any(|t| {
+                (q.x - t.x).abs() <= 2.0 * fov.half_x + 1e-9
+                    && (q.y - t.y).abs() <= 2.0 * fov.half_y + 1e-9
+            })
+        };
+        let mut ends: Vec<Point> = Vec::new();
+        self.ends_of_begun(|_| true, &mut ends);
+        let starts = s.active.iter().chain(&s.unknown).filter(|&&c| c != op);
+        let starts = starts.flat_map(|&c| self.pre_at[c].iter().flatten());
+        let mut out: Vec<Point> = Vec::new();
+        // Near ones only, before the duplicates go: a large task has hundreds of candidates.
+        for q in starts.map(|&p| self.world.point(p)).chain(ends) {
+            if near(&q) && !also.contains(&q) && !out.contains(&q) {
+                out.push(q);
+            }
+        }
+        out
+    }
+
+    /// `pose` (showing `keep`) widened to also show as many points of `glance` as it can
+    /// (see [`views::widen`]), when the camera's way from the arm through the image to
+    /// `next` is then at most [`MemoryConfig::glance_detour_m`] longer than through
+    /// `plain`, the image of its targets alone; `pose` and `keep` themselves otherwise.
+    fn glance_too(
+        &self,
+        plain: Point,
+        (pose, keep): (Point, Vec<Point>),
+        glance: &[Point],
+        next: Option<Point>,
+    ) -> (Point, Vec<Point>) {
+        if glance.is_empty() {
+            return (pose, keep);
+        }
+        let (wider, shown) = views::widen(pose, &keep, glance, &self.cfg.fov, &self.robot);
+        let way = |p: Point| {
+            let q = self.on_the_way(p, next);
+            self.arm.distance(q) + next.map_or(0.0, |n| q.distance(n))
+        };
+        if way(wider) - way(plain) <= self.cfg.glance_detour_m {
+            (wider, shown)
+        } else {
+            (pose, keep)
+        }
+    }
+
     /// The next image of a plan covering `targets`; `last` (if given) is covered by the
     /// final image of the plan (the verification image must be the one right before the
     /// dispatch). The image also shows as many points of `also` as it can (see
     /// [`views::widen`]), then, near the run's end, of where others' begun operations end
-    /// (`Memory::widen_at_the_end`), and keeps clear of `hot` (see [`Memory::clear_of`]).
+    /// (`Memory::widen_at_the_end`), then of `glance` if that costs little travel (see
+    /// [`Memory::glance_too`]), and keeps clear of `hot` (see [`Memory::clear_of`]).
     fn view(
         &self,
         targets: &[usize],
         last: Option<usize>,
         hot: &[Point],
         also: &[Point],
+        glance: &[Point],
     ) -> Option<SensorOp> {
         if targets.is_empty() {
             return None;
@@ -1217,14 +1290,15 @@ impl Memory {
         }
         let first = plan.first()?;
         let keep: Vec<Point> = first.covers.iter().map(|&i| points[i]).collect();
-        let (pose, keep) = views::widen(first.pose, &keep, also, &self.cfg.fov, &self.robot);
-        let (pose, keep) = self.widen_at_the_end(pose, keep);
         // Where the camera goes after this image: the next one, or the grasp.
         let next = match (plan.get(1), last) {
             (Some(v), _) => Some(v.pose),
             (None, Some(g)) => Some(self.world.point(g)),
             (None, None) => None,
         };
+        let (pose, keep) = views::widen(first.pose, &keep, also, &self.cfg.fov, &self.robot);
+        let widened = self.widen_at_the_end(pose, keep);
+        let (pose, keep) = self.glance_too(first.pose, widened, glance, next);
         let pose = self.on_the_way(pose, next);
         let pose = self.clear_way(pose, next);
         // The grasp image too keeps clear of people, though the arm goes to the grasp right
@@ -1614,7 +1688,8 @@ impl Memory {
             self.find_hot(s, now);
             let mut also = self.fallback(o, s, now, &targets);
             self.likely_done(now, &mut also);
-            if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot, &also) {
+            let glance = self.glance(o, s, &targets, &also);
+            if let Some(sense) = self.view(&targets, self.grasp[o], &s.hot, &also, &glance) {
                 return self.sense(sense);
             }
         }

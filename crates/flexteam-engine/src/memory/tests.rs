@@ -44,6 +44,11 @@ struct Run {
     gave_up: Vec<String>,
 }
 
+/// Where the task's position `p` is.
+fn point(agent: &Memory, p: &str) -> Point {
+    agent.world.point(agent.world.index(p).expect("position"))
+}
+
 /// Drives `memory`; `fail` says whether a dispatch of an operation fails (and changes nothing).
 fn drive(
     model: &ValidModel,
@@ -695,8 +700,6 @@ fn a_persons_operation_begun_long_ago_is_looked_for_in_the_next_image() {
         shown(&agent, 1.0 + after - 0.1).is_empty(),
         "looked while the hand was on its way"
     );
-    let point =
-        |agent: &Memory, p: &str| agent.world.point(agent.world.index(p).expect("position"));
     assert_eq!(
         shown(&agent, 1.0 + after),
         vec![point(&agent, "B")],
@@ -738,8 +741,6 @@ const FOUR: &str = r##"<task name="four" format="1">
 #[test]
 fn near_the_end_an_image_also_shows_where_a_persons_operation_ends() {
     let mut agent = agent(FOUR, MemoryConfig::default());
-    let point =
-        |agent: &Memory, p: &str| agent.world.point(agent.world.index(p).expect("position"));
     let (o1, o2) = (point(&agent, "O1"), point(&agent, "O2"));
     let pose = agent.robot.camera_over(o1);
     agent.begin(agent.plan.op_index("x2").expect("operation"), 1.0);
@@ -749,4 +750,26 @@ fn near_the_end_an_image_also_shows_where_a_persons_operation_ends() {
     let (moved, shown) = agent.widen_at_the_end(pose, vec![o1]);
     assert_eq!(shown, vec![o1, o2], "O2, where x2 ends, is not shown");
     assert!(agent.cfg.fov.covers(moved, o1) && agent.cfg.fov.covers(moved, o2));
+}
+
+/// A verification image also shows where another candidate starts when that costs the
+/// camera little more way, and not when it would take it a long way round.
+#[test]
+fn an_image_glances_at_another_candidates_place_only_at_little_more_travel() {
+    let mut agent = agent(FOUR, MemoryConfig::default());
+    let (o1, o2) = (point(&agent, "O1"), point(&agent, "O2"));
+    let plain = agent.robot.camera_over(o1);
+    agent.arm = o1;
+    // O2 lies 0.14 m towards I3: an image showing both is on the way there.
+    let towards = Some(point(&agent, "I3"));
+    let (moved, shown) = agent.glance_too(plain, (plain, vec![o1]), &[o2], towards);
+    assert_eq!(shown, vec![o1, o2], "O2 not shown on the way to I3");
+    assert!(agent.cfg.fov.covers(moved, o1) && agent.cfg.fov.covers(moved, o2));
+    // On the way to I1, on the other side, the same image is 0.1 m out of the way.
+    let away = Some(point(&agent, "I1"));
+    let kept = agent.glance_too(plain, (plain, vec![o1]), &[o2], away);
+    assert_eq!(kept, (plain, vec![o1]), "widened a long way round");
+    agent.cfg.glance_detour_m = 0.2;
+    let (_, shown) = agent.glance_too(plain, (plain, vec![o1]), &[o2], away);
+    assert_eq!(shown, vec![o1, o2], "not widened within 0.2 m more way");
 }
