@@ -130,8 +130,10 @@ pub struct MemoryConfig {
     /// images off their centre made assembly with 1 human slower (3,000 seeds: makespan x
     /// oracle 1.150 -> 1.165, median); within 0.08 m (10,000 seeds): assembly with 1
     /// human 1.150 -> 1.144, palletizing with 1 human 1.136 -> 1.128, with 2 humans
-    /// 1.181 -> 1.175, the three other cells with people unchanged. Within 0.02 m almost
-    /// no image widens; 0.06 m to 0.12 m measured the same (1,000 seeds).
+    /// 1.181 -> 1.175, the three other cells with people unchanged. Over 1,000 seeds,
+    /// 0.06 m to 0.12 m measured the same; within 0.03 m palletizing gained less (1.138
+    /// and 1.179 instead of 1.133 and 1.173, with 1 and 2 humans); within 0.2 m
+    /// assembly's 1.165 came back.
     pub glance_detour_m: f64,
     /// After a hand was seen at a position, do not look there again for this long (it
     /// would show the hand again), seconds.
