@@ -1206,10 +1206,11 @@ impl Memory {
     }
 
     /// Where the robot's other candidates start and where the operations someone else
-    /// began end, less `targets` and `also`: what a verification image of `op` shows last,
-    /// when it can at little more travel (see [`MemoryConfig::glance_detour_m`]). Only
-    /// those an image of `targets` could show, and nothing while the robot works alone, as
-    /// for [`Memory::fallback`].
+    /// began end, less `also`: what a verification image of `op` shows last, when it can
+    /// at little more travel (see [`MemoryConfig::glance_detour_m`]). Only those an image
+    /// of `targets` could show, and nothing while the robot works alone, as for
+    /// [`Memory::fallback`]. `op`'s own targets may be among them: one that the plan's
+    /// next image would show, shown in this one, spares that image.
     fn glance(&self, op: usize, s: &Scratch, targets: &[usize], also: &[Point]) -> Vec<Point> {
         if self.cfg.glance_detour_m <= 0.0 || (!self.others_seen && self.last_completed.is_some()) {
             return Vec::new();
