@@ -452,3 +452,38 @@ fn crlf_does_not_shift_columns() {
         (Some(32), Some(col as u64))
     );
 }
+
+/// Regression: the errors of the journal and of the cell file ended with their cause, and
+/// the binary prints the chain of causes, so the cause came twice ("Is a directory (os
+/// error 21): Is a directory (os error 21)", SQLite's reason after the advice).
+#[test]
+fn an_unusable_journal_or_cell_file_gives_its_reason_once() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let folder = dir.path().to_str().expect("UTF-8 path");
+    let missing = dir.path().join("missing.toml");
+    let missing = missing.to_str().expect("UTF-8 path");
+    let task = root().join("examples/palletizing.xml");
+    let task = task.to_str().expect("UTF-8 path");
+    for (args, reason, advice) in [
+        (
+            vec!["run", task, "--journal", folder],
+            "unable to open database file",
+            "check that its folder exists",
+        ),
+        (
+            vec!["agent", "virtual-cell", "--cell", folder, task],
+            "is a folder",
+            "give the path of a cell file",
+        ),
+        (
+            vec!["agent", "virtual-cell", "--cell", missing, task],
+            "No such file or directory",
+            "missing.toml",
+        ),
+    ] {
+        let (code, _, err) = flexteam(&args);
+        assert_ne!(code, 0, "{args:?}: {err}");
+        assert_eq!(err.matches(reason).count(), 1, "{args:?}: {err}");
+        assert!(err.contains(advice), "{args:?}: {err}");
+    }
+}

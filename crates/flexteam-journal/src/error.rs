@@ -168,14 +168,9 @@ impl fmt::Display for JournalError {
     }
 }
 
-impl std::error::Error for JournalError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            JournalError::Sqlite { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
+// No `source()`: the message already gives SQLite's reason with advice, and the binary
+// prints the chain (`{:#}`), which then repeated the reason after the advice.
+impl std::error::Error for JournalError {}
 
 /// `?` on a rusqlite result inside the journal: the error's journal and action are filled
 /// in by [`JournalError::located`] where the public method knows them.

@@ -17,14 +17,9 @@ impl std::fmt::Display for Error {
     }
 }
 
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::Trace(e) => Some(e),
-            Error::Metrics(_) => None,
-        }
-    }
-}
+// No `source()`: the message already ends with the trace's error, which the binary's
+// chain (`{:#}`) would print twice.
+impl std::error::Error for Error {}
 
 impl From<flexteam_trace::Error> for Error {
     fn from(e: flexteam_trace::Error) -> Self {

@@ -17,6 +17,7 @@ pub enum ZenohError {
     Engine(String),
     /// Nobody answered in time (an agent that never appeared).
     Timeout(String),
+    /// A file could not be read: which one, and the system's reason.
     Io {
         path: String,
         source: std::io::Error,
@@ -37,15 +38,10 @@ impl fmt::Display for ZenohError {
     }
 }
 
-impl std::error::Error for ZenohError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            ZenohError::Protocol(e) => Some(e),
-            ZenohError::Io { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
+// No `source()`: every message already ends with its cause, and the binary prints the
+// chain (`{:#}`), which then said it twice ("Is a directory (os error 21): Is a directory
+// (os error 21)").
+impl std::error::Error for ZenohError {}
 
 impl From<flexteam_protocol::ProtocolError> for ZenohError {
     fn from(e: flexteam_protocol::ProtocolError) -> Self {
