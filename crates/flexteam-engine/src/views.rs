@@ -48,6 +48,13 @@ impl Fov {
     pub fn covers(&self, pose: Point, p: Point) -> bool {
         (p.x - pose.x).abs() <= self.half_x + 1e-9 && (p.y - pose.y).abs() <= self.half_y + 1e-9
     }
+
+    /// Whether one image can show both `a` and `b`, within a rounding error: the bundled
+    /// fixtures are exactly one window apart.
+    pub fn fit_together(&self, a: Point, b: Point) -> bool {
+        (a.x - b.x).abs() <= 2.0 * self.half_x + 1e-9
+            && (a.y - b.y).abs() <= 2.0 * self.half_y + 1e-9
+    }
 }
 
 /// One planned image: where the camera goes and which targets it judges.
@@ -747,6 +754,18 @@ mod tests {
         let pose = shy_anywhere(Point::new(0.55, 0.0), &keep, &hand);
         assert!(keep.iter().all(|&k| fov.covers(pose, k)), "{pose:?}");
         assert!(pose.distance(hand[0]) >= 0.17 - 1e-9, "{pose:?}");
+    }
+
+    #[test]
+    fn positions_exactly_one_window_apart_fit_together_and_no_further() {
+        let fov = Fov::default();
+        // Exactly the window's 0.24 m x 0.16 m apart as a model writes them, though
+        // 0.34 - 0.1 and 0.11 + 0.05 come out a hair larger in floating point.
+        let a = Point::new(0.1, -0.05);
+        let b = Point::new(0.34, 0.11);
+        assert!(fov.fit_together(a, b) && fov.fit_together(b, a));
+        assert!(!fov.fit_together(a, Point::new(b.x + 0.001, 0.2)));
+        assert!(!fov.fit_together(a, Point::new(0.1, b.y + 0.001)));
     }
 
     #[test]

@@ -1097,6 +1097,13 @@ impl Memory {
         f64::from(others) / f64::from(others + mine + 1)
     }
 
+    /// Whether the robot works alone, as far as it can tell: it has completed something and
+    /// seen nothing done by anyone else. Until something is done it cannot tell: the first
+    /// operation is the one most often lost.
+    fn alone(&self) -> bool {
+        !self.others_seen && self.last_completed.is_some()
+    }
+
     /// Whether `op` succeeds the operation completed last (the paper's branch bias).
     fn after_last_completed(&self, op: usize) -> bool {
         self.last_completed
@@ -1121,9 +1128,8 @@ impl Memory {
     /// 0.97, for no shorter makespan).
     fn fallback(&self, op: usize, s: &mut Scratch, now: f64, targets: &[usize]) -> Vec<Point> {
         // Alone, there is nobody to lose `op` to, and a widened image costs travel (0
-        // humans, 20 seeds: assembly 1.33 -> 1.38 x oracle). Until something is done the
-        // robot cannot tell it is alone: the first operation is the one most often lost.
-        if !self.others_seen && self.last_completed.is_some() {
+        // humans, 20 seeds: assembly 1.33 -> 1.38 x oracle).
+        if self.alone() {
             return Vec::new();
         }
         let w = &self.cfg.weights;
@@ -1133,11 +1139,9 @@ impl Memory {
             **o != op
                 && self.pre_at[**o].iter().flatten().any(|&p| {
                     let q = self.world.point(p);
-                    targets.iter().any(|&t| {
-                        let t = self.world.point(t);
-                        (q.x - t.x).abs() <= 2.0 * fov.half_x
-                            && (q.y - t.y).abs() <= 2.0 * fov.half_y
-                    })
+                    targets
+                        .iter()
+                        .any(|&t| fov.fit_together(q, self.world.point(t)))
                 })
         };
         // Bounded as in the choice itself: scoring every candidate's nearest-activity
@@ -1212,19 +1216,12 @@ impl Memory {
     /// [`Memory::fallback`]. `op`'s own targets may be among them: one that the plan's
     /// next image would show, shown in this one, spares that image.
     fn glance(&self, op: usize, s: &Scratch, targets: &[usize], also: &[Point]) -> Vec<Point> {
-        if self.cfg.glance_detour_m <= 0.0 || (!self.others_seen && self.last_completed.is_some()) {
+        if self.cfg.glance_detour_m <= 0.0 || self.alone() {
             return Vec::new();
         }
         let fov = &self.cfg.fov;
         let targets: Vec<Point> = targets.iter().map(|&t| self.world.point(t)).collect();
-        // As in [`views::widen`], within a rounding error: the bundled fixtures are exactly
-        // one window apart.
-        let near = |q: &Point| {
-            targets.iter().any(|t| {
-                (q.x - t.x).abs() <= 2.0 * fov.half_x + 1e-9
-                    && (q.y - t.y).abs() <= 2.0 * fov.half_y + 1e-9
-            })
-        };
+        let near = |q: &Point| targets.iter().any(|&t| fov.fit_together(*q, t));
         let mut ends: Vec<Point> = Vec::new();
         self.ends_of_begun(|_| true, &mut ends);
         let starts = s.active.iter().chain(&s.unknown).filter(|&&c| c != op);
