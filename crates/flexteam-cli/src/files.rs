@@ -10,6 +10,10 @@ pub const MAX_MODEL_BYTES: u64 = 256 * 1024 * 1024;
 /// was read whole.
 pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 
+/// The same for a run's trace, which grows with the run: a 10,000-operation run writes
+/// tens of MiB, a cell's day hundreds.
+pub const MAX_TRACE_BYTES: u64 = 1024 * 1024 * 1024;
+
 /// Reads a model as UTF-8 text, with a message that says what to do when it can't.
 pub fn read_model(path: &Path) -> Result<String> {
     read_text(path, "a task model", MAX_MODEL_BYTES)
@@ -18,6 +22,11 @@ pub fn read_model(path: &Path) -> Result<String> {
 /// Reads a scenario file as [`read_model`] reads a model.
 pub fn read_scenario(path: &Path) -> Result<String> {
     read_text(path, "a scenario", MAX_SCENARIO_BYTES)
+}
+
+/// Reads a run's trace as [`read_model`] reads a model.
+pub fn read_trace(path: &Path) -> Result<String> {
+    read_text(path, "a trace", MAX_TRACE_BYTES)
 }
 
 fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {

@@ -5,7 +5,7 @@
 //! while its preconditions held, and that a run reported complete reached the goal.
 
 use crate::{INVALID, files, load_model, stdout};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use flexteam_model::Registry;
 use std::path::PathBuf;
 
@@ -27,8 +27,7 @@ pub fn run(args: ReplayArgs, registry: &Registry) -> Result<u8> {
     let Some((_, _, model)) = load_model(&args.task, registry)? else {
         return Ok(INVALID);
     };
-    let trace = std::fs::read_to_string(&args.trace)
-        .with_context(|| format!("cannot read the trace {}", args.trace.display()))?;
+    let trace = files::read_trace(&args.trace)?;
     let options = flexteam_trace::Options {
         registry: Some(registry),
         reported: flexteam_trace::Reported::default(),

@@ -136,6 +136,29 @@ fn replay_reports_a_tampered_trace_with_its_line() {
     assert!(out.contains("line "), "the violation names its line: {out}");
 }
 
+/// Regression: a folder or a binary file given as the trace got only the system's words
+/// ("Is a directory (os error 21)", "stream did not contain valid UTF-8").
+#[test]
+fn replay_of_a_folder_or_a_binary_file_says_what_to_give() {
+    let dir = tmp();
+    let binary = dir.path().join("t.jsonl");
+    std::fs::write(&binary, b"{\"t\":0.0,\xff}").expect("write");
+    for (trace, says) in [
+        (
+            dir.path().to_path_buf(),
+            "is a folder; give the path of a trace file",
+        ),
+        (
+            binary,
+            "not UTF-8 text (invalid byte at offset 9); save it as UTF-8",
+        ),
+    ] {
+        let (code, out, err) = flexteam(&["replay", "examples/palletizing.xml", &s(&trace)]);
+        assert_eq!(code, 2, "{out}{err}");
+        assert!(err.contains(says), "{err}");
+    }
+}
+
 #[test]
 fn report_images_and_trace_are_written_and_never_clobbered() {
     let dir = tmp();
