@@ -32,6 +32,31 @@ const CHAIN: &str = r##"<task name="chain" format="1">
   <precedence><edge from="a" to="s"/><edge from="s" to="b"/></precedence>
 </task>"##;
 
+/// What a camera with perfect perception sees at `positions` in `world`.
+pub(crate) fn perfect_sight(
+    world: &World,
+    model: &ValidModel,
+    positions: &[String],
+) -> Vec<(String, Observation)> {
+    positions
+        .iter()
+        .map(|p| {
+            let obs = match world.top(p) {
+                None => Observation::Empty,
+                Some(o) => Observation::Object {
+                    object_type: model
+                        .task
+                        .object(o)
+                        .map(|x| x.object_type.clone())
+                        .unwrap_or_default(),
+                    stamped: world.is_stamped(o),
+                },
+            };
+            (p.clone(), obs)
+        })
+        .collect()
+}
+
 /// What one fake run did.
 #[derive(Debug, Default)]
 struct Run {
@@ -85,24 +110,7 @@ fn drive(
                 run.senses += 1;
                 run.sensed.extend(s.positions.iter().cloned());
                 run.trail.push(Trail::Image(s.positions.clone()));
-                let seen = s
-                    .positions
-                    .iter()
-                    .map(|p| {
-                        let obs = match world.top(p) {
-                            None => Observation::Empty,
-                            Some(o) => Observation::Object {
-                                object_type: model
-                                    .task
-                                    .object(o)
-                                    .map(|x| x.object_type.clone())
-                                    .unwrap_or_default(),
-                                stamped: world.is_stamped(o),
-                            },
-                        };
-                        (p.clone(), obs)
-                    })
-                    .collect();
+                let seen = perfect_sight(&world, model, &s.positions);
                 Feedback::Seen { t, seen }
             }
             Command::Execute { op } => {

@@ -1,6 +1,7 @@
 //! Unit tests of `memory` against a tiny fake world: perfect perception of the asked positions, instant operations.
 
 use super::*;
+use crate::tests::perfect_sight;
 use flexteam_model::world::World;
 use flexteam_model::{Registry, ValidModel};
 
@@ -85,24 +86,7 @@ fn drive(
             Command::Sense(s) => {
                 run.images += 1;
                 last_was_image = true;
-                let seen = s
-                    .positions
-                    .iter()
-                    .map(|p| {
-                        let obs = match world.top(p) {
-                            None => Observation::Empty,
-                            Some(o) => Observation::Object {
-                                object_type: model
-                                    .task
-                                    .object(o)
-                                    .map(|x| x.object_type.clone())
-                                    .unwrap_or_default(),
-                                stamped: world.is_stamped(o),
-                            },
-                        };
-                        (p.clone(), obs)
-                    })
-                    .collect();
+                let seen = perfect_sight(&world, model, &s.positions);
                 Feedback::Seen { t, seen }
             }
             Command::Execute { op } => {
