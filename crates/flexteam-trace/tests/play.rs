@@ -1,5 +1,6 @@
 //! Traces made by "playing" random valid models in a random topological order pass the
-//! checker; mutations of them (two events swapped, a pick dropped, an object changed) fail.
+//! checker; mutations of them (two events swapped, a pick dropped, an object changed, the
+//! file cut short) fail.
 
 use flexteam_model::Task;
 use flexteam_model::generate::{RandomOptions, random};
@@ -257,6 +258,27 @@ proptest! {
         let report = check(&task, &conditions, &text(&events));
         prop_assert!(!report.is_ok(), "changing the object of line {} went unnoticed", i + 1);
         prop_assert!(report.violations.iter().any(|v| v.line == i + 1), "{report}");
+    }
+
+    #[test]
+    fn a_trace_cut_short_fails_at_a_line_it_has(seed in any::<u64>(), order_seed in any::<u64>(), at in any::<usize>()) {
+        let (task, conditions) = model(seed);
+        let full = text(&play(&task, &conditions, &mut SplitMix(order_seed)));
+        let end = full.trim_end().len();
+        prop_assume!(end > 0);
+        // Anywhere before the last character, on a character boundary: a copy broken off
+        // mid-line or between lines.
+        let mut cut = at % end;
+        while !full.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        let short = &full[..cut];
+        let report = check(&task, &conditions, short);
+        prop_assert!(!report.is_ok(), "cut after byte {} of {} went unnoticed", cut, full.len());
+        let lines = short.lines().count().max(1);
+        for v in &report.violations {
+            prop_assert!(v.line <= lines, "line {} of {}: {}", v.line, lines, v);
+        }
     }
 }
 
