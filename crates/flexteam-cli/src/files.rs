@@ -10,8 +10,8 @@ pub const MAX_MODEL_BYTES: u64 = 256 * 1024 * 1024;
 /// was read whole.
 pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 
-/// The same for a run's trace, which grows with the run: a 10,000-operation run writes
-/// tens of MiB, a cell's day hundreds.
+/// The same for a run's trace, which grows with the run: an hour of a 10,000-operation
+/// palletizing run with 2 humans writes about 1 MB, so this holds weeks of a cell's work.
 pub const MAX_TRACE_BYTES: u64 = 1024 * 1024 * 1024;
 
 /// Reads a model as UTF-8 text, with a message that says what to do when it can't.
