@@ -28,7 +28,12 @@ pub struct CellArg {
 impl CellArg {
     pub fn read(&self) -> Result<CellFile> {
         Ok(match &self.cell {
-            Some(p) => CellFile::read(p)?,
+            // Paths inside a cell file are relative to its folder.
+            Some(p) => CellFile::parse(
+                &crate::files::read_cell(p)?,
+                &p.display().to_string(),
+                p.parent().unwrap_or(Path::new(".")),
+            )?,
             None => CellFile::default_cell()?,
         })
     }

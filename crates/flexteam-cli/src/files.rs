@@ -9,6 +9,8 @@ pub const MAX_MODEL_BYTES: u64 = 256 * 1024 * 1024;
 /// The same for a scenario file, which lists a team in a few hundred bytes: a 400 MiB one
 /// was read whole.
 pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
+/// The same for a cell file (TOML), a page of settings.
+pub const MAX_CELL_BYTES: u64 = 16 * 1024 * 1024;
 
 /// The same for a run's trace, which grows with the run: an hour of a 10,000-operation
 /// palletizing run with 2 humans writes about 1 MB, so this holds weeks of a cell's work.
@@ -27,6 +29,11 @@ pub fn read_scenario(path: &Path) -> Result<String> {
 /// Reads a run's trace as [`read_model`] reads a model.
 pub fn read_trace(path: &Path) -> Result<String> {
     read_text(path, "a trace", MAX_TRACE_BYTES)
+}
+
+/// Reads a cell file as [`read_model`] reads a model.
+pub fn read_cell(path: &Path) -> Result<String> {
+    read_text(path, "a cell", MAX_CELL_BYTES)
 }
 
 fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {

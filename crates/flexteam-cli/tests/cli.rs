@@ -464,6 +464,15 @@ fn an_unusable_journal_or_cell_file_gives_its_reason_once() {
     let missing = missing.to_str().expect("UTF-8 path");
     let task = root().join("examples/palletizing.xml");
     let task = task.to_str().expect("UTF-8 path");
+    let binary = dir.path().join("binary.toml");
+    std::fs::write(&binary, b"name = \"a\"\n\xff\xfe").expect("write");
+    let binary = binary.to_str().expect("UTF-8 path");
+    // Sparse: no disk is used for its 17 MiB.
+    let huge = dir.path().join("huge.toml");
+    std::fs::File::create(&huge)
+        .and_then(|f| f.set_len(17 * 1024 * 1024))
+        .expect("sparse file");
+    let huge = huge.to_str().expect("UTF-8 path");
     for (args, reason, advice) in [
         (
             vec!["run", task, "--journal", folder],
@@ -479,6 +488,16 @@ fn an_unusable_journal_or_cell_file_gives_its_reason_once() {
             vec!["agent", "virtual-cell", "--cell", missing, task],
             "No such file or directory",
             "missing.toml",
+        ),
+        (
+            vec!["agent", "virtual-cell", "--cell", binary, task],
+            "invalid byte at offset 11",
+            "save it as UTF-8",
+        ),
+        (
+            vec!["agent", "virtual-cell", "--cell", huge, task],
+            "larger than the 16 MiB a cell may have",
+            "is it the right file?",
         ),
     ] {
         let (code, _, err) = flexteam(&args);

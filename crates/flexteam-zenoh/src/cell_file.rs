@@ -7,8 +7,6 @@ use std::path::{Path, PathBuf};
 
 /// The bundled default cell: one robot, one simulated person, everything on loopback.
 pub const DEFAULT_CELL: &str = include_str!("default-cell.toml");
-/// The largest cell file [`CellFile::read`] reads.
-pub const MAX_CELL_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// A cell as the agents need it.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,43 +117,8 @@ impl CellFile {
         CellFile::parse(DEFAULT_CELL, "<bundled default cell>", Path::new("."))
     }
 
-    /// Reads a cell file; paths inside it are relative to its folder.
-    pub fn read(path: &Path) -> Result<CellFile, ZenohError> {
-        let file = path.display().to_string();
-        let io = |source| ZenohError::Io {
-            path: file.clone(),
-            source,
-        };
-        let bad = |message: String| ZenohError::Cell {
-            file: file.clone(),
-            message,
-        };
-        let meta = std::fs::metadata(path).map_err(io)?;
-        if meta.is_dir() {
-            return Err(bad(
-                "this is a folder; give the path of a cell file (TOML)".to_string()
-            ));
-        }
-        // A cell file is a page of settings: a mistaken argument (a disk image) is refused
-        // before it is read whole.
-        if meta.len() > MAX_CELL_FILE_BYTES {
-            return Err(bad(format!(
-                "the file is {} MiB; a cell file may have at most {} MiB: is it the right file?",
-                meta.len() / (1024 * 1024),
-                MAX_CELL_FILE_BYTES / (1024 * 1024)
-            )));
-        }
-        let bytes = std::fs::read(path).map_err(io)?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            bad(format!(
-                "not UTF-8 text (invalid byte at offset {}); save it as UTF-8",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        CellFile::parse(&text, &file, dir)
-    }
-
+    /// Parses a cell file's text. `source` names it in messages; relative paths inside it
+    /// are taken from `dir`, the file's folder. Reading the file is the binary's work.
     pub fn parse(text: &str, source: &str, dir: &Path) -> Result<CellFile, ZenohError> {
         let bad = |message: String| ZenohError::Cell {
             file: source.to_string(),
@@ -325,34 +288,5 @@ mod tests {
             assert!(msg.starts_with("cell file cell.toml: "), "{msg}");
             assert!(msg.contains(says), "{text:?}: {msg}");
         }
-    }
-
-    #[test]
-    fn a_huge_file_is_refused_before_it_is_read() {
-        let path =
-            std::env::temp_dir().join(format!("flexteam-huge-cell-{}.toml", std::process::id()));
-        // Sparse: no disk is used for its 17 MiB.
-        let made = std::fs::File::create(&path).and_then(|f| f.set_len(17 * 1024 * 1024));
-        let err = made.map(|()| CellFile::read(&path));
-        let _ = std::fs::remove_file(&path);
-        let msg = err.expect("sparse file").unwrap_err().to_string();
-        assert!(msg.contains("at most 16 MiB"), "{msg}");
-    }
-
-    #[test]
-    fn a_folder_or_a_binary_file_given_as_the_cell_says_what_to_give() {
-        let dir = std::env::temp_dir().join(format!("flexteam-cell-dir-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp folder");
-        let binary = dir.join("cell.toml");
-        std::fs::write(&binary, b"name = \"a\"\n\xff\xfe").expect("write");
-        let folder = CellFile::read(&dir).unwrap_err().to_string();
-        let not_text = CellFile::read(&binary).unwrap_err().to_string();
-        let _ = std::fs::remove_dir_all(&dir);
-        assert!(
-            folder.contains("is a folder; give the path of a cell file"),
-            "{folder}"
-        );
-        assert!(not_text.contains("invalid byte at offset 11"), "{not_text}");
-        assert!(not_text.contains("save it as UTF-8"), "{not_text}");
     }
 }

@@ -17,11 +17,6 @@ pub enum ZenohError {
     Engine(String),
     /// Nobody answered in time (an agent that never appeared).
     Timeout(String),
-    /// A file could not be read: which one, and the system's reason.
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
 }
 
 impl fmt::Display for ZenohError {
@@ -33,7 +28,6 @@ impl fmt::Display for ZenohError {
             ZenohError::Protocol(e) => write!(f, "{e}"),
             ZenohError::Engine(m) => write!(f, "{m}"),
             ZenohError::Timeout(m) => write!(f, "{m}"),
-            ZenohError::Io { path, source } => write!(f, "{path}: {source}"),
         }
     }
 }

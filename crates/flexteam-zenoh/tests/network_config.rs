@@ -7,6 +7,13 @@ fn examples() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/cells")
 }
 
+/// A shipped cell file, read as the binary reads one: paths inside it from its folder.
+fn shipped(name: &str) -> CellFile {
+    let path = examples().join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+    CellFile::parse(&text, name, &examples()).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
 /// A configuration entry as JSON (Zenoh answers with its JSON text).
 fn get(config: &zenoh::Config, key: &str) -> serde_json::Value {
     let text = config
@@ -74,7 +81,7 @@ fn the_shipped_secure_zenoh_file_is_accepted_with_tls_and_access_control() {
 
 #[test]
 fn the_secure_cell_listens_on_tls_over_its_zenoh_file() {
-    let cell = CellFile::read(&examples().join("secure.toml")).expect("secure.toml");
+    let cell = shipped("secure.toml");
     assert_eq!(cell.name, "secure");
     for hub in [true, false] {
         let config = bus::config(&cell.network, hub).expect("a configuration");
@@ -92,7 +99,7 @@ fn the_secure_cell_listens_on_tls_over_its_zenoh_file() {
 
 #[test]
 fn the_documented_virtual_cell_is_the_bundled_default() {
-    let mut documented = CellFile::read(&examples().join("virtual.toml")).expect("virtual.toml");
+    let mut documented = shipped("virtual.toml");
     let default = CellFile::default_cell().expect("the bundled cell");
     documented.source = default.source.clone();
     assert_eq!(documented, default);
