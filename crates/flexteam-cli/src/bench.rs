@@ -510,8 +510,7 @@ fn load_graphs(dir: &Path, registry: &Registry) -> Result<Vec<Loaded>> {
             .to_string_lossy()
             .replace('\\', "/");
         let format = format_of(&path).context("a data file without a known extension")?;
-        let data =
-            std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let data = crate::import::read_data(&path)?;
         let options = ImportOptions {
             name: path
                 .file_stem()

@@ -36,7 +36,9 @@ pub fn read_cell(path: &Path) -> Result<String> {
     read_text(path, "a cell", MAX_CELL_BYTES)
 }
 
-fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
+/// Reads a file of a format that is not always UTF-8 (a published graph, whose free text
+/// may be Latin-1) as bytes, with [`read_model`]'s checks of a folder and of its size.
+pub fn read_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>> {
     let meta = std::fs::metadata(path)
         .with_context(|| format!("cannot read {}: check the path", path.display()))?;
     if meta.is_dir() {
@@ -47,25 +49,23 @@ fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
     }
     if meta.len() > max_bytes {
         bail!(
-            "{} is {} MiB, larger than the {} MiB {what} may have; is it the right file?",
+            "{} is {} MiB, larger than the {} MiB {what} file may have; is it the right file?",
             path.display(),
             meta.len() / (1024 * 1024),
             max_bytes / (1024 * 1024)
         );
     }
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
+    let bytes = read_bytes(path, what, max_bytes)?;
+    flexteam_studio::workspace::decode_text(bytes).map_err(|offset| {
         anyhow::anyhow!(
-            "{} is not UTF-8 text (invalid byte at offset {}); save it as UTF-8",
-            path.display(),
-            e.utf8_error().valid_up_to()
+            "{} is not UTF-8 text (invalid byte at offset {offset}); save it as UTF-8",
+            path.display()
         )
-    })?;
-    // A UTF-8 byte order mark is legal but would shift every column by one.
-    Ok(text
-        .strip_prefix('\u{feff}')
-        .map(str::to_string)
-        .unwrap_or(text))
+    })
 }
 
 /// Writes `contents` to `path` atomically: a temporary file in the same folder, synced,

@@ -5,7 +5,7 @@
 //! know yet: `--no-durations` leaves them out).
 
 use crate::{INVALID, files, render, stderr, stdout};
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use flexteam_import::{Format, ImportOptions, hints};
 use flexteam_model::Registry;
 use std::path::{Path, PathBuf};
@@ -121,24 +121,9 @@ pub fn run(args: ImportArgs, registry: &Registry) -> Result<u8> {
     Ok(0)
 }
 
-/// The file as bytes: the formats are not always UTF-8 (free text in Latin-1).
-fn read_data(path: &Path) -> Result<Vec<u8>> {
-    let meta = std::fs::metadata(path)
-        .with_context(|| format!("cannot read {}: check the path", path.display()))?;
-    if meta.is_dir() {
-        bail!(
-            "{} is a folder; give the path of a data file",
-            path.display()
-        );
-    }
-    if meta.len() > files::MAX_MODEL_BYTES {
-        bail!(
-            "{} is {} MiB, more than a precedence graph file has; is it the right file?",
-            path.display(),
-            meta.len() / (1024 * 1024)
-        );
-    }
-    std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))
+/// A data file to import, as bytes: the formats are not always UTF-8.
+pub(crate) fn read_data(path: &Path) -> Result<Vec<u8>> {
+    files::read_bytes(path, "a data", files::MAX_MODEL_BYTES)
 }
 
 #[cfg(test)]

@@ -496,7 +496,7 @@ fn an_unusable_journal_or_cell_file_gives_its_reason_once() {
         ),
         (
             vec!["agent", "virtual-cell", "--cell", huge, task],
-            "larger than the 16 MiB a cell may have",
+            "larger than the 16 MiB a cell file may have",
             "is it the right file?",
         ),
     ] {

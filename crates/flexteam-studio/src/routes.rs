@@ -427,7 +427,7 @@ fn reload_source(
                     "this run has no task file to read again: choose a model of the workspace (`file`)",
                 )
             })?;
-            let text = std::fs::read_to_string(&path).map_err(|e| ApiError::io(&run.task, &e))?;
+            let text = crate::workspace::read_text(&path, &run.task)?;
             // The name the run was started under, as `flexteam control reload` would give it.
             (run.task.clone(), text)
         }

@@ -197,27 +197,7 @@ impl Workspace {
                 file.rel
             )));
         }
-        let meta = std::fs::metadata(&file.path).map_err(|e| ApiError::io(&file.rel, &e))?;
-        if meta.len() > MAX_FILE_BYTES {
-            return Err(ApiError::too_large(format!(
-                "`{}` is {} MiB; the studio opens files up to {} MiB",
-                file.rel,
-                meta.len() / (1024 * 1024),
-                MAX_FILE_BYTES / (1024 * 1024)
-            )));
-        }
-        let bytes = std::fs::read(&file.path).map_err(|e| ApiError::io(&file.rel, &e))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            ApiError::bad_request(format!(
-                "`{}` is not UTF-8 text (invalid byte at offset {}); save it as UTF-8",
-                file.rel,
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
-        Ok(text
-            .strip_prefix('\u{feff}')
-            .map(str::to_string)
-            .unwrap_or(text))
+        read_text(&file.path, &file.rel)
     }
 
     /// Creates a file that must not exist yet.
@@ -415,6 +395,42 @@ fn sync_dir(dir: Option<&Path>) {
     {
         let _ = f.sync_all();
     }
+}
+
+/// Reads a text file the studio opens, named `shown` in messages: at most
+/// [`MAX_FILE_BYTES`], UTF-8, without its byte order mark. A workspace file and the task
+/// file a live run was started with are read alike.
+pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
+    let meta = std::fs::metadata(path).map_err(|e| ApiError::io(shown, &e))?;
+    if meta.is_dir() {
+        return Err(ApiError::bad_request(format!(
+            "`{shown}` is a folder; choose a file"
+        )));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(ApiError::too_large(format!(
+            "`{shown}` is {} MiB; the studio opens files up to {} MiB",
+            meta.len() / (1024 * 1024),
+            MAX_FILE_BYTES / (1024 * 1024)
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| ApiError::io(shown, &e))?;
+    decode_text(bytes).map_err(|offset| {
+        ApiError::bad_request(format!(
+            "`{shown}` is not UTF-8 text (invalid byte at offset {offset}); save it as UTF-8"
+        ))
+    })
+}
+
+/// A file's bytes as text, or the offset of the first byte that is not UTF-8. A UTF-8 byte
+/// order mark is legal but would shift every column by one, so it is dropped. The CLI
+/// decodes its inputs with this too.
+pub fn decode_text(bytes: Vec<u8>) -> Result<String, usize> {
+    let text = String::from_utf8(bytes).map_err(|e| e.utf8_error().valid_up_to())?;
+    Ok(text
+        .strip_prefix('\u{feff}')
+        .map(str::to_string)
+        .unwrap_or(text))
 }
 
 #[cfg(test)]

@@ -170,6 +170,19 @@ async fn without_a_file_reload_reads_the_runs_own_task_file_again() {
     std::fs::write(&path, "<task").expect("write");
     let got = control(&app, feed.id(), json!({ "command": "reload" })).await;
     assert_error(&got, StatusCode::UNPROCESSABLE_ENTITY, "invalid_model");
+    // Regression: the run's task file was read whole, whatever its size, and a Latin-1
+    // one got the system's "stream did not contain valid UTF-8". It is read as a
+    // workspace file is.
+    std::fs::write(&path, b"<task name=\"caf\xe9\"/>").expect("write");
+    let got = control(&app, feed.id(), json!({ "command": "reload" })).await;
+    assert_error(&got, StatusCode::BAD_REQUEST, "bad_request");
+    let message = got.1["error"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("invalid byte at offset 15"), "{message}");
+    std::fs::File::create(&path)
+        .and_then(|f| f.set_len(flexteam_studio::workspace::MAX_FILE_BYTES + 1))
+        .expect("a sparse file");
+    let got = control(&app, feed.id(), json!({ "command": "reload" })).await;
+    assert_eq!(got.0, StatusCode::PAYLOAD_TOO_LARGE, "{}", got.1);
     assert_eq!(rx.try_recv(), Err(TryRecvError::Empty));
 }
 

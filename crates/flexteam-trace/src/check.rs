@@ -811,7 +811,7 @@ impl<'t> Checker<'t> {
             return;
         };
         match World::goal(self.task, &self.effects, &order) {
-            Err(e) => self.report(line, Kind::Model, e),
+            Err(e) => self.report(line, Kind::Model, e.message),
             Ok(goal) => {
                 let diffs = self.world.differences(&goal);
                 if !diffs.is_empty() {

@@ -5,6 +5,7 @@
 //! simulator it judges. Objects and positions are indexed once, so a replay of a
 //! 10,000-operation trace costs a few hash look-ups per event.
 
+use crate::Error;
 use flexteam_model::Task;
 use flexteam_model::model::Condition;
 use flexteam_model::template::{Effect, Mark};
@@ -26,6 +27,8 @@ pub struct World<'t> {
 }
 
 /// Why a world change was impossible; the message says what the world held instead.
+/// These are what a recorded run can show (a violation to report, at its line), not
+/// failures of the checker, hence not an error type.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Problem {
     UnknownObject,
@@ -80,7 +83,7 @@ impl<'t> World<'t> {
         task: &'t Task,
         effects: &[Vec<Effect<'_>>],
         order: &[usize],
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         const MODEL: &str = "(model)";
         let mut w = World::initial(task);
         for &i in order {
@@ -92,10 +95,13 @@ impl<'t> World<'t> {
                     Effect::Process { at, mark, .. } => w.process(at, mark).map(|_| ()),
                 };
                 done.map_err(|p| {
-                    format!(
-                        "the model's own goal cannot be computed: operation {op} on {}: {}",
-                        e.object(),
-                        p.describe()
+                    Error::new(
+                        0,
+                        format!(
+                            "the model's own goal cannot be computed: operation {op} on {}: {}",
+                            e.object(),
+                            p.describe()
+                        ),
                     )
                 })?;
             }

@@ -6,8 +6,8 @@ use crate::cell_file::Network;
 use crate::task::LoadedTask;
 use flexteam_perception as perception;
 use flexteam_protocol::{
-    Control, ControlCommand, ImageHeader, Message, Observation, Perceived, SeenAt, VERSION,
-    keys::Keys,
+    Control, ControlCommand, ImageHeader, Message, Observation, Perceived, ProtocolError, SeenAt,
+    VERSION, keys::Keys,
 };
 use std::sync::Arc;
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -84,18 +84,23 @@ pub fn perceive(
     h: &ImageHeader,
     pixels: Vec<u8>,
     hands_at_work: bool,
-) -> Result<Perceived, String> {
+) -> Result<Perceived, ZenohError> {
+    let malformed = |message: String| ProtocolError::Malformed {
+        kind: "image",
+        message,
+    };
     let want = (h.width as usize) * (h.height as usize) * 3;
     if pixels.len() != want {
-        return Err(format!(
+        return Err(malformed(format!(
             "{} bytes of pixels for a {}×{} RGB8 image ({want} expected)",
             pixels.len(),
             h.width,
             h.height
-        ));
+        ))
+        .into());
     }
     let image = image::RgbImage::from_raw(h.width, h.height, pixels)
-        .ok_or_else(|| "the pixels do not make an image".to_string())?;
+        .ok_or_else(|| malformed("the pixels do not make an image".to_string()))?;
     let queries: Vec<perception::Query> = h
         .positions
         .iter()
@@ -151,6 +156,37 @@ mod tests {
   <operations><operation id="m" template="pick-and-place" object="p" from="a" to="b"/></operations>
 </task>"##;
 
+    /// The header of a `w`×`h` image over `a` of [`ONE`].
+    fn header(w: u32, h: u32) -> ImageHeader {
+        ImageHeader {
+            v: VERSION,
+            session: "s".into(),
+            seq: 1,
+            robot: "r1".into(),
+            t: 1.0,
+            camera: XY { x: 0.4, y: 0.0 },
+            width: w,
+            height: h,
+            positions: vec![PositionRef {
+                id: "a".into(),
+                x: 0.4,
+                y: 0.0,
+            }],
+        }
+    }
+
+    /// An image whose pixels do not fill its header's size is a malformed message, said
+    /// as one (it was a bare string, outside the crate's error type).
+    #[test]
+    fn pixels_short_of_the_header_size_are_a_malformed_image() {
+        let task = LoadedTask::from_xml("one.xml", ONE).unwrap();
+        let err = perceive(&task, &header(4, 2), vec![0; 23], true).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "malformed image message: 23 bytes of pixels for a 4×2 RGB8 image (24 expected)"
+        );
+    }
+
     /// What perception reports at `a`, under the camera, with a skin-coloured hand over it.
     fn hand_over_a(hands_at_work: bool) -> Observation {
         let task = LoadedTask::from_xml("one.xml", ONE).unwrap();
@@ -166,21 +202,7 @@ mod tests {
                 });
             }
         }
-        let header = ImageHeader {
-            v: VERSION,
-            session: "s".into(),
-            seq: 1,
-            robot: "r1".into(),
-            t: 1.0,
-            camera: XY { x: 0.4, y: 0.0 },
-            width: w,
-            height: h,
-            positions: vec![PositionRef {
-                id: "a".into(),
-                x: 0.4,
-                y: 0.0,
-            }],
-        };
+        let header = header(w, h);
         let p = perceive(&task, &header, pixels, hands_at_work).unwrap();
         p.seen[0].observation.clone()
     }
