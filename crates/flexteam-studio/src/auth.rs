@@ -37,8 +37,10 @@ fn authorize(token: Option<&str>, request: &Request) -> Result<Option<HeaderValu
     let bearer = headers
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.strip_prefix("Bearer "))
-        .map(str::trim);
+        // The scheme's name is case-insensitive (RFC 9110, 11.1).
+        .and_then(|v| v.split_once(' '))
+        .filter(|(scheme, _)| scheme.eq_ignore_ascii_case("bearer"))
+        .map(|(_, b)| b.trim());
     if bearer.is_some_and(|b| same(b, token)) {
         return Ok(None);
     }
@@ -110,7 +112,8 @@ fn loopback_only(headers: &HeaderMap) -> Result<(), ApiError> {
     let origin = headers.get(header::ORIGIN).and_then(|v| v.to_str().ok());
     if let Some(o) = origin {
         let authority = o.split_once("://").map_or(o, |(_, rest)| rest);
-        if o != "null" && !is_loopback(authority) {
+        // An opaque origin (`null`: a sandboxed frame, a data: page) may come from any site.
+        if o == "null" || !is_loopback(authority) {
             return Err(ApiError::unauthorized(format!(
                 "a page from `{o}` may not use this studio; open it at the URL `flexteam studio` printed"
             )));

@@ -59,6 +59,16 @@ impl ApiError {
             std::io::ErrorKind::PermissionDenied => {
                 ApiError::internal(format!("`{what}`: permission denied"))
             }
+            // A name the file system refuses is the request's fault, not the server's (a
+            // 300-character name was a 500).
+            std::io::ErrorKind::InvalidFilename => ApiError::bad_request(format!(
+                "`{what}`: the file system refuses this name (too long, or a part of it is); choose a shorter one"
+            )),
+            std::io::ErrorKind::NotADirectory | std::io::ErrorKind::IsADirectory => {
+                ApiError::bad_request(format!(
+                    "`{what}`: a part of this path is a file, or the path is a folder"
+                ))
+            }
             _ => ApiError::internal(format!("`{what}`: {e}")),
         }
     }

@@ -302,6 +302,17 @@ async fn new_models_are_created_once_from_a_starter() {
         StatusCode::BAD_REQUEST,
         "bad_request",
     );
+    // Regression: a name the file system refuses was a server error (500).
+    let long = format!("{}.xml", "n".repeat(300));
+    let got = f.post("/api/files", json!({ "path": long })).await;
+    assert_error(&got, StatusCode::BAD_REQUEST, "bad_request");
+    assert!(
+        got.1["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("choose a shorter one")),
+        "{}",
+        got.1
+    );
 }
 
 #[tokio::test]

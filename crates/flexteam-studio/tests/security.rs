@@ -48,15 +48,18 @@ async fn with_a_token_every_request_needs_it() {
 #[tokio::test]
 async fn the_token_is_accepted_as_bearer_query_or_the_cookie_the_query_sets() {
     let f = Fixture::with_token(Some("s3cret-token"));
-    let bearer = send(
-        &f.app,
-        get("/api/workspace")
-            .header(header::AUTHORIZATION, "Bearer s3cret-token")
-            .body(Body::empty())
-            .expect("request"),
-    )
-    .await;
-    assert_eq!(bearer.0, StatusCode::OK, "{}", bearer.1);
+    // The scheme's name in any case, as HTTP has it (a lowercase `bearer` was refused).
+    for scheme in ["Bearer", "bearer", "BEARER"] {
+        let bearer = send(
+            &f.app,
+            get("/api/workspace")
+                .header(header::AUTHORIZATION, format!("{scheme} s3cret-token"))
+                .body(Body::empty())
+                .expect("request"),
+        )
+        .await;
+        assert_eq!(bearer.0, StatusCode::OK, "{scheme}: {}", bearer.1);
+    }
 
     let response = tower::ServiceExt::oneshot(
         f.app.clone(),
@@ -137,6 +140,19 @@ async fn without_a_token_only_loopback_hosts_and_origins_are_answered() {
     .await;
     assert_error(&cross_site, StatusCode::UNAUTHORIZED, "unauthorized");
     assert!(!f.root().join("x.xml").exists());
+    // Regression: `Origin: null` was let through. Sandboxed frames and data: pages of any
+    // site send it, and a WebSocket is not held back by CORS, so any page could watch a
+    // live run.
+    let opaque = send(
+        &f.app,
+        get("/api/live")
+            .header(header::HOST, "127.0.0.1:7878")
+            .header(header::ORIGIN, "null")
+            .body(Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_error(&opaque, StatusCode::UNAUTHORIZED, "unauthorized");
     let same_site = send(
         &f.app,
         get("/api/workspace")
