@@ -109,8 +109,29 @@ pub(crate) fn session_id(robot: &str) -> String {
     )
 }
 
+/// The cell file's `strategy`, with the file named when it is not one a run can use.
+pub(crate) fn cell_strategy(cell: &CellFile) -> Result<Strategy> {
+    strategy(&cell.strategy).with_context(|| format!("cell file {}", cell.source))
+}
+
+/// Refuses a robot the cell file does not name: nothing would ever answer it (an agent of
+/// robot `r9` in a cell of `robot-1` waited forever without a word).
+pub(crate) fn in_cell(cell: &CellFile, robot: &str) -> Result<()> {
+    flexteam_protocol::keys::check_name("robot", robot)?;
+    if !cell.robots.iter().any(|r| r == robot) {
+        bail!(
+            "robot `{robot}` is not in the cell ({}: {}); add it to the cell file's `robots`, or name one of those",
+            cell.source,
+            cell.robots.join(", ")
+        );
+    }
+    Ok(())
+}
+
 pub(crate) fn strategy(name: &str) -> Result<Strategy> {
-    let s: Strategy = name.parse()?;
+    let Ok(s) = name.parse::<Strategy>() else {
+        bail!("unknown strategy `{name}`: a run uses `memory` (the default) or `paper`");
+    };
     if s.needs_truth() {
         bail!("strategy `{name}` needs the simulator's true state; a run uses `memory` or `paper`");
     }
@@ -124,7 +145,8 @@ pub(crate) fn scenario(cell: &CellFile) -> Result<Scenario> {
     )?;
     let mut s = match &v.scenario {
         Some(p) => {
-            let text = crate::files::read_scenario(p)?;
+            let text = crate::files::read_scenario(p)
+                .with_context(|| format!("the scenario that cell file {} names", cell.source))?;
             Scenario::from_toml(&text).with_context(|| format!("scenario {}", p.display()))?
         }
         None => Scenario::team(v.humans as usize, 0),
@@ -208,7 +230,7 @@ pub fn run(args: AgentArgs) -> Result<u8> {
                 );
             }
             let cell = cell.read()?;
-            flexteam_protocol::keys::check_name("robot", &robot)?;
+            in_cell(&cell, &robot)?;
             hardware_bridge::run(
                 &cell.network,
                 Keys::new(&cell.name)?,
@@ -238,12 +260,15 @@ pub fn run(args: AgentArgs) -> Result<u8> {
             cell,
         } => {
             let cell = cell.read()?;
-            flexteam_protocol::keys::check_name("robot", &robot)?;
+            in_cell(&cell, &robot)?;
             let task = Arc::new(load_task(&task)?);
             let spec = coordinator::CoordinatorSpec {
                 session: session_id(&robot),
                 robot,
-                strategy: strategy(s.as_deref().unwrap_or(&cell.strategy))?,
+                strategy: match s.as_deref() {
+                    Some(name) => strategy(name)?,
+                    None => cell_strategy(&cell)?,
+                },
                 network: cell.network.clone(),
                 keys: Keys::new(&cell.name)?,
                 hub: false,

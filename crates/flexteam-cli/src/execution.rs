@@ -7,14 +7,14 @@
 //! perception agent as child processes of its own binary, unless they are running
 //! already (a resumed run finds them alive).
 
-use crate::agent::{CellArg, load_task, session_id, strategy};
+use crate::agent::{CellArg, load_task, session_id};
 use crate::{stderr, stdout, studio};
 use anyhow::{Context, Result, bail};
 use flexteam_journal::{Journal, NewRun, OpState, RunStatus};
 use flexteam_protocol::{EventKind, Message, RunEvent, keys::Keys};
 use flexteam_zenoh::bus::{Bus, Inbound};
 use flexteam_zenoh::coordinator::{self, CoordinatorSpec, Ending};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command};
 use std::sync::Arc;
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -152,21 +152,52 @@ pub fn run(args: RunArgs) -> Result<u8> {
     let cell = args.cell.read()?;
     let keys = Keys::new(&cell.name)?;
     let task = Arc::new(load_task(&args.task)?);
-    let strategy = strategy(&cell.strategy)?;
+    let strategy = crate::agent::cell_strategy(&cell)?;
     let robots: Vec<String> = if args.robots.is_empty() {
         cell.robots.clone()
     } else {
         for r in &args.robots {
-            if !cell.robots.contains(r) {
-                bail!(
-                    "robot `{r}` is not in the cell ({}: {})",
-                    cell.source,
-                    cell.robots.join(", ")
-                );
-            }
+            crate::agent::in_cell(&cell, r)?;
         }
         args.robots.clone()
     };
+    // Everything the agents this run starts would refuse, refused here, before the journal
+    // records a run: a refusal in an agent left the run waiting for it.
+    let spawns = cell.virtual_cell.as_ref().is_some_and(|v| v.spawn_agents);
+    if spawns {
+        crate::agent::scenario(&cell)?;
+    }
+    if let Some(t) = &args.trace {
+        if !spawns {
+            bail!("--trace records a virtual cell this run starts; this cell starts none");
+        }
+        let inputs: Vec<&Path> = std::iter::once(args.task.as_path())
+            .chain(args.cell.cell.as_deref())
+            .collect();
+        crate::files::distinct_outputs(&inputs, &[("--trace", t)])?;
+        crate::files::check_new(t, args.force)?;
+    }
+    let monitor = crate::run_monitor::Monitor::start(
+        args.monitor.as_deref(),
+        args.token.as_deref(),
+        &task,
+        &args.task,
+        &cell.robots,
+    )?;
+    // The cell's network before the journal: a run that cannot open the hub (another run
+    // of the cell holds its port) must not be journaled as one that never finished.
+    flexteam_zenoh::bus::config(&cell.network, true)?;
+    let (hub_tx, hub_rx) = mpsc::channel();
+    let mut hub = Bus::open(&cell.network, true, keys.clone(), hub_tx).with_context(|| {
+        format!(
+            "cannot open the cell's hub on {}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file",
+            cell.network.listen.join(", "),
+            cell.name
+        )
+    })?;
+    hub.subscribe(&keys.all_events(), "event")?;
+    hub.subscribe(&keys.virtual_trace(), "trace")?;
+    hub.subscribe(&keys.control(), "control")?;
     let jpath = journal_path(&args, &cell)?;
     let mut journal = Journal::open(&jpath)?;
     let run_id = if args.resume {
@@ -219,18 +250,6 @@ pub fn run(args: RunArgs) -> Result<u8> {
         id
     };
 
-    let (hub_tx, hub_rx) = mpsc::channel();
-    let mut hub = Bus::open(&cell.network, true, keys.clone(), hub_tx).with_context(|| {
-        format!(
-            "cannot open the cell's hub on {}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file",
-            cell.network.listen.join(", "),
-            cell.name
-        )
-    })?;
-    hub.subscribe(&keys.all_events(), "event")?;
-    hub.subscribe(&keys.virtual_trace(), "trace")?;
-    hub.subscribe(&keys.control(), "control")?;
-
     let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
@@ -252,13 +271,6 @@ pub fn run(args: RunArgs) -> Result<u8> {
     }
     drop(ev_tx);
 
-    let monitor = crate::run_monitor::Monitor::start(
-        args.monitor.as_deref(),
-        args.token.as_deref(),
-        &task,
-        &args.task,
-        &cell.robots,
-    )?;
     let record = |journal: &mut Journal, e: &RunEvent| -> Result<()> {
         journal.record(
             run_id,
@@ -275,11 +287,25 @@ pub fn run(args: RunArgs) -> Result<u8> {
         Ok(())
     };
     let mut local_done = false;
+    let mut agent_failed: Option<String> = None;
     while !local_done {
         match ev_rx.recv_timeout(Duration::from_millis(20)) {
             Ok(e) => record(&mut journal, &e)?,
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => local_done = true,
+        }
+        // An agent this run started that ends by itself with an error (its message is on
+        // the terminal above) can never answer: the run stops instead of waiting for it.
+        if agent_failed.is_none()
+            && let Some(why) = failed_child(&mut children)
+        {
+            stderr(&format!("flexteam run: {why}; stopping the run\n"));
+            let stop = flexteam_protocol::Control {
+                v: flexteam_protocol::VERSION,
+                command: flexteam_protocol::ControlCommand::Stop,
+            };
+            let _ = hub.publish(&keys.control(), &stop);
+            agent_failed = Some(why);
         }
         // The monitor's buttons, published as `flexteam control` publishes them.
         while let Some(command) = monitor.command() {
@@ -337,7 +363,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
             Err(e) => failed = Some(e),
         }
     }
-    let status = if failed.is_some() {
+    let status = if failed.is_some() || agent_failed.is_some() {
         RunStatus::Failed
     } else if stopped {
         RunStatus::Stopped
@@ -362,6 +388,9 @@ pub fn run(args: RunArgs) -> Result<u8> {
     if let Some(e) = failed {
         return Err(e.into());
     }
+    if let Some(why) = agent_failed {
+        bail!("run {run_id} failed: {why}");
+    }
     stderr(&format!(
         "flexteam run: run {run_id} {}\n",
         match status {
@@ -380,7 +409,7 @@ fn spawn_agents(
     hub: &Bus,
     keys: &Keys,
     robots: &[String],
-) -> Result<Vec<Child>> {
+) -> Result<Vec<(String, Child)>> {
     let Some(v) = &cell.virtual_cell else {
         return Ok(Vec::new());
     };
@@ -392,8 +421,21 @@ fn spawn_agents(
     if let Some(p) = &args.cell.cell {
         cell_arg = vec!["--cell".to_string(), p.display().to_string()];
     }
-    let alive =
-        |key: &str| -> Result<bool> { Ok(!hub.alive(key, Duration::from_millis(500))?.is_empty()) };
+    // A resumed run's agents may still be alive, reconnecting to this new hub within a
+    // second or so (`bus::config`'s retry); a new run looks only briefly.
+    let patience = Duration::from_millis(if args.resume { 3000 } else { 500 });
+    let alive = |key: &str| -> Result<bool> {
+        let until = Instant::now() + patience;
+        loop {
+            if !hub.alive(key, Duration::from_millis(300))?.is_empty() {
+                return Ok(true);
+            }
+            if Instant::now() >= until {
+                return Ok(false);
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    };
     let task = args.task.display().to_string();
     let mut children = Vec::new();
     let mut spawn = |what: &str, argv: Vec<String>| -> Result<()> {
@@ -401,7 +443,7 @@ fn spawn_agents(
             .args(&argv)
             .spawn()
             .with_context(|| format!("cannot start the {what}"))?;
-        children.push(child);
+        children.push((what.to_string(), child));
         Ok(())
     };
     if !alive(&keys.alive("cell", "virtual"))? {
@@ -438,15 +480,27 @@ fn spawn_agents(
     Ok(children)
 }
 
+/// The first agent this run started that has ended with an error, said as a reason.
+fn failed_child(children: &mut [(String, Child)]) -> Option<String> {
+    children
+        .iter_mut()
+        .find_map(|(what, c)| match c.try_wait() {
+            Ok(Some(status)) if !status.success() => Some(format!(
+                "the {what} it started ended by itself ({status}); any message of its own is above"
+            )),
+            _ => None,
+        })
+}
+
 /// Tells the agents the run is over, and waits for the ones this run started.
-fn stop_agents(hub: &Bus, keys: &Keys, children: &mut [Child]) {
+fn stop_agents(hub: &Bus, keys: &Keys, children: &mut [(String, Child)]) {
     let stop = flexteam_protocol::Control {
         v: flexteam_protocol::VERSION,
         command: flexteam_protocol::ControlCommand::Stop,
     };
     let _ = hub.publish(&keys.control(), &stop);
     let until = Instant::now() + Duration::from_secs(5);
-    for c in children.iter_mut() {
+    for (_, c) in children.iter_mut() {
         loop {
             match c.try_wait() {
                 Ok(Some(_)) => break,

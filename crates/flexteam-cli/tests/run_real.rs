@@ -418,6 +418,10 @@ fn stop_ends_the_run_and_the_journal_records_it() {
     let mut agents = cell.agents();
     let mut run = cell.run(&[]);
     run.wait_for("dispatched");
+    // A second run of the busy cell is refused, and (a regression) no longer journaled as
+    // a run that never finished, which the next run offered to resume.
+    let mut second = cell.run(&[]);
+    assert_eq!(second.exit(), 2);
     control(&cell, &["stop"]);
     run.wait_for("stopped by the operator");
     assert_eq!(run.exit(), 0);
@@ -426,9 +430,58 @@ fn stop_ends_the_run_and_the_journal_records_it() {
     }
     let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
     let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(
         runs[0].status,
         flexteam_journal::RunStatus::Stopped,
         "{runs:?}"
     );
+}
+
+/// Regression: a run killed with `kill -9` leaves the agents it started running; resumed,
+/// it looked for them for half a second only, while they were still reconnecting, and
+/// started a second set, whose virtual cell wrote a second simulation into the journal.
+#[test]
+fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
+    let cell = Cell::new(17617, &["r1"], 1, 10.0);
+    let text = std::fs::read_to_string(cell.file("cell.toml")).unwrap();
+    std::fs::write(
+        cell.file("cell.toml"),
+        text.replace("agents = \"external\"", "agents = \"spawn\""),
+    )
+    .unwrap();
+    let trace = cell.file("trace.jsonl");
+    let mut run = cell.run(&["--trace", &trace]);
+    run.wait_for("dispatched");
+    run.kill9();
+    // Long enough for the agents' reconnection attempts to back off (Zenoh's own reach 4 s).
+    std::thread::sleep(Duration::from_secs(5));
+    let mut resumed = cell.run(&["--resume"]);
+    resumed.wait_for("finished: every operation is done");
+    assert_eq!(resumed.exit(), 0);
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!((runs.len(), runs[0].resumes), (1, 1), "{runs:?}");
+    let journaled = j.trace(runs[0].id).unwrap();
+    let starts = journaled
+        .iter()
+        .filter(|l| l.contains("\"kind\":\"start\""))
+        .count();
+    assert_eq!(starts, 1, "{}", journaled.join("\n"));
+    // The run's end stops the agents; the first virtual cell then ends its trace, which
+    // holds the whole run, each operation done once.
+    let until = Instant::now() + DEADLINE;
+    let text = loop {
+        let text = std::fs::read_to_string(&trace).unwrap_or_default();
+        if text
+            .lines()
+            .last()
+            .is_some_and(|l| l.contains("\"kind\":\"end\""))
+        {
+            break text;
+        }
+        assert!(Instant::now() < until, "the trace never ended:\n{text}");
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert_done_once(&text);
 }

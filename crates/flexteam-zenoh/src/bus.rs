@@ -39,9 +39,12 @@ pub enum Inbound {
 /// the hub and every agent, each listening where it should.
 pub fn config(network: &Network, hub: bool) -> Result<zenoh::Config, ZenohError> {
     let mut c = match &network.zenoh_config {
-        Some(path) => zenoh::Config::from_file(path).map_err(|e| ZenohError::Cell {
-            file: path.display().to_string(),
-            message: format!("not a valid Zenoh configuration: {e}"),
+        Some(path) => zenoh::Config::from_file(path).map_err(|e| {
+            ZenohError::Zenoh(format!(
+                "the cell file's zenoh_config {}: not a valid Zenoh configuration (JSON5): {}",
+                path.display(),
+                without_source_location(&e.to_string())
+            ))
         })?,
         None => zenoh::Config::default(),
     };
@@ -73,6 +76,14 @@ pub fn config(network: &Network, hub: bool) -> Result<zenoh::Config, ZenohError>
     set(&mut c, "connect/endpoints", &json_list(&connect))?;
     // Keep trying to reach the hub: agents may start before it.
     set(&mut c, "connect/timeout_ms", "{ router: -1, peer: -1 }")?;
+    // And try again within a second of losing it (Zenoh backs off to 4 s): a resumed run
+    // looks for the agents of the run it continues, and must find them before it would
+    // start a second set.
+    set(
+        &mut c,
+        "connect/retry",
+        "{ period_init_ms: 500, period_max_ms: 1000, period_increase_factor: 2 }",
+    )?;
     set(
         &mut c,
         "connect/exit_on_failure",
@@ -90,6 +101,15 @@ pub fn config(network: &Network, hub: bool) -> Result<zenoh::Config, ZenohError>
     // Whatever the file says, these agents speak the protocol on their own keys only.
     set(&mut c, "adminspace/enabled", "false")?;
     Ok(c)
+}
+
+/// Zenoh's error text ends with where in its own source it was raised (`... at
+/// /root/.cargo/registry/src/.../zenoh-config-1.10.2/src/lib.rs:1504`): no use to a user.
+fn without_source_location(text: &str) -> &str {
+    match text.rfind(" at ") {
+        Some(i) if text[i..].contains(".rs:") => text[..i].trim_end(),
+        _ => text,
+    }
 }
 
 fn json_list(items: &[String]) -> String {

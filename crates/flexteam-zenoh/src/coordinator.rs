@@ -422,7 +422,7 @@ impl Agent {
                 self.emit(EventKind::Failed {
                     op: String::new(),
                     reason: format!(
-                        "waiting for {}: start `flexteam agent hardware --robot {}` and `flexteam agent perception` on this cell",
+                        "waiting for {}: start `flexteam agent hardware --robot {} --virtual-cell` (a virtual cell's; a real robot's is your own program) and `flexteam agent perception TASK` on this cell",
                         if self.hardware_up { "a perception agent" } else { "the hardware agent" },
                         self.spec.robot
                     ),

@@ -104,3 +104,24 @@ fn the_documented_virtual_cell_is_the_bundled_default() {
     documented.source = default.source.clone();
     assert_eq!(documented, default);
 }
+
+/// Regression: a bad Zenoh configuration file was called a "cell file", and its message
+/// ended with where in Zenoh's own source the error was raised.
+#[test]
+fn a_bad_zenoh_configuration_is_named_as_one_without_zenohs_source_location() {
+    let dir = std::env::temp_dir().join(format!("flexteam-zenoh-config-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp folder");
+    std::fs::write(dir.join("z.json5"), "this is not JSON5").expect("write");
+    let cell = CellFile::parse("[network]\nzenoh_config = \"z.json5\"\n", "cell.toml", &dir)
+        .expect("a cell");
+    let err = bus::config(&cell.network, true)
+        .map(|_| ())
+        .expect_err("refused");
+    let _ = std::fs::remove_dir_all(&dir);
+    let err = err.to_string();
+    assert!(
+        err.contains("the cell file's zenoh_config") && err.contains("z.json5"),
+        "{err}"
+    );
+    assert!(!err.contains(".rs:"), "{err}");
+}
