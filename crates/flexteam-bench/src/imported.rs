@@ -123,24 +123,7 @@ fn human_nominal(effects: &[flexteam_sim::cell::OwnedEffect]) -> f64 {
         .sum()
 }
 
-/// A scenario's stall and time limits (seconds) fitted to a graph's time scale. The
-/// defaults (no completion for 120 s is a stall, stop at 3600 s) suit operations of a few
-/// seconds; published task times run to thousands of time units, read as seconds, and
-/// under the defaults every run would "stall" inside its first operation. So a stall is
-/// no completion for 120 s plus three times the longest operation (the humans' spread
-/// and a busy team included), and the limit is 3600 s plus three times the total work (a
-/// single agent doing everything, three times over).
-pub fn limits(durations: &[f64], stall_after_s: f64, max_time_s: f64) -> (f64, f64) {
-    let finite = || {
-        durations
-            .iter()
-            .copied()
-            .filter(|d| d.is_finite() && *d > 0.0)
-    };
-    let longest = finite().fold(0.0, f64::max);
-    let total: f64 = finite().sum();
-    (stall_after_s + 3.0 * longest, max_time_s + 3.0 * total)
-}
+pub use flexteam_sim::scenario::limits;
 
 /// The yardsticks of a graph for K agents.
 #[derive(Debug, Clone, PartialEq)]
@@ -314,12 +297,6 @@ mod tests {
         // A strategy without runs has no figures rather than made-up ones.
         let o = &row.results[2];
         assert_eq!((o.runs, o.makespan, o.vs_lower_bound), (0, None, None));
-    }
-
-    #[test]
-    fn limits_grow_with_the_time_scale() {
-        assert_eq!(limits(&[], 120.0, 3600.0), (120.0, 3600.0));
-        assert_eq!(limits(&[2.0, 1000.0, 8.0], 120.0, 3600.0), (3120.0, 6630.0));
     }
 
     #[test]

@@ -58,12 +58,12 @@ pub struct BenchArgs {
     /// Instead of the tables: `memory` on generated tasks of these numbers of operations
     /// (comma-separated, e.g. 1000,10000,100000), for time, peak memory and time per
     /// coordination step. --markdown writes docs/scale.md's table.
-    #[arg(long, value_name = "LIST", value_parser = scale::parse_sizes, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds"])]
+    #[arg(long, value_name = "LIST", value_parser = scale::parse_sizes, conflicts_with_all = ["tasks", "strategies", "report", "imported", "benchmarks", "imported_seeds"])]
     scale: Option<scale::Sizes>,
     /// Instead of the tables: the coordination round trip and claim over Zenoh on loopback
     /// with these numbers of robots (comma-separated, e.g. 1,2,4,8), and the overhead as a
     /// share of robot time. --markdown writes the table to a file.
-    #[arg(long, value_name = "LIST", value_parser = crate::zenoh_bench::parse_robots, conflicts_with_all = ["tasks", "report", "imported", "benchmarks", "imported_seeds", "scale"])]
+    #[arg(long, value_name = "LIST", value_parser = crate::zenoh_bench::parse_robots, conflicts_with_all = ["tasks", "strategies", "report", "imported", "benchmarks", "imported_seeds", "scale"])]
     zenoh: Option<crate::zenoh_bench::RobotCounts>,
     /// One size of --scale, run in a process of its own (internal).
     #[arg(long, value_name = "N", hide = true)]

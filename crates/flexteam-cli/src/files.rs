@@ -1,6 +1,7 @@
 //! Reading models and writing results without ever leaving a half-written or clobbered file.
 
 use anyhow::{Context, Result, bail};
+use std::io::Read;
 use std::path::Path;
 
 /// Larger files are refused before reading: no task model comes near this, and it keeps
@@ -55,7 +56,20 @@ pub fn read_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>> {
             max_bytes / (1024 * 1024)
         );
     }
-    std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))
+    // A device or a pipe has no length to check (`/dev/zero` was read until memory ran
+    // out), and a file can grow while it is read: read at most one byte past the limit.
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(max_bytes + 1).read_to_end(&mut bytes))
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    if bytes.len() as u64 > max_bytes {
+        bail!(
+            "{} goes on past the {} MiB {what} file may have; is it the right file?",
+            path.display(),
+            max_bytes / (1024 * 1024)
+        );
+    }
+    Ok(bytes)
 }
 
 fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
@@ -70,26 +84,126 @@ fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
 
 /// Writes `contents` to `path` atomically: a temporary file in the same folder, synced,
 /// then renamed over the target, so a crash leaves either the old file or the new one.
-/// The studio's saves are written by the same function.
+/// The studio's saves are written by the same function. A link is written through (the
+/// file it names gets the text, and the link stays); a read-only file, a device, a pipe
+/// or a folder is refused, since renaming over it would replace it.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    flexteam_studio::workspace::write_atomic(path, contents)
+    let target = output_target(path)?;
+    if let Some(meta) = &target.existing
+        && meta.permissions().readonly()
+    {
+        bail!(
+            "{} is read-only; make it writable first, or write the result elsewhere",
+            path.display()
+        );
+    }
+    flexteam_studio::workspace::write_atomic(&target.path, contents)
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Writes a new output file, refusing to replace an existing one unless `force`.
 pub fn write_new(path: &Path, contents: &[u8], force: bool) -> Result<()> {
-    if !force && path.exists() {
+    check_new(path, force)?;
+    write_atomic(path, contents)
+}
+
+/// Refuses an output name that is taken (a file, or a link, even to nothing) unless
+/// `force`, and one that no file could be written to; checked before a long run starts.
+pub fn check_new(path: &Path, force: bool) -> Result<()> {
+    if output_target(path)?.existing.is_some() && !force {
         bail!(
             "{} already exists; choose another name, or add --force to replace it",
             path.display()
         );
     }
-    write_atomic(path, contents)
+    Ok(())
+}
+
+/// Where an output named `path` goes: the path itself, or the file a link names.
+struct Target {
+    path: std::path::PathBuf,
+    /// The file there now, if any; always a regular file.
+    existing: Option<std::fs::Metadata>,
+}
+
+fn output_target(path: &Path) -> Result<Target> {
+    let link = std::fs::symlink_metadata(path).ok();
+    let resolved = match &link {
+        Some(m) if m.file_type().is_symlink() => {
+            let to = std::fs::read_link(path).unwrap_or_default();
+            std::fs::canonicalize(path).map_err(|_| {
+                anyhow::anyhow!(
+                    "{} is a link to {}, which does not exist; give the name of the file itself",
+                    path.display(),
+                    to.display()
+                )
+            })?
+        }
+        _ => path.to_path_buf(),
+    };
+    let existing = std::fs::metadata(&resolved).ok();
+    if let Some(meta) = &existing
+        && !meta.is_file()
+    {
+        bail!(
+            "{} is {}, not a file; give the name of a file to write",
+            path.display(),
+            if meta.is_dir() {
+                "a folder"
+            } else {
+                "a device or a pipe"
+            }
+        );
+    }
+    Ok(Target {
+        path: resolved,
+        existing,
+    })
+}
+
+/// Refuses outputs that would replace one of the command's inputs, or each other: with
+/// `--force`, `simulate task.xml --trace task.xml` replaced the model by its trace, and
+/// `--trace run.out --report run.out` wrote the trace, then failed on the report.
+pub fn distinct_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<()> {
+    let key = |p: &Path| -> Option<std::path::PathBuf> {
+        if let Ok(c) = std::fs::canonicalize(p) {
+            return Some(c);
+        }
+        // Not there yet: its folder's real path and its name.
+        let dir = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        Some(std::fs::canonicalize(dir).ok()?.join(p.file_name()?))
+    };
+    let inputs: Vec<_> = inputs.iter().filter_map(|p| Some((key(p)?, *p))).collect();
+    let mut seen: Vec<(std::path::PathBuf, &str)> = Vec::new();
+    for (flag, path) in outputs {
+        let Some(k) = key(path) else { continue };
+        if let Some((_, input)) = inputs.iter().find(|(i, _)| *i == k) {
+            bail!(
+                "{flag} {} would replace {}, which this command reads; choose another name",
+                path.display(),
+                input.display()
+            );
+        }
+        if let Some((_, other)) = seen.iter().find(|(o, _)| *o == k) {
+            bail!(
+                "{other} and {flag} name the same file ({}); give each its own",
+                path.display()
+            );
+        }
+        seen.push((k, flag));
+    }
+    Ok(())
 }
 
 /// Opens a new file for writing as it goes (a trace written line by line while a run
 /// lasts), refusing to replace an existing one unless `force`.
 pub fn create_output(path: &Path, force: bool) -> Result<std::fs::File> {
+    check_new(path, force)?;
+    let target = output_target(path)?;
+    let path = target.path.as_path();
     let mut options = std::fs::OpenOptions::new();
     options.write(true);
     if force {

@@ -91,6 +91,16 @@ fn model_text(args: &ImportArgs, registry: &Registry) -> Result<Result<String, u
     if args.no_durations {
         return Ok(Ok(plain));
     }
+    // Regression: `--time-unit-s 1e308` wrote `robot-duration-s="inf"`, a model that
+    // `check` then refused, under "wrote".
+    if let Some(longest) = durations.iter().flatten().copied().reduce(f64::max)
+        && !longest.is_finite()
+    {
+        bail!(
+            "{name}: at --time-unit-s {:e} its longest task takes longer than any number of seconds; give a smaller --time-unit-s (no model written)",
+            args.time_unit_s
+        );
+    }
     Ok(Ok(flexteam_model::write::to_xml(&hints::with_durations(
         task, &durations,
     ))))

@@ -27,6 +27,10 @@ pub fn run(args: ReplayArgs, registry: &Registry) -> Result<u8> {
     let Some((_, _, model)) = load_model(&args.task, registry)? else {
         return Ok(INVALID);
     };
+    if let Some(report) = &args.report {
+        files::distinct_outputs(&[&args.task, &args.trace], &[("--report", report)])?;
+        files::check_new(report, args.force)?;
+    }
     let trace = files::read_trace(&args.trace)?;
     let options = flexteam_trace::Options {
         registry: Some(registry),

@@ -86,7 +86,17 @@ pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<A
         .collect();
     // A valid model is acyclic with finite durations; these errors cannot happen after
     // `load`, but are reported rather than trusted.
-    let internal = |e: flexteam_schedule::ScheduleError| Failure::Internal(e.to_string());
+    let internal = |e: flexteam_schedule::ScheduleError| match e {
+        // The one that a valid model can cause: an estimate from positions so far apart
+        // (a coordinate of 1e308 passes with a reach warning) that the time overflows.
+        flexteam_schedule::ScheduleError::BadDuration { op, value } => {
+            let id = task.operations.get(op).map_or("?", |o| o.id.as_str());
+            Failure::Internal(format!(
+                "operation `{id}` would take {value} s: its positions are too far apart to reach in any time; check their coordinates"
+            ))
+        }
+        other => Failure::Internal(other.to_string()),
+    };
     let problem = Problem::new(durations.clone(), &edges).map_err(internal)?;
     let schedule = problem.list_schedule(agents).map_err(internal)?;
     Ok(Analysis {

@@ -116,17 +116,7 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             // limits grow with them, as in `bench --imported`, so that a long operation is
             // not taken for a stall.
             let mut s = Scenario::team(args.humans, args.robots);
-            let hints: Vec<f64> = model
-                .task
-                .operations
-                .iter()
-                .flat_map(|o| [o.robot_duration_s, o.human_duration_s])
-                .flatten()
-                .collect();
-            if !hints.is_empty() {
-                (s.stall_after_s, s.max_time_s) =
-                    flexteam_bench::imported::limits(&hints, s.stall_after_s, s.max_time_s);
-            }
+            s.fit_to_hints(&model.task);
             s
         }
     };
@@ -135,13 +125,20 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             "--trace, --images and --report record a single run; drop --runs, or give --runs 1 with the --seed to record"
         );
     }
+    let outputs: Vec<(&str, &Path)> = [
+        ("--trace", &args.trace),
+        ("--report", &args.report),
+        ("--images", &args.images),
+    ]
+    .into_iter()
+    .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
+    .collect();
+    let inputs: Vec<&Path> = std::iter::once(args.task.as_path())
+        .chain(args.scenario.as_deref())
+        .collect();
+    crate::files::distinct_outputs(&inputs, &outputs)?;
     for t in [&args.trace, &args.report].into_iter().flatten() {
-        if t.exists() && !args.force {
-            bail!(
-                "{} already exists; choose another name, or add --force to replace it",
-                t.display()
-            );
-        }
+        crate::files::check_new(t, args.force)?;
     }
     if let Some(dir) = &args.images {
         prepare_image_dir(dir, args.force)?;
@@ -149,6 +146,13 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     let cell = Cell::new(&model, registry).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     let strategy: Strategy = args.strategy.into();
     let first = args.seed.unwrap_or(scenario.seed);
+    if first.checked_add(args.runs - 1).is_none() {
+        bail!(
+            "--runs {} from seed {first} would go past the largest seed ({}); start from a smaller --seed",
+            args.runs,
+            u64::MAX
+        );
+    }
     let options = RunOptions {
         trace: args.trace.is_some() || args.report.is_some(),
         images: args.images.is_some(),

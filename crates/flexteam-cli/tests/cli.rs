@@ -506,3 +506,280 @@ fn an_unusable_journal_or_cell_file_gives_its_reason_once() {
         assert!(err.contains(advice), "{args:?}: {err}");
     }
 }
+
+/// Regression: with `--force`, `simulate task.xml --trace task.xml` replaced the model by
+/// its trace and `replay --report TRACE` the trace by its report; `--trace F --report F`
+/// wrote the trace, then failed on the report, leaving a file behind a failed command.
+#[test]
+fn an_output_that_would_replace_an_input_or_another_output_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("task.xml"), example("palletizing.xml")).expect("write");
+    let (code, _, err) = run_in(dir.path(), &["simulate", "task.xml", "--trace", "t.jsonl"]);
+    assert_eq!(code, 0, "{err}");
+    for (args, says) in [
+        (
+            vec!["simulate", "task.xml", "--trace", "task.xml", "--force"],
+            "--trace task.xml would replace task.xml",
+        ),
+        (
+            vec![
+                "simulate", "task.xml", "--trace", "./o.out", "--report", "o.out",
+            ],
+            "--trace and --report name the same file",
+        ),
+        (
+            vec![
+                "replay", "task.xml", "t.jsonl", "--report", "t.jsonl", "--force",
+            ],
+            "--report t.jsonl would replace t.jsonl",
+        ),
+    ] {
+        let (code, _, err) = run_in(dir.path(), &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("task.xml")).expect("kept"),
+        example("palletizing.xml")
+    );
+    assert!(!dir.path().join("o.out").exists());
+    assert!(
+        std::fs::read_to_string(dir.path().join("t.jsonl"))
+            .expect("kept")
+            .starts_with("{\"t\":0")
+    );
+}
+
+/// Regression: every output was renamed over whatever its name was: a link became a plain
+/// file (the file it named kept its old text), a device node a regular file, and a
+/// read-only model was rewritten by `--in-place`.
+#[cfg(unix)]
+#[test]
+fn links_are_written_through_and_read_only_files_and_devices_are_refused() {
+    use std::os::unix::fs::{PermissionsExt, symlink};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("real.xml"), "old").expect("write");
+    symlink("real.xml", p.join("link.xml")).expect("link");
+    let (code, _, err) = run_in(
+        p,
+        &[
+            "new",
+            "palletizing",
+            "--bottles",
+            "1",
+            "-o",
+            "link.xml",
+            "--force",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::symlink_metadata(p.join("link.xml"))
+            .expect("link")
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(p.join("real.xml"))
+            .expect("real")
+            .contains("<task")
+    );
+
+    symlink("nowhere.xml", p.join("dangling.xml")).expect("link");
+    std::fs::write(p.join("ro.xml"), example("palletizing.xml")).expect("write");
+    std::fs::set_permissions(p.join("ro.xml"), std::fs::Permissions::from_mode(0o444))
+        .expect("chmod");
+    for (args, says) in [
+        (
+            vec!["new", "palletizing", "--bottles", "1", "-o", "dangling.xml"],
+            "is a link to nowhere.xml, which does not exist",
+        ),
+        (
+            vec![
+                "new",
+                "palletizing",
+                "--bottles",
+                "1",
+                "-o",
+                "/dev/null",
+                "--force",
+            ],
+            "is a device or a pipe, not a file",
+        ),
+        (
+            vec!["conditions", "--in-place", "ro.xml"],
+            "ro.xml is read-only",
+        ),
+    ] {
+        let (code, _, err) = run_in(p, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(p.join("ro.xml")).expect("kept"),
+        example("palletizing.xml")
+    );
+    assert!(!p.join("nowhere.xml").exists());
+}
+
+/// Regression: the size limits held for regular files only; `check /dev/zero` read until
+/// memory ran out (7 GB in 10 s).
+#[cfg(unix)]
+#[test]
+fn an_endless_input_is_refused_at_its_limit() {
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--scenario",
+        "/dev/zero",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("/dev/zero goes on past the 16 MiB a scenario file may have"),
+        "{err}"
+    );
+}
+
+/// Regression: what an agent of the run would refuse was found by the agent, after the
+/// run had been journaled and had started its agents, and the run then waited for it
+/// forever; an agent of a robot the cell does not have waited without a word.
+#[test]
+fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("task.xml"), example("palletizing.xml")).expect("write");
+    std::fs::write(p.join("keep.jsonl"), "mine").expect("write");
+    std::fs::write(p.join("bad.toml"), "[virtual]\nscenario = \"gone.toml\"\n").expect("write");
+    std::fs::write(p.join("magic.toml"), "strategy = \"magic\"\n").expect("write");
+    for (args, says) in [
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--trace",
+                "keep.jsonl",
+            ],
+            "keep.jsonl already exists",
+        ),
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "bad.toml",
+            ],
+            "the scenario that cell file bad.toml names: cannot read",
+        ),
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--monitor",
+                "0.0.0.0:0",
+            ],
+            "without --token",
+        ),
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "magic.toml",
+            ],
+            "cell file magic.toml: unknown strategy `magic`: a run uses `memory`",
+        ),
+        (
+            vec!["agent", "hardware", "--virtual-cell", "--robot", "r9"],
+            "robot `r9` is not in the cell",
+        ),
+        (
+            vec!["agent", "coordinator", "task.xml", "--robot", "r9"],
+            "robot `r9` is not in the cell",
+        ),
+    ] {
+        let (code, _, err) = run_in(p, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert!(!p.join("j.sqlite").exists(), "no run was journaled");
+    assert_eq!(
+        std::fs::read_to_string(p.join("keep.jsonl")).expect("kept"),
+        "mine"
+    );
+}
+
+/// Regressions: bad option values that were taken: a seed range past the largest seed
+/// wrapped round to 0, `--time-unit-s 1e308` wrote `robot-duration-s="inf"` under "wrote",
+/// and `bench --scale` ignored `--strategies`.
+#[test]
+fn option_values_that_cannot_work_are_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("inf.xml");
+    std::fs::write(dir.path().join("g.IN2"), "3\n1\n2\n3\n1,2\n2,3\n-1,-1\n").expect("write");
+    let graph = dir.path().join("g.IN2");
+    for (args, says) in [
+        (
+            vec![
+                "simulate",
+                "examples/palletizing.xml",
+                "--seed",
+                "18446744073709551615",
+                "--runs",
+                "2",
+            ],
+            "would go past the largest seed",
+        ),
+        (
+            vec![
+                "import",
+                "salbp",
+                graph.to_str().expect("UTF-8"),
+                "--time-unit-s",
+                "1e308",
+                "-o",
+                out.to_str().expect("UTF-8"),
+            ],
+            "at --time-unit-s 1e308 its longest task takes longer than any number of seconds",
+        ),
+        (
+            vec!["bench", "--scale", "10", "--strategies", "paper"],
+            "cannot be used with",
+        ),
+    ] {
+        let (code, _, err) = flexteam(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    assert!(!out.exists());
+}
+
+/// Regression: a position at x = 1e308 (valid, with a reach warning) overflowed the
+/// checker's grid of neighbouring positions (a panic in debug builds), and `schedule`
+/// then named the operation by its index ("operation 0 has duration inf").
+#[test]
+fn a_position_at_the_edge_of_the_numbers_is_checked_and_named() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let far = example("palletizing.xml").replace(
+        r#"<position id="pallet-1" x="0.55" y="-0.05"/>"#,
+        r#"<position id="pallet-1" x="1e308" y="-0.05"/>"#,
+    );
+    std::fs::write(dir.path().join("far.xml"), far).expect("write");
+    let (code, out, err) = run_in(dir.path(), &["check", "far.xml"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("W301"), "{out}");
+    let (code, _, err) = run_in(dir.path(), &["schedule", "far.xml", "--agents", "1"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("operation `bottle-1` would take inf s"),
+        "{err}"
+    );
+}

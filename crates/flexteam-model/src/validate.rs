@@ -486,11 +486,12 @@ impl<'a> Checker<'a> {
             let (cx, cy) = (cell(p.x), cell(p.y));
             for dx in -1..=1 {
                 for dy in -1..=1 {
-                    for &j in grid
-                        .get(&(cx + dx, cy + dy))
-                        .map(Vec::as_slice)
-                        .unwrap_or_default()
-                    {
+                    // A coordinate of 1e308 saturates its cell at i64::MAX: no neighbour
+                    // beyond it (an overflow was a panic in debug builds).
+                    let (Some(nx), Some(ny)) = (cx.checked_add(dx), cy.checked_add(dy)) else {
+                        continue;
+                    };
+                    for &j in grid.get(&(nx, ny)).map(Vec::as_slice).unwrap_or_default() {
                         if j <= i {
                             continue;
                         }

@@ -143,7 +143,41 @@ impl Default for Scenario {
     }
 }
 
+/// A scenario's stall and time limits (seconds) fitted to a task's time scale. The
+/// defaults (no completion for 120 s is a stall, stop at 3600 s) suit operations of a few
+/// seconds; published task times run to thousands of time units, read as seconds, and
+/// under the defaults every run would "stall" inside its first operation. So a stall is
+/// no completion for 120 s plus three times the longest operation (the humans' spread
+/// and a busy team included), and the limit is 3600 s plus three times the total work (a
+/// single agent doing everything, three times over).
+pub fn limits(durations: &[f64], stall_after_s: f64, max_time_s: f64) -> (f64, f64) {
+    let finite = || {
+        durations
+            .iter()
+            .copied()
+            .filter(|d| d.is_finite() && *d > 0.0)
+    };
+    let longest = finite().fold(0.0, f64::max);
+    let total: f64 = finite().sum();
+    (stall_after_s + 3.0 * longest, max_time_s + 3.0 * total)
+}
+
 impl Scenario {
+    /// Fits the limits to the task's duration hints ([`limits`]), for a scenario made with
+    /// [`Scenario::team`]: the command line and the studio run a task with hints alike.
+    pub fn fit_to_hints(&mut self, task: &flexteam_model::Task) {
+        let hints: Vec<f64> = task
+            .operations
+            .iter()
+            .flat_map(|o| [o.robot_duration_s, o.human_duration_s])
+            .flatten()
+            .collect();
+        if !hints.is_empty() {
+            (self.stall_after_s, self.max_time_s) =
+                limits(&hints, self.stall_after_s, self.max_time_s);
+        }
+    }
+
     /// The default scenario of `--humans N --robots N`: `human-1`..., `robot-1`..., pace 1,
     /// present the whole time.
     pub fn team(humans: usize, robots: usize) -> Scenario {
@@ -320,6 +354,12 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn limits_grow_with_the_time_scale() {
+        assert_eq!(limits(&[], 120.0, 3600.0), (120.0, 3600.0));
+        assert_eq!(limits(&[2.0, 1000.0, 8.0], 120.0, 3600.0), (3120.0, 6630.0));
+    }
 
     const SPEC: &str = r#"
 seed = 1

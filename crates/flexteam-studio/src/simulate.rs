@@ -50,7 +50,11 @@ pub fn prepare(req: &SimRequest, registry: &Registry) -> Result<Prepared, ApiErr
                     "a run has 0 to {MAX_HUMANS} humans and 1 to {MAX_ROBOTS} robots (asked: {humans} humans, {robots} robots)"
                 )));
             }
-            Scenario::team(humans, robots)
+            // Long duration hints (an imported graph) widen the limits, as in
+            // `flexteam simulate`: the same run either way.
+            let mut s = Scenario::team(humans, robots);
+            s.fit_to_hints(&model.task);
+            s
         }
     };
     let strategy: Strategy = req

@@ -14,7 +14,7 @@
 
 use crate::ApiError;
 use crate::api::{FileEntry, FileKind};
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
@@ -414,7 +414,17 @@ pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
             MAX_FILE_BYTES / (1024 * 1024)
         )));
     }
-    let bytes = std::fs::read(path).map_err(|e| ApiError::io(shown, &e))?;
+    // At most one byte past the limit, whatever the file is (a device has no length).
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| ApiError::io(shown, &e))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(ApiError::too_large(format!(
+            "`{shown}` goes on past the {} MiB the studio opens",
+            MAX_FILE_BYTES / (1024 * 1024)
+        )));
+    }
     decode_text(bytes).map_err(|offset| {
         ApiError::bad_request(format!(
             "`{shown}` is not UTF-8 text (invalid byte at offset {offset}); save it as UTF-8"
