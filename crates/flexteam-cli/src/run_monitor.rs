@@ -8,7 +8,7 @@
 //! ([`Monitor::command`]) and publishes on the cell's bus, as `flexteam control` would.
 
 use crate::{stderr, studio};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use flexteam_protocol::{ControlCommand, RunEvent};
 use flexteam_studio::live::{ControlRequest, Controls, Feed};
 use flexteam_zenoh::LoadedTask;
@@ -42,7 +42,7 @@ impl Monitor {
                 runtime: None,
             });
         };
-        let addr = studio::parse_bind(text).context("--monitor")?;
+        let addr = studio::parse_bind("--monitor", text)?;
         let token = token.filter(|t| !t.is_empty()).map(str::to_string);
         studio::check_bind(addr, token.as_deref())?;
         let runtime = studio::runtime()?;

@@ -222,7 +222,7 @@ fn realtime(ran: &flexteam_studio::simulate::Ran, args: &SimulateArgs) -> Result
         .map_err(|e| anyhow::anyhow!("--speed: {e}"))?;
     let monitor = match &args.monitor {
         Some(text) => {
-            let addr = studio::parse_bind(text)?;
+            let addr = studio::parse_bind("--monitor", text)?;
             studio::check_bind(addr, args.token.as_deref())?;
             Some(addr)
         }

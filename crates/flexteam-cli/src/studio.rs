@@ -61,7 +61,7 @@ const EXAMPLES: &[(&str, &str)] = &[
 const DEFAULT_FILE: &str = "palletizing.xml";
 
 pub fn run(args: StudioArgs) -> Result<u8> {
-    let addr = parse_bind(&args.bind)?;
+    let addr = parse_bind("--bind", &args.bind)?;
     let token = args.token.filter(|t| !t.is_empty());
     check_bind(addr, token.as_deref())?;
     let (dir, file) = match &args.path {
@@ -99,7 +99,16 @@ pub fn run(args: StudioArgs) -> Result<u8> {
     let root = workspace.root().to_path_buf();
     // Without a data folder there is no default journal; the studio still edits files.
     let journal = match args.journal {
-        Some(p) => Some(p),
+        Some(p) => {
+            // Named on purpose, so checked now: a file that is not a journal gave every
+            // look at the past runs a server error instead of one message at the start.
+            if std::fs::metadata(&p).is_ok_and(|m| m.len() > 0) {
+                flexteam_journal::Journal::open(&p).with_context(|| {
+                    format!("--journal {}: not a run journal to show", p.display())
+                })?;
+            }
+            Some(p)
+        }
         None => data_dir().ok().map(|d| d.join("runs.sqlite")),
     };
     let state = match &journal {
@@ -129,8 +138,8 @@ pub fn run(args: StudioArgs) -> Result<u8> {
     Ok(0)
 }
 
-/// `127.0.0.1:7878`, `[::1]:7878` or `localhost:7878`.
-pub fn parse_bind(text: &str) -> Result<SocketAddr> {
+/// `127.0.0.1:7878`, `[::1]:7878` or `localhost:7878`, given as `flag` (named in the error).
+pub fn parse_bind(flag: &str, text: &str) -> Result<SocketAddr> {
     if let Ok(a) = text.parse::<SocketAddr>() {
         return Ok(a);
     }
@@ -140,13 +149,25 @@ pub fn parse_bind(text: &str) -> Result<SocketAddr> {
         return Ok(SocketAddr::from(([127, 0, 0, 1], port)));
     }
     bail!(
-        "--bind {text}: give an address and a port, such as 127.0.0.1:7878 (port 0 picks a free one)"
+        "{flag} {text}: give an address and a port, such as 127.0.0.1:7878 (port 0 picks a free one)"
     )
 }
 
+/// The shortest token accepted when the studio is served beyond loopback.
+const MIN_TOKEN_CHARS: usize = 16;
+
 /// Loopback is the default; serving other machines is allowed only with a token.
 pub fn check_bind(addr: SocketAddr, token: Option<&str>) -> Result<()> {
-    if addr.ip().is_loopback() || token.is_some() {
+    if addr.ip().is_loopback() {
+        return Ok(());
+    }
+    if let Some(t) = token {
+        // Other machines may guess: a one-letter token was accepted.
+        if t.chars().count() < MIN_TOKEN_CHARS {
+            bail!(
+                "a --token that other machines must present needs at least {MIN_TOKEN_CHARS} characters; `openssl rand -hex 16` makes one"
+            );
+        }
         return Ok(());
     }
     bail!(
@@ -326,16 +347,20 @@ mod tests {
 
     #[test]
     fn only_loopback_may_be_served_without_a_token() {
-        let ok = |a: &str, t: Option<&str>| check_bind(parse_bind(a).expect("addr"), t).is_ok();
+        let ok = |a: &str, t: Option<&str>| {
+            check_bind(parse_bind("--bind", a).expect("addr"), t).is_ok()
+        };
         assert!(ok("127.0.0.1:7878", None));
         assert!(ok("[::1]:0", None));
         assert!(ok("localhost:7878", None));
         assert!(!ok("0.0.0.0:7878", None));
         assert!(!ok("192.168.1.5:80", None));
         assert!(!ok("[::]:7878", None));
-        assert!(ok("0.0.0.0:7878", Some("t")));
-        assert!(parse_bind("7878").is_err());
-        assert!(parse_bind("example.com:80").is_err());
+        assert!(!ok("0.0.0.0:7878", Some("t")));
+        assert!(ok("0.0.0.0:7878", Some("0123456789abcdef")));
+        assert!(ok("127.0.0.1:7878", Some("t")));
+        assert!(parse_bind("--bind", "7878").is_err());
+        assert!(parse_bind("--bind", "example.com:80").is_err());
     }
 
     #[test]

@@ -86,6 +86,37 @@ fn a_non_loopback_bind_without_a_token_is_refused() {
         .output()
         .expect("run");
     assert_eq!(bad.status.code(), Some(2));
+    // Regression: a one-letter token was enough to serve every machine.
+    let short = flexteam()
+        .args(["studio", "examples", "--bind", "0.0.0.0:0", "--token", "a"])
+        .output()
+        .expect("run");
+    assert_eq!(short.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&short.stderr).contains("at least 16 characters"));
+}
+
+/// Regression: a `--journal` that is not a journal was taken, and every look at the past
+/// runs was then a server error; it is refused at the start, and left unchanged.
+#[test]
+fn a_journal_that_is_not_one_is_refused_at_the_start() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = dir.path().join("notes.sqlite");
+    std::fs::write(&file, "my notes").expect("write");
+    let out = flexteam()
+        .args([
+            "studio",
+            "examples",
+            "--bind",
+            "127.0.0.1:0",
+            "--journal",
+            file.to_str().expect("utf-8"),
+        ])
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not a run journal to show"), "{err}");
+    assert_eq!(std::fs::read_to_string(&file).expect("kept"), "my notes");
 }
 
 #[test]

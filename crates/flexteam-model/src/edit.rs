@@ -294,19 +294,39 @@ fn joins_run(task: &Task, edit: &Edit) -> bool {
 fn read_task(text: &str, registry: &Registry) -> Result<Task, Error> {
     let read = crate::read::read(text, registry);
     read.task.ok_or_else(|| Error::Edit {
-        message: match read.diagnostics.first() {
-            Some(d) => format!("the text is not a task model: {}", d.message),
-            None => "the text is not a task model".to_string(),
+        message: match (unwritable(text), read.diagnostics.first()) {
+            (Some(c), _) => not_in_xml(c),
+            (None, Some(d)) => format!("the text is not a task model: {}", d.message),
+            (None, None) => "the text is not a task model".to_string(),
         },
     })
+}
+
+/// The first character an XML 1.0 file cannot hold, escaped or not (a control character
+/// other than tab and line breaks, U+FFFE, U+FFFF).
+fn unwritable(text: &str) -> Option<char> {
+    text.chars().find(|&c| {
+        (c < ' ' && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{fffe}' | '\u{ffff}')
+    })
+}
+
+fn not_in_xml(c: char) -> String {
+    format!(
+        "a value contains the character U+{:04X}, which a task model file cannot hold; remove it (nothing was changed)",
+        u32::from(c)
+    )
 }
 
 /// Brings stale generated conditions up to date, after making sure the edits left a
 /// task: a text that no longer reads is never handed back.
 fn finish(text: String, registry: &Registry) -> Result<String, Error> {
     if read_task(&text, registry).is_err() {
+        // Regression: a name with U+0000 came back as "please report this bug".
         return Err(Error::Edit {
-            message: "the edits would leave text that is not a task model; nothing was changed (please report this bug)".to_string(),
+            message: match unwritable(&text) {
+                Some(c) => not_in_xml(c),
+                None => "the edits would leave text that is not a task model; nothing was changed (please report this bug)".to_string(),
+            },
         });
     }
     // Checking costs more than the edits; most models have no blocks to refresh.

@@ -1510,3 +1510,22 @@ fn awkward_but_well_formed_xml_is_edited_in_place() {
             .replace(" at=\"p\"/>", "/>")
     );
 }
+
+/// Regression: a task name with a control character (which no XML file can hold, even
+/// escaped) was refused as "please report this bug"; the message now names it.
+#[test]
+fn a_value_an_xml_file_cannot_hold_is_refused_by_name() {
+    for c in ['\u{0}', '\u{1}', '\u{fffe}'] {
+        let message = refused(
+            MODEL,
+            &[Edit::SetTask {
+                name: Some(format!("bad{c}name")),
+                description: None,
+            }],
+        );
+        assert!(
+            message.contains(&format!("U+{:04X}", u32::from(c))) && message.contains("remove it"),
+            "{message}"
+        );
+    }
+}

@@ -343,6 +343,13 @@ impl Scenario {
             if id.is_empty() {
                 return bad("an agent has an empty `id`".into());
             }
+            // Ids name agents in reports and traces: `"robot-1 "` was a second robot
+            // beside `"robot-1"`, told apart by an invisible space.
+            if id.trim().len() != id.len() || id.chars().any(char::is_control) {
+                return bad(format!(
+                    "the id {id:?} has spaces at its ends or control characters; write it without them"
+                ));
+            }
             if ids[..i].contains(id) {
                 return bad(format!("two agents have the id `{id}`; give each its own"));
             }
@@ -413,6 +420,8 @@ for_s = 20.0
             ("pace = 1.0", "pace = 0.0"),
             ("leave_s = 90.0", "leave_s = -1.0"),
             ("id = \"human-1\"", "id = \"robot-1\""),
+            ("id = \"human-1\"", "id = \"human-1 \""),
+            ("id = \"human-1\"", "id = \"hu\\tman\""),
             ("stall_after_s = 120", "stall_after_s = 0"),
             // Regression: with both limits this large, a robot that kept waiting made the
             // simulator run on for ever.

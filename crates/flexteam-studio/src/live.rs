@@ -29,8 +29,9 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::watch;
 use tokio::time::{Duration, Instant};
 
-/// Runs kept for listing and late clients; the oldest finished ones go first.
-const MAX_RUNS: usize = 32;
+/// Runs kept for listing and late clients; the oldest finished ones go first. No more
+/// simulated runs than this start while this many are still playing.
+pub const MAX_RUNS: usize = 32;
 /// Accepted `speed`s: from ten times slower than real time to ten thousand times faster.
 pub const MIN_SPEED: f64 = 0.1;
 pub const MAX_SPEED: f64 = 10_000.0;
@@ -350,6 +351,12 @@ impl LiveRuns {
             runs.remove(&oldest);
         }
         run
+    }
+
+    /// How many runs have not finished yet.
+    pub fn going(&self) -> usize {
+        let runs = self.runs.lock().unwrap_or_else(|p| p.into_inner());
+        runs.values().filter(|r| !r.is_finished()).count()
     }
 
     pub fn get(&self, id: &str) -> Option<Arc<LiveRun>> {

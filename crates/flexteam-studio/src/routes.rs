@@ -317,13 +317,21 @@ pub async fn simulate_run(
 
 #[utoipa::path(post, path = "/api/live", tag = "live", request_body = LiveRequest,
     responses((status = 200, body = LiveStarted), (status = 400, body = ErrorBody),
-        (status = 422, body = ErrorBody)))]
+        (status = 409, body = ErrorBody), (status = 422, body = ErrorBody)))]
 pub async fn live_start(
     State(state): State<AppState>,
     body: Result<Json<LiveRequest>, JsonRejection>,
 ) -> Result<Json<LiveStarted>, ApiError> {
     let Json(req) = body?;
     let speed = live::check_speed(req.speed)?;
+    // Each live run holds its whole simulation until it has played out, which at speed
+    // 0.1 can take hours: 500 of them held 300 MB.
+    if state.live().going() >= live::MAX_RUNS {
+        return Err(ApiError::conflict(format!(
+            "{} live runs are playing; wait for one to finish, or start this one faster",
+            live::MAX_RUNS
+        )));
+    }
     let registry = state.registry().clone();
     let ran =
         blocking(move || simulate::run(simulate::prepare(&req.sim, &registry)?, true)).await?;

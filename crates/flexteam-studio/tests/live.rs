@@ -299,3 +299,22 @@ async fn with_a_token_the_websocket_needs_it_in_the_query() {
         .expect("accepted");
     assert!(matches!(messages.last(), Some(LiveMessage::End { .. })));
 }
+
+/// Regression: live runs had no cap; each holds its simulation until it has played, so
+/// 500 slow ones held 300 MB. Beyond `MAX_RUNS` playing, a start is refused.
+#[tokio::test]
+async fn no_more_live_runs_start_than_the_studio_keeps() {
+    let f = Fixture::new();
+    let slow = json!({"text": example("stamping.xml"), "speed": 0.1});
+    for _ in 0..flexteam_studio::live::MAX_RUNS {
+        let (status, started) = f.post("/api/live", slow.clone()).await;
+        assert_eq!(status, StatusCode::OK, "{started}");
+    }
+    let refused = f.post("/api/live", slow).await;
+    assert_error(&refused, StatusCode::CONFLICT, "conflict");
+    let (_, list) = f.get("/api/live").await;
+    assert_eq!(
+        list.as_array().map(Vec::len),
+        Some(flexteam_studio::live::MAX_RUNS)
+    );
+}

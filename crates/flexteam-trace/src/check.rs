@@ -609,7 +609,9 @@ impl<'t> Checker<'t> {
         }
     }
 
-    fn physical_problem(&mut self, line: usize, agent: &str, what: &str, p: Problem) {
+    /// `what` names the event with its object and place (`pick bottle-1 at bottle-in-1`):
+    /// "cannot pick: the task has no such object" did not say which.
+    fn physical_problem(&mut self, line: usize, agent: &str, what: &str, on: &str, p: Problem) {
         let kind = match (&p, what) {
             (Problem::UnknownObject | Problem::UnknownPosition, _) => Kind::UnknownRef,
             (Problem::HeldByOther(_), _) => Kind::HeldTwice,
@@ -617,7 +619,7 @@ impl<'t> Checker<'t> {
             (_, "place") => Kind::Place,
             _ => Kind::Stamp,
         };
-        let msg = format!("{agent} cannot {what}: {}", p.describe());
+        let msg = format!("{agent} cannot {what} {on}: {}", p.describe());
         self.report(line, kind, msg);
     }
 
@@ -673,7 +675,10 @@ impl<'t> Checker<'t> {
                     from: position,
                 },
             ),
-            Err(p) => self.physical_problem(line, agent, "pick", p),
+            Err(p) => {
+                let on = format!("{object} at {position}");
+                self.physical_problem(line, agent, "pick", &on, p);
+            }
         }
     }
 
@@ -689,7 +694,10 @@ impl<'t> Checker<'t> {
                     to: position,
                 },
             ),
-            Err(p) => self.physical_problem(line, agent, "place", p),
+            Err(p) => {
+                let on = format!("{object} at {position}");
+                self.physical_problem(line, agent, "place", &on, p);
+            }
         }
     }
 
@@ -715,7 +723,10 @@ impl<'t> Checker<'t> {
                     mark: Some(flexteam_model::template::Mark::Stamped),
                 },
             ),
-            Err(p) => self.physical_problem(line, agent, "stamp", p),
+            Err(p) => {
+                let on = format!("at {position}");
+                self.physical_problem(line, agent, "stamp", &on, p);
+            }
         }
     }
 
