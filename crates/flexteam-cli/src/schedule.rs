@@ -9,6 +9,7 @@ use crate::{INVALID, files, render, stderr, stdout};
 use anyhow::Result;
 use flexteam_model::{Diagnostic, Registry, Task};
 use flexteam_schedule::{CriticalPath, Problem, Schedule};
+use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -69,13 +70,17 @@ pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<A
         other => Failure::Internal(other.to_string()),
     })?;
     let task = model.task;
+    // Looked up once: `Task::position` searches the list, which made a schedule of
+    // 20,000 operations take 10 s.
+    let positions: HashMap<&str, &flexteam_model::model::Position> =
+        task.positions.iter().map(|p| (p.id.as_str(), p)).collect();
     let (durations, sources): (Vec<f64>, Vec<Source>) = task
         .operations
         .iter()
         .map(|op| match (op.robot_duration_s, op.human_duration_s) {
             (Some(r), _) => (r, Source::RobotHint),
             (None, Some(h)) => (h, Source::HumanHint),
-            (None, None) => (estimate(&task, op), Source::Estimate),
+            (None, None) => (estimate(&positions, op), Source::Estimate),
         })
         .unzip();
     let index = flexteam_model::graph::op_index(&task);
@@ -112,9 +117,12 @@ pub(crate) fn analyse(src: &str, registry: &Registry, agents: usize) -> Result<A
 }
 
 /// The distance-based estimate for an operation without hints (see the module comment).
-fn estimate(task: &Task, op: &flexteam_model::model::Operation) -> f64 {
+fn estimate(
+    positions: &HashMap<&str, &flexteam_model::model::Position>,
+    op: &flexteam_model::model::Operation,
+) -> f64 {
     if op.template == "pick-and-place" {
-        let at = |name: &str| op.param(name).and_then(|id| task.position(id));
+        let at = |name: &str| op.param(name).and_then(|id| positions.get(id).copied());
         if let (Some(a), Some(b)) = (at("from"), at("to")) {
             let dz = a.z.unwrap_or(0.0) - b.z.unwrap_or(0.0);
             let d = ((a.x - b.x).powi(2) + (a.y - b.y).powi(2) + dz.powi(2)).sqrt();

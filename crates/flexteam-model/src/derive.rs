@@ -99,8 +99,12 @@ pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result
     // Where each named object must end: position and height.
     let mut target: HashMap<&str, (&str, usize)> = HashMap::new();
     let mut named_positions: HashMap<&str, &GoalStack> = HashMap::new();
+    // Sets, not `Task::position`'s search: a goal names every position, and a large
+    // model's goal was quadratic.
+    let positions: HashSet<&str> = task.positions.iter().map(|p| p.id.as_str()).collect();
+    let objects: HashSet<&str> = task.objects.iter().map(|o| o.id.as_str()).collect();
     for g in goal {
-        if task.position(&g.position).is_none() {
+        if !positions.contains(g.position.as_str()) {
             return Err(refuse(format!(
                 "the goal names a position `{}` the model does not have",
                 g.position
@@ -113,7 +117,7 @@ pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result
             )));
         }
         for (h, o) in g.stack.iter().enumerate() {
-            if task.object(o).is_none() {
+            if !objects.contains(o.as_str()) {
                 return Err(refuse(format!(
                     "the goal names an object `{o}` the model does not have"
                 )));
