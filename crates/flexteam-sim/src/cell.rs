@@ -90,6 +90,20 @@ impl Cell {
             .collect();
         let mut effects = Vec::with_capacity(task.operations.len());
         for op in &model.task.operations {
+            // Longer than any run may last: the clock would saturate (`completed in
+            // 18446744073709552.0 s` for hints of 1e20 s) or the run crawl for minutes.
+            for (name, hint) in [
+                ("robot-duration-s", op.robot_duration_s),
+                ("human-duration-s", op.human_duration_s),
+            ] {
+                if let Some(d) = hint.filter(|&d| d > crate::scenario::MAX_RUN_S) {
+                    return Err(SimError::Model(format!(
+                        "operation `{}` has {name} = {d:e} s, longer than the {:e} s (about 11 days) a simulated run may last; give it a shorter time (with `flexteam import`, a smaller --time-unit-s)",
+                        op.id,
+                        crate::scenario::MAX_RUN_S
+                    )));
+                }
+            }
             let template = registry
                 .get(&op.template)
                 .ok_or_else(|| SimError::Model(format!("unknown template `{}`", op.template)))?;

@@ -47,3 +47,24 @@ fn a_human_duration_hint_sets_the_humans_time() {
     assert!(plain < 10.0, "{plain}");
     assert!(hinted > 15.0 && hinted < 60.0, "{hinted}");
 }
+
+/// Regression: hints of 1e20 s saturated the clock, and the run was reported as
+/// "completed in 18446744073709552.0 s"; a hint longer than any run may last is refused.
+#[test]
+fn a_hint_longer_than_any_run_is_refused_by_name() {
+    let registry = Registry::default();
+    for hints in [r#" robot-duration-s="1e20""#, r#" human-duration-s="2e6""#] {
+        let model = flexteam_model::load(&model(hints), &registry).expect("valid");
+        let err = Cell::new(&model, &registry)
+            .map(|_| ())
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            err.contains("operation `move`") && err.contains("about 11 days"),
+            "{err}"
+        );
+    }
+    let model =
+        flexteam_model::load(&model(r#" robot-duration-s="1e6""#), &registry).expect("valid");
+    assert!(Cell::new(&model, &registry).is_ok(), "1e6 s is the limit");
+}
