@@ -238,8 +238,15 @@ impl Workspace {
     /// holding the version before the current one.
     pub fn save(&self, file: &Resolved, text: &str) -> Result<Option<String>, ApiError> {
         let _one_at_a_time = self.writing.lock().unwrap_or_else(|p| p.into_inner());
-        let backup_rel = format!("{}.bak", file.rel);
         let backup_path = with_suffix(&file.path, ".bak");
+        // Named where it is: saving through a link backs up beside the file it links to
+        // (`sub/assembly.xml.bak`), which the answer called `inlink.xml.bak`.
+        let backup_rel = backup_path
+            .strip_prefix(&self.root)
+            .ok()
+            .and_then(|r| r.to_str())
+            .map(|r| r.replace('\\', "/"))
+            .unwrap_or_else(|| format!("{}.bak", file.rel));
         // Looked at again under the lock: another save may have created it since `resolve`.
         if !file.path.is_file() {
             self.make_parent(file)?;
@@ -257,6 +264,13 @@ impl Workspace {
         new.extend_from_slice(text.as_bytes());
         if new == old {
             return Ok(backup_path.is_file().then_some(backup_rel));
+        }
+        // Renaming over a read-only file would replace it; the command line refuses too.
+        if std::fs::metadata(&file.path).is_ok_and(|m| m.permissions().readonly()) {
+            return Err(ApiError::conflict(format!(
+                "`{}` is read-only; make it writable to save it",
+                file.rel
+            )));
         }
         if std::fs::symlink_metadata(&backup_path).is_ok_and(|m| !m.is_file()) {
             return Err(ApiError::conflict(format!(

@@ -237,6 +237,23 @@ async fn symlinks_out_of_the_workspace_are_refused_and_links_inside_work() {
         std::fs::read_to_string(f.root().join("palletizing.xml")).expect("read"),
         edited
     );
+    // Regression: the answer named the backup after the link (`inside.xml.bak`), but it
+    // is written beside the file the link names.
+    assert_eq!(saved["backup"], "palletizing.xml.bak", "{saved}");
+    assert!(f.root().join("palletizing.xml.bak").is_file());
+
+    // Regression: a read-only file was replaced by the save's rename.
+    use std::os::unix::fs::PermissionsExt;
+    let ro = f.root().join("palletizing.xml");
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).expect("chmod");
+    let got = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": example("palletizing.xml")}),
+        )
+        .await;
+    assert_error(&got, StatusCode::CONFLICT, "conflict");
+    assert_eq!(std::fs::read_to_string(&ro).expect("read"), edited);
 }
 
 #[tokio::test]
