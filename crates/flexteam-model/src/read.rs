@@ -55,6 +55,9 @@ pub fn read(src: &str, registry: &Registry) -> ReadOutcome {
                 roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
                     "the end of the file is missing: copy it again from where it came from"
                 }
+                roxmltree::Error::DtdDetected => {
+                    "delete the <!DOCTYPE ...> declaration: a task model needs none, and entities are not part of the format"
+                }
                 _ => "fix the XML at this place; every element must be closed and every attribute value quoted",
             });
             return ReadOutcome {

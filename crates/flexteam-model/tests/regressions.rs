@@ -134,6 +134,14 @@ fn doctype_is_reported_where_it_is() {
     let d = check(&src);
     assert_eq!((d[0].code, d[0].line, d[0].column), (Code::XmlSyntax, 2, 1));
     assert!(d[0].message.contains("<!DOCTYPE>"));
+    // Regression: its help was the generic "every element must be closed".
+    assert!(
+        d[0].help
+            .as_deref()
+            .is_some_and(|h| h.starts_with("delete the <!DOCTYPE")),
+        "{:?}",
+        d[0].help
+    );
 }
 
 #[test]

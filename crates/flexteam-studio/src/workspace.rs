@@ -327,6 +327,13 @@ pub fn check_relative(requested: &str) -> Result<String, ApiError> {
                     "`{requested}` has an empty or `.` segment; write the path plainly, e.g. `models/task.xml`"
                 )));
             }
+            // The file list leaves hidden names out: `.hidden/x.xml` was created, then
+            // never shown.
+            s if s.starts_with('.') => {
+                return Err(ApiError::bad_request(format!(
+                    "`{requested}`: names that start with `.` are hidden, and the studio does not show them; choose a name without the dot"
+                )));
+            }
             _ => {}
         }
     }
@@ -479,7 +486,14 @@ mod tests {
             let e = check_relative(bad).expect_err(bad);
             assert_eq!(e.code, crate::api::ErrorCode::OutsideWorkspace, "{bad}");
         }
-        for bad in ["", "a//b.xml", "a/./b.xml", "a\0.xml"] {
+        for bad in [
+            "",
+            "a//b.xml",
+            "a/./b.xml",
+            "a\0.xml",
+            ".hidden/x.xml",
+            "sub/.x.xml",
+        ] {
             let e = check_relative(bad).expect_err(bad);
             assert_eq!(e.code, crate::api::ErrorCode::BadRequest, "{bad:?}");
         }
