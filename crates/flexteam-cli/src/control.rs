@@ -2,7 +2,7 @@
 
 use crate::agent::{CellArg, load_task};
 use anyhow::{Result, bail};
-use flexteam_protocol::{Control, ControlCommand, VERSION, keys::Keys};
+use flexteam_protocol::{Control, ControlCommand, keys::Keys};
 use flexteam_zenoh::bus::Bus;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -64,13 +64,7 @@ pub fn run(args: ControlArgs) -> Result<u8> {
         }
         std::thread::sleep(Duration::from_millis(100));
     }
-    bus.publish(
-        &keys.control(),
-        &Control {
-            v: VERSION,
-            command,
-        },
-    )?;
+    bus.publish(&keys.control(), &Control::new(command))?;
     std::thread::sleep(Duration::from_millis(200));
     bus.close();
     Ok(0)

@@ -185,10 +185,11 @@ pub fn run(args: RunArgs) -> Result<u8> {
         &cell.robots,
     )?;
     // The cell's network before the journal: a run that cannot open the hub (another run
-    // of the cell holds its port) must not be journaled as one that never finished.
-    flexteam_zenoh::bus::config(&cell.network, true)?;
+    // of the cell holds its port) must not be journaled as one that never finished. The
+    // configuration first, so that only a failure to open the session gets the guess below.
+    let config = flexteam_zenoh::bus::config(&cell.network, true)?;
     let (hub_tx, hub_rx) = mpsc::channel();
-    let mut hub = Bus::open(&cell.network, true, keys.clone(), hub_tx).with_context(|| {
+    let mut hub = Bus::open_with(config, true, keys.clone(), hub_tx).with_context(|| {
         format!(
             "cannot open the cell's hub on {}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file",
             cell.network.listen.join(", "),
@@ -300,20 +301,13 @@ pub fn run(args: RunArgs) -> Result<u8> {
             && let Some(why) = failed_child(&mut children)
         {
             stderr(&format!("flexteam run: {why}; stopping the run\n"));
-            let stop = flexteam_protocol::Control {
-                v: flexteam_protocol::VERSION,
-                command: flexteam_protocol::ControlCommand::Stop,
-            };
-            let _ = hub.publish(&keys.control(), &stop);
+            publish_stop(&hub, &keys);
             agent_failed = Some(why);
         }
         // The monitor's buttons, published as `flexteam control` publishes them.
         while let Some(command) = monitor.command() {
-            let control = flexteam_protocol::Control {
-                v: flexteam_protocol::VERSION,
-                command,
-            };
-            if let Err(e) = hub.publish(&keys.control(), &control) {
+            if let Err(e) = hub.publish(&keys.control(), &flexteam_protocol::Control::new(command))
+            {
                 stderr(&format!(
                     "flexteam run: the monitor's command was not sent: {e}
 "
@@ -492,13 +486,15 @@ fn failed_child(children: &mut [(String, Child)]) -> Option<String> {
         })
 }
 
+/// Tells every agent of the cell to stop; best effort, as the run ends either way.
+fn publish_stop(hub: &Bus, keys: &Keys) {
+    let stop = flexteam_protocol::Control::new(flexteam_protocol::ControlCommand::Stop);
+    let _ = hub.publish(&keys.control(), &stop);
+}
+
 /// Tells the agents the run is over, and waits for the ones this run started.
 fn stop_agents(hub: &Bus, keys: &Keys, children: &mut [(String, Child)]) {
-    let stop = flexteam_protocol::Control {
-        v: flexteam_protocol::VERSION,
-        command: flexteam_protocol::ControlCommand::Stop,
-    };
-    let _ = hub.publish(&keys.control(), &stop);
+    publish_stop(hub, keys);
     let until = Instant::now() + Duration::from_secs(5);
     for (_, c) in children.iter_mut() {
         loop {

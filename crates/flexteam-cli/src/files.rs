@@ -1,7 +1,6 @@
 //! Reading models and writing results without ever leaving a half-written or clobbered file.
 
 use anyhow::{Context, Result, bail};
-use std::io::Read;
 use std::path::Path;
 
 /// Larger files are refused before reading: no task model comes near this, and it keeps
@@ -57,19 +56,17 @@ pub fn read_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>> {
         );
     }
     // A device or a pipe has no length to check (`/dev/zero` was read until memory ran
-    // out), and a file can grow while it is read: read at most one byte past the limit.
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(max_bytes + 1).read_to_end(&mut bytes))
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    if bytes.len() as u64 > max_bytes {
-        bail!(
+    // out), and a file can grow while it is read.
+    match flexteam_studio::workspace::read_at_most(path, max_bytes)
+        .with_context(|| format!("cannot read {}", path.display()))?
+    {
+        Some(bytes) => Ok(bytes),
+        None => bail!(
             "{} goes on past the {} MiB {what} file may have; is it the right file?",
             path.display(),
             max_bytes / (1024 * 1024)
-        );
+        ),
     }
-    Ok(bytes)
 }
 
 fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
@@ -88,7 +85,33 @@ fn read_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
 /// file it names gets the text, and the link stays); a read-only file, a device, a pipe
 /// or a folder is refused, since renaming over it would replace it.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    write_to(path, &output_target(path)?, contents)
+}
+
+/// Writes a new output file, refusing to replace an existing one unless `force`.
+pub fn write_new(path: &Path, contents: &[u8], force: bool) -> Result<()> {
+    write_to(path, &new_target(path, force)?, contents)
+}
+
+/// Refuses an output name that is taken (a file, or a link, even to nothing) unless
+/// `force`, and one that no file could be written to; checked before a long run starts.
+pub fn check_new(path: &Path, force: bool) -> Result<()> {
+    new_target(path, force).map(drop)
+}
+
+fn new_target(path: &Path, force: bool) -> Result<Target> {
     let target = output_target(path)?;
+    if target.existing.is_some() && !force {
+        bail!(
+            "{} already exists; choose another name, or add --force to replace it",
+            path.display()
+        );
+    }
+    Ok(target)
+}
+
+/// Writes to where `path` resolved (`target`), naming `path` in messages.
+fn write_to(path: &Path, target: &Target, contents: &[u8]) -> Result<()> {
     if let Some(meta) = &target.existing
         && meta.permissions().readonly()
     {
@@ -99,24 +122,6 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     }
     flexteam_studio::workspace::write_atomic(&target.path, contents)
         .with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Writes a new output file, refusing to replace an existing one unless `force`.
-pub fn write_new(path: &Path, contents: &[u8], force: bool) -> Result<()> {
-    check_new(path, force)?;
-    write_atomic(path, contents)
-}
-
-/// Refuses an output name that is taken (a file, or a link, even to nothing) unless
-/// `force`, and one that no file could be written to; checked before a long run starts.
-pub fn check_new(path: &Path, force: bool) -> Result<()> {
-    if output_target(path)?.existing.is_some() && !force {
-        bail!(
-            "{} already exists; choose another name, or add --force to replace it",
-            path.display()
-        );
-    }
-    Ok(())
 }
 
 /// Where an output named `path` goes: the path itself, or the file a link names.
@@ -201,8 +206,7 @@ pub fn distinct_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<(
 /// Opens a new file for writing as it goes (a trace written line by line while a run
 /// lasts), refusing to replace an existing one unless `force`.
 pub fn create_output(path: &Path, force: bool) -> Result<std::fs::File> {
-    check_new(path, force)?;
-    let target = output_target(path)?;
+    let target = new_target(path, force)?;
     let path = target.path.as_path();
     let mut options = std::fs::OpenOptions::new();
     options.write(true);

@@ -102,11 +102,8 @@ pub fn run(args: StudioArgs) -> Result<u8> {
         Some(p) => {
             // Named on purpose, so checked now: a file that is not a journal gave every
             // look at the past runs a server error instead of one message at the start.
-            if std::fs::metadata(&p).is_ok_and(|m| m.len() > 0) {
-                flexteam_journal::Journal::open(&p).with_context(|| {
-                    format!("--journal {}: not a run journal to show", p.display())
-                })?;
-            }
+            flexteam_studio::runs::check_journal(&p)
+                .with_context(|| format!("--journal {}: not a run journal to show", p.display()))?;
             Some(p)
         }
         None => data_dir().ok().map(|d| d.join("runs.sqlite")),

@@ -184,6 +184,16 @@ pub struct Control {
     pub command: ControlCommand,
 }
 
+impl Control {
+    /// A command in this build's protocol version.
+    pub fn new(command: ControlCommand) -> Control {
+        Control {
+            v: crate::VERSION,
+            command,
+        }
+    }
+}
+
 /// Something a coordinator did or decided.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]

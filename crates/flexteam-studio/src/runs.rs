@@ -122,6 +122,12 @@ pub fn detail(
     })
 }
 
+/// Whether the journal at `path` can be shown: a missing or empty file can (no runs yet),
+/// anything else must open as a journal. `flexteam studio --journal` asks at the start.
+pub fn check_journal(path: &Path) -> Result<(), ApiError> {
+    open(Some(path)).map(drop)
+}
+
 /// The journal at `path`, unless there is none to read (no path, or no file, or an empty one).
 fn open(path: Option<&Path>) -> Result<Option<(&Path, Journal)>, ApiError> {
     let Some(path) = path else {

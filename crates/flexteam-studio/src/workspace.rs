@@ -435,22 +435,29 @@ pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
             MAX_FILE_BYTES / (1024 * 1024)
         )));
     }
-    // At most one byte past the limit, whatever the file is (a device has no length).
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| ApiError::io(shown, &e))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
+    let Some(bytes) = read_at_most(path, MAX_FILE_BYTES).map_err(|e| ApiError::io(shown, &e))?
+    else {
         return Err(ApiError::too_large(format!(
             "`{shown}` goes on past the {} MiB the studio opens",
             MAX_FILE_BYTES / (1024 * 1024)
         )));
-    }
+    };
     decode_text(bytes).map_err(|offset| {
         ApiError::bad_request(format!(
             "`{shown}` is not UTF-8 text (invalid byte at offset {offset}); save it as UTF-8"
         ))
     })
+}
+
+/// A file's bytes, or `None` when it goes on past `max` bytes: read at most one byte past
+/// the limit, whatever the file is (a device or a pipe has no length to check first, and
+/// a file can grow while it is read). The CLI reads its inputs with this too.
+pub fn read_at_most(path: &Path, max: u64) -> std::io::Result<Option<Vec<u8>>> {
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(max.saturating_add(1))
+        .read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= max).then_some(bytes))
 }
 
 /// A file's bytes as text, or the offset of the first byte that is not UTF-8. A UTF-8 byte

@@ -142,7 +142,18 @@ impl Bus {
         keys: Keys,
         inbox: Sender<Inbound>,
     ) -> Result<Bus, ZenohError> {
-        let session = zenoh::open(config(network, hub)?)
+        Bus::open_with(config(network, hub)?, hub, keys, inbox)
+    }
+
+    /// [`Bus::open`] with a configuration already made by [`config`], for a caller that
+    /// tells a bad configuration apart from a session that cannot open.
+    pub fn open_with(
+        config: zenoh::Config,
+        hub: bool,
+        keys: Keys,
+        inbox: Sender<Inbound>,
+    ) -> Result<Bus, ZenohError> {
+        let session = zenoh::open(config)
             .wait()
             .map_err(zerr("opening the Zenoh session"))?;
         let arbiter = if hub {
