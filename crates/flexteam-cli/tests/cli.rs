@@ -641,6 +641,35 @@ fn an_endless_input_is_refused_at_its_limit() {
     );
 }
 
+/// Regression: a named pipe that nobody writes to was waited for forever (`mkfifo p;
+/// flexteam check p`); one that a program writes to is read as any input.
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_nobody_writes_to_is_refused_not_waited_for_forever() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pipe = dir.path().join("pipe.xml");
+    let made = std::process::Command::new("mkfifo").arg(&pipe).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+    let shown = pipe.display().to_string();
+    let (code, _, err) = flexteam(&["check", &shown]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("cannot read {shown}")) && err.contains("no program wrote to"),
+        "{err}"
+    );
+    let writer = {
+        let pipe = pipe.clone();
+        std::thread::spawn(move || std::fs::write(pipe, example("palletizing.xml")))
+    };
+    let (code, out, err) = flexteam(&["check", &shown]);
+    writer.join().expect("writer").expect("written");
+    assert_eq!(
+        (code, out.trim()),
+        (0, format!("{shown}: valid").as_str()),
+        "{err}"
+    );
+}
+
 /// Regression: what an agent of the run would refuse was found by the agent, after the
 /// run had been journaled and had started its agents, and the run then waited for it
 /// forever; an agent of a robot the cell does not have waited without a word.

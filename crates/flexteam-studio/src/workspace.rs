@@ -452,12 +452,81 @@ pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
 /// A file's bytes, or `None` when it goes on past `max` bytes: read at most one byte past
 /// the limit, whatever the file is (a device or a pipe has no length to check first, and
 /// a file can grow while it is read). The CLI reads its inputs with this too.
+///
+/// A named pipe is read without waiting for a writer to appear: opened the usual way, it
+/// waited for one forever (`mkfifo p; flexteam check p`). Its writer gets
+/// [`PIPE_WRITER_WAIT`] to open it; a pipe of a process substitution (`<(...)`) has its
+/// writer before the program starts.
 pub fn read_at_most(path: &Path, max: u64) -> std::io::Result<Option<Vec<u8>>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if std::fs::metadata(path)?.file_type().is_fifo() {
+            return read_pipe_at_most(path, max, PIPE_WRITER_WAIT);
+        }
+    }
     let mut bytes = Vec::new();
     std::fs::File::open(path)?
         .take(max.saturating_add(1))
         .read_to_end(&mut bytes)?;
     Ok((bytes.len() as u64 <= max).then_some(bytes))
+}
+
+/// How long a named pipe may go without a writer before it is given up on.
+pub const PIPE_WRITER_WAIT: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// [`read_at_most`] of a named pipe. Opened non-blocking, a read returns nothing while no
+/// writer has the pipe open and "would block" while one has it open with nothing new in
+/// it. Once a writer was there, the end of the text is that writer closing the pipe,
+/// however long it takes, as for any input the user's own program writes.
+#[cfg(unix)]
+fn read_pipe_at_most(
+    path: &Path,
+    max: u64,
+    writer_wait: std::time::Duration,
+) -> std::io::Result<Option<Vec<u8>>> {
+    use std::io::ErrorKind;
+    use std::os::unix::fs::OpenOptionsExt;
+    let mut pipe = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)?;
+    let started = std::time::Instant::now();
+    let pause = std::time::Duration::from_millis(10);
+    let mut bytes = Vec::new();
+    let mut chunk = [0u8; 64 * 1024];
+    let mut writer_seen = false;
+    loop {
+        match pipe.read(&mut chunk) {
+            Ok(0) if writer_seen || !bytes.is_empty() => break,
+            // No writer has the pipe open (yet).
+            Ok(0) if started.elapsed() >= writer_wait => {
+                return Err(std::io::Error::new(
+                    ErrorKind::TimedOut,
+                    format!(
+                        "it is a named pipe that no program wrote to within {} s; \
+                         start the program that writes to it first",
+                        writer_wait.as_secs_f64()
+                    ),
+                ));
+            }
+            Ok(0) => std::thread::sleep(pause),
+            Ok(n) => {
+                bytes.extend_from_slice(&chunk[..n]);
+                if bytes.len() as u64 > max {
+                    return Ok(None);
+                }
+            }
+            // A writer has it open and is still writing.
+            Err(e) if e.kind() == ErrorKind::WouldBlock => {
+                writer_seen = true;
+                std::thread::sleep(pause);
+            }
+            Err(e) if e.kind() == ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(Some(bytes))
 }
 
 /// A file's bytes as text, or the offset of the first byte that is not UTF-8. A UTF-8 byte
@@ -474,6 +543,54 @@ pub fn decode_text(bytes: Vec<u8>) -> Result<String, usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(unix)]
+    fn fifo(dir: &Path) -> PathBuf {
+        let path = dir.join("pipe.xml");
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+        path
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_named_pipe_nobody_writes_to_is_given_up_on_instead_of_waited_for_forever() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = fifo(dir.path());
+        let wait = std::time::Duration::from_millis(200);
+        let e = read_pipe_at_most(&path, 100, wait).expect_err("no writer");
+        assert_eq!(e.kind(), std::io::ErrorKind::TimedOut);
+        assert!(e.to_string().contains("named pipe"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_named_pipe_gives_all_its_writer_wrote_and_no_more_than_the_limit() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = fifo(dir.path());
+        let write = |path: PathBuf, parts: Vec<&'static [u8]>| {
+            std::thread::spawn(move || {
+                // Opening for writing waits for the reader, which comes 50 ms later.
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                let mut w = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .expect("opened");
+                for part in parts {
+                    // A pause mid-text: the reader must wait for the rest, not stop.
+                    std::thread::sleep(std::time::Duration::from_millis(30));
+                    let _ = w.write_all(part);
+                }
+            })
+        };
+        let writer = write(path.clone(), vec![b"<task", b"/>"]);
+        let got = read_at_most(&path, 100).expect("read");
+        writer.join().expect("writer");
+        assert_eq!(got.as_deref(), Some(&b"<task/>"[..]));
+        let writer = write(path.clone(), vec![b"<task", b"/>"]);
+        assert_eq!(read_at_most(&path, 6).expect("read"), None);
+        writer.join().expect("writer");
+    }
 
     #[test]
     fn plain_relative_paths_pass_and_everything_else_is_refused() {
