@@ -7,6 +7,7 @@ import simulatePalletizing from './tests/simulate-palletizing.mjs';
 import goalState from './tests/goal-state.mjs';
 import editSpeed from './tests/edit-speed.mjs';
 import runsPage from './tests/runs-page.mjs';
+import keyboardAndViews from './tests/keyboard-and-views.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -14,6 +15,7 @@ const TESTS = [
   ['goal-state', goalState],
   ['edit-speed', editSpeed],
   ['runs-page', runsPage],
+  ['keyboard-and-views', keyboardAndViews],
 ];
 const TIMEOUT_MS = 180_000;
 

@@ -26,11 +26,19 @@ function viewFromHash(): ViewName {
   return (VIEWS.find((v) => v.name === name)?.name ?? 'editor') as ViewName;
 }
 
-/** Where the shortcut came from: typing in a field keeps the field's own undo. */
-function inField(target: EventTarget | null): boolean {
+/** Input types that hold typed text, which has its own undo. */
+const TEXT_INPUTS = ['', 'text', 'search', 'email', 'url', 'tel', 'password', 'number'];
+
+/**
+ * Whether the shortcut came from a field being typed in: there Ctrl+Z undoes the typing. A
+ * drop-down or a checkbox has no typing of its own to undo: its change is already an edit of
+ * the model, which the shortcut undoes (leaving the drop-down first made every undo fail).
+ */
+function inTextField(target: EventTarget | null): boolean {
   const el = target as HTMLElement | null;
   if (!el || !el.tagName) return false;
-  return el.isContentEditable || ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
+  if (el.isContentEditable || el.tagName === 'TEXTAREA') return true;
+  return el.tagName === 'INPUT' && TEXT_INPUTS.includes((el as HTMLInputElement).type);
 }
 
 export function App() {
@@ -55,17 +63,23 @@ export function App() {
   useEffect(() => {
     const onKey = (e: KeyboardEvent) => {
       const mod = e.ctrlKey || e.metaKey;
-      if (!mod || inField(e.target)) return;
+      if (!mod) return;
       const key = e.key.toLowerCase();
+      if (key === 's') {
+        // Also from a field: leaving it takes what was typed, and the save waits for that
+        // edit (left to the browser, Ctrl+S offered to save the web page).
+        e.preventDefault();
+        if (inTextField(e.target)) (e.target as HTMLElement).blur();
+        void s.save();
+        return;
+      }
+      if (inTextField(e.target)) return;
       if (key === 'z' && !e.shiftKey) {
         e.preventDefault();
         s.undo();
       } else if ((key === 'z' && e.shiftKey) || key === 'y') {
         e.preventDefault();
         s.redo();
-      } else if (key === 's') {
-        e.preventDefault();
-        void s.save();
       }
     };
     window.addEventListener('keydown', onKey);

@@ -44,7 +44,9 @@ export interface Studio {
   ask: (c: Confirm | null) => void;
   /** The last simulation of this model, whose faults are shown on the operations. */
   sim: SimResult | null;
-  setSim: (r: SimResult | null) => void;
+  /** The model text that simulation ran: another text means the model changed since. */
+  simText: string | null;
+  setSim: (r: SimResult | null, text?: string) => void;
   faultsByOp: ReadonlyMap<string, Fault[]>;
   /** Increases on every change of the document, for views that cache per document. */
   version: number;
@@ -81,7 +83,12 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   const [selection, setSelection] = useState<Selection | null>(null);
   const [notice, setNotice] = useState<Notice>(null);
   const [confirm, setConfirm] = useState<Confirm | null>(null);
-  const [sim, setSim] = useState<SimResult | null>(null);
+  const [simRun, setSimRun] = useState<{ result: SimResult; text: string | null } | null>(null);
+  const sim = simRun?.result ?? null;
+  const setSim = useCallback(
+    (r: SimResult | null, text?: string) => setSimRun(r ? { result: r, text: text ?? null } : null),
+    [],
+  );
   const [version, setVersion] = useState(0);
   const [loadId, setLoadId] = useState(0);
   // Edits are applied one after another on the newest text, whatever the order of clicks.
@@ -173,6 +180,8 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   const redo = useCallback(() => step(H.redo), [step]);
 
   const save = useCallback(async () => {
+    // After the edits already asked for: a value typed and then saved at once is saved.
+    await queue.current;
     const h = latest.current;
     if (!h || !path) return;
     const text = h.present.text;
@@ -219,6 +228,15 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     if (file) void open(file);
   }, [refreshWorkspace, open]);
 
+  // Back and Forward move between views only: the address keeps naming the open file
+  // (going back past the opening of another file left the address naming the old one, so
+  // a reload opened another file than the one shown).
+  useEffect(() => {
+    const keep = () => rememberPath(path);
+    window.addEventListener('popstate', keep);
+    return () => window.removeEventListener('popstate', keep);
+  }, [path]);
+
   const dirty = doc !== null && savedText !== null && doc.text !== savedText;
   useEffect(() => {
     if (!dirty) return;
@@ -262,6 +280,7 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     confirm,
     ask: setConfirm,
     sim,
+    simText: simRun?.text ?? null,
     setSim,
     faultsByOp,
     version,

@@ -533,7 +533,8 @@ pub struct Fault {
 #[ts(export_to = "FaultKind.ts")]
 pub enum FaultKind {
     /// No operation completed for the scenario's `stall_after_s`; one per operation that
-    /// was ready (its predecessors done) but never done.
+    /// was ready (its predecessors done) but never done, or, when every operation was
+    /// done, one per operation a robot waited for because it never saw it done.
     Stall,
     FailedDispatch,
     /// `memory` stopped trying after repeated failures and left it to the humans.

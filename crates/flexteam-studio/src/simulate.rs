@@ -7,7 +7,7 @@ use crate::api::{
 use crate::{ApiError, document};
 use flexteam_model::{Code, Registry, ValidModel};
 use flexteam_sim::{Cell, RunOptions, RunResult, Scenario, Strategy};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 /// More agents than this is a typing mistake, not a workcell; refused before running.
 pub const MAX_HUMANS: usize = 100;
@@ -257,6 +257,7 @@ fn faults(ran: &Ran) -> Vec<Fault> {
     }
     if report.stalled {
         let after = ran.prepared.scenario.stall_after_s;
+        let before = out.len();
         for op in &task.operations {
             let ready = !done.contains(op.id.as_str())
                 && task
@@ -276,7 +277,64 @@ fn faults(ran: &Ran) -> Vec<Fault> {
                 });
             }
         }
+        if out.len() == before {
+            out.extend(unseen_done(
+                task,
+                &ran.events,
+                &ran.prepared.scenario,
+                after,
+            ));
+        }
     }
     out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    out
+}
+
+/// A stall with every operation done: a robot never saw some of them done, and waited for
+/// them (the paper's strategy, when a person did a chain of operations on one object behind
+/// its back). One fault per operation a robot waited for: done by someone, not seen done by
+/// the robot, though the robot knew everything before it done.
+fn unseen_done(
+    task: &flexteam_model::Task,
+    events: &[flexteam_trace::Event],
+    scenario: &flexteam_sim::Scenario,
+    after: f64,
+) -> Vec<Fault> {
+    let mut by_whom: HashMap<&str, (&str, f64)> = HashMap::new();
+    let mut known: HashMap<&str, HashSet<&str>> = HashMap::new();
+    for e in events {
+        if let flexteam_trace::Body::Complete { agent, op, how } = &e.body {
+            if *how == flexteam_trace::How::Executed {
+                by_whom.entry(op.as_str()).or_insert((agent.as_str(), e.t));
+            }
+            known.entry(agent.as_str()).or_default().insert(op.as_str());
+        }
+    }
+    let mut out = Vec::new();
+    for robot in &scenario.robots {
+        let knows = known.remove(robot.id.as_str()).unwrap_or_default();
+        for op in &task.operations {
+            let id = op.id.as_str();
+            let waited = !knows.contains(id)
+                && task
+                    .edges
+                    .iter()
+                    .filter(|e| e.to == op.id)
+                    .all(|e| knows.contains(e.from.as_str()));
+            let Some(&(who, t)) = by_whom.get(id).filter(|_| waited) else {
+                continue;
+            };
+            out.push(Fault {
+                op: Some(op.id.clone()),
+                kind: FaultKind::Stall,
+                t_s: t,
+                message: format!(
+                    "the run stalled: `{id}` was done by {who} at {t:.1} s, but {} never saw it done and \
+                     waited for it until no operation had completed for {after} s",
+                    robot.id
+                ),
+            });
+        }
+    }
     out
 }

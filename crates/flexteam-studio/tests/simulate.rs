@@ -185,3 +185,33 @@ async fn faults_are_attached_to_their_operations() {
         "{stall:?}"
     );
 }
+
+/// Regression: a run that stalled with every operation done showed no fault at all, only
+/// "stalled" and a replay ending with every object at its goal (`paper`, a person doing a
+/// bottle and its lid while the robot looked elsewhere).
+#[tokio::test]
+async fn a_stall_with_everything_done_names_what_the_robot_never_saw_done() {
+    let f = Fixture::new();
+    let (status, run) = f
+        .post(
+            "/api/simulate",
+            json!({"text": example("palletizing.xml"), "humans": 2, "strategy": "paper", "seed": 7}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{run}");
+    assert_eq!(run["report"]["stalled"], true, "{}", run["report"]);
+    let stall: Vec<&serde_json::Value> = run["faults"]
+        .as_array()
+        .expect("faults")
+        .iter()
+        .filter(|x| x["kind"] == "stall")
+        .collect();
+    assert!(!stall.is_empty(), "{}", run["faults"]);
+    for x in &stall {
+        let message = x["message"].as_str().expect("message");
+        assert!(
+            x["op"].is_string() && message.contains("robot-1 never saw it done"),
+            "{x}"
+        );
+    }
+}

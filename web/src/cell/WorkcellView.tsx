@@ -11,7 +11,7 @@ import { useStudio } from '../studio';
 import { CommitInput, Problems } from '../ui/fields';
 import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
 import { describeEdit, keptEdits } from './proposal';
-import { distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt } from './geometry';
+import { contains, distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt, type ViewBox } from './geometry';
 
 type Mode = 'select' | 'add' | 'goal';
 
@@ -86,12 +86,26 @@ export function WorkcellView() {
     return initial;
   }, [model, initial]);
 
-  // The drawing frames the positions and the robot once; dragging never rescales it.
+  // The drawing frames the positions and the robot when a file is opened, and moves only
+  // when an edit puts something outside it: refitted after every edit, the table moved
+  // under the pointer while positions were added one click after the other. With no
+  // positions yet, it frames what the robot reaches, where they will go.
+  const framed = useRef<{ loadId: number; box: ViewBox } | null>(null);
   const viewBox = useMemo(() => {
     if (!model) return viewBoxFor([]);
     const pts: Pt[] = [...model.positions, ...model.robots];
-    return viewBoxFor(pts, 0.18, 0.9);
-  }, [model]);
+    if (model.positions.length === 0) {
+      for (const r of model.robots) {
+        const reach = r.reach ?? 0.85;
+        pts.push({ x: r.x + reach, y: r.y - reach }, { x: r.x + reach, y: r.y + reach });
+      }
+    }
+    const fitted = viewBoxFor(pts, 0.18, 0.9);
+    const kept = framed.current;
+    const box = kept && kept.loadId === s.loadId && contains(kept.box, pts) ? kept.box : fitted;
+    framed.current = { loadId: s.loadId, box };
+    return box;
+  }, [model, s.loadId]);
 
   if (!model) return <p className="muted pad">This text is not a task model.</p>;
 

@@ -1,6 +1,6 @@
 //! Tests of the top-down drawing convention.
 import { describe, expect, it } from 'vitest';
-import { fromSvg, nearestPosition, snap, toSvg, viewBoxFor } from './geometry';
+import { contains, fromSvg, nearestPosition, snap, toSvg, viewBoxFor } from './geometry';
 
 describe('cell geometry', () => {
   it('draws x up and y to the left, in millimetres', () => {
@@ -16,6 +16,12 @@ describe('cell geometry', () => {
     ]);
     expect(vb).toEqual({ x: -150, y: -1150, width: 800, height: 1300 });
     expect(viewBoxFor([]).width).toBe(600);
+  });
+  it('keeps a frame while what it shows stays clear of its edges', () => {
+    const vb = viewBoxFor([{ x: 0, y: 0 }], 0.15, 0.9);
+    expect(contains(vb, [{ x: 0.2, y: 0.1 }])).toBe(true);
+    expect(contains(vb, [{ x: 0.44, y: 0 }])).toBe(false);
+    expect(contains(vb, [{ x: 0.2, y: -0.6 }])).toBe(false);
   });
   it('snaps to 5 mm and finds the nearest position within a radius', () => {
     expect(snap({ x: 0.3512, y: -0.1979 })).toEqual({ x: 0.35, y: -0.2 });

@@ -46,6 +46,15 @@ export function viewBoxFor(points: readonly Pt[], marginM = 0.15, minSize = 0.6)
   return { x: x0, y: y0, width: x1 - x0, height: y1 - y0 };
 }
 
+/** Whether every point lies inside `box`, at least `marginM` from its edges. */
+export function contains(box: ViewBox, points: readonly Pt[], marginM = 0.05): boolean {
+  const m = marginM * UNITS_PER_M;
+  return points.every((p) => {
+    const q = toSvg(p);
+    return q.x >= box.x + m && q.x <= box.x + box.width - m && q.y >= box.y + m && q.y <= box.y + box.height - m;
+  });
+}
+
 /** Coordinates rounded to 5 mm, which is finer than any real fixture and keeps files tidy. */
 export function snap(p: Pt, step = 0.005): Pt {
   const r = (v: number) => Number((Math.round(v / step) * step).toFixed(3));

@@ -161,6 +161,11 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     if (p) void rf.setCenter(p.x + OP_WIDTH / 2, p.y + OP_HEIGHT / 2, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
   }, [sel, rf, positions]);
 
+  // The selection through a ref and the (stable) setter: this handler must not change on
+  // every render of a large graph.
+  const selectionNow = useRef(s.selection);
+  selectionNow.current = s.selection;
+  const selectInForm = s.select;
   const onNodesChange = useCallback(
     (changes: NodeChange<GraphNode>[]) => {
       for (const c of changes) {
@@ -168,8 +173,18 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       }
       // Removal goes through the server (see onKeyDown), never straight into the view.
       setNodes((ns) => applyNodeChanges(changes.filter((c) => c.type !== 'remove'), ns));
+      // An operation selected from the keyboard (Tab to it, Enter) opens in the form, as a
+      // click does: before, the keyboard could select it for deletion but not edit it.
+      const picked = changes.filter((c) => c.type === 'select' && c.selected).map((c) => (c as { id: string }).id);
+      if (picked.length === 1 && picked[0] !== START_ID && picked[0] !== GOAL_ID) {
+        const id = picked[0];
+        const cur = selectionNow.current;
+        // Chosen in the graph, so in view already: no need to bring it there.
+        clicked.current = id;
+        if (cur?.kind !== 'operation' || cur.id !== id) selectInForm({ kind: 'operation', id });
+      }
     },
-    [positions],
+    [positions, selectInForm],
   );
   const onNodeDragStop = useCallback(
     (_: unknown, node: GraphNode, dragged: GraphNode[]) => {

@@ -384,8 +384,8 @@ function TaskForm({ model }: { model: ModelView }) {
         />
       </label>
       <p className="muted">
-        {model.operations.length} operations, {model.edges.length} edges, {model.objects.length} objects,{' '}
-        {model.positions.length} positions.
+        {count(model.operations.length, 'operation')}, {count(model.edges.length, 'edge')},{' '}
+        {count(model.objects.length, 'object')}, {count(model.positions.length, 'position')}.
       </p>
     </div>
   );
@@ -442,4 +442,9 @@ export function Inspector() {
       <DiagnosticsList />
     </aside>
   );
+}
+
+/** "1 edge", "2 edges". */
+function count(n: number, noun: string): string {
+  return `${n} ${noun}${n === 1 ? '' : 's'}`;
 }

@@ -183,6 +183,16 @@ export function Player({ result, onShowOp }: { result: Replayable; onShowOp?: (o
             step={0.01}
             value={t}
             onChange={(e) => setT(Number(e.target.value))}
+            onKeyDown={(e) => {
+              // The arrows step a hundredth of the run (PageUp/PageDown a tenth), not the
+              // slider's 0.01 s: 13,000 presses crossed a 131 s run.
+              const big = e.key === 'PageUp' || e.key === 'PageDown';
+              const dir = { ArrowRight: 1, ArrowUp: 1, PageUp: 1, ArrowLeft: -1, ArrowDown: -1, PageDown: -1 }[e.key];
+              if (dir === undefined) return;
+              e.preventDefault();
+              const stepS = replay.duration / (big ? 10 : 100);
+              setT(Math.max(0, Math.min(replay.duration, t + dir * stepS)));
+            }}
             aria-label="time"
           />
           <span className="time" data-testid="replay-time" data-t={t.toFixed(3)} data-end={String(atEnd)}>
@@ -246,8 +256,9 @@ export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
     setRunning(true);
     try {
       const scenarioText = scenario ? (await api.open(scenario)).text : null;
-      const result = await api.simulate({ text: s.doc.text, humans, robots, strategy, seed, scenario: scenarioText });
-      s.setSim(result);
+      const text = s.doc.text;
+      const result = await api.simulate({ text, humans, robots, strategy, seed, scenario: scenarioText });
+      s.setSim(result, text);
       setRunId((n) => n + 1);
       s.notify(null);
     } catch (e) {
@@ -295,6 +306,11 @@ export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
         </button>
         {!s.doc?.valid && <span className="muted">Fix the model's errors to simulate it.</span>}
       </form>
+      {s.sim && s.doc && s.simText !== null && s.simText !== s.doc.text && (
+        <p className="stale-run" data-testid="sim-stale" role="status">
+          The model has changed since this run: it shows the model as it was. ▶ Run simulation to see the model as it is now.
+        </p>
+      )}
       {s.sim ? (
         <Player
           key={runId}

@@ -1,0 +1,77 @@
+//! E2E 6: what a keyboard user and a returning user rely on, each a regression: an operation
+//! opened from the keyboard, Ctrl+Z after a drop-down, Ctrl+S from a field, the Back button,
+//! the workcell holding still while positions are added, and a replay marked stale by an edit.
+import { copyFileSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { assert, assertNoPageErrors, byTestId, REPO_DIR, screenshot, session, tempDir, waitValid } from '../lib.mjs';
+
+export default async function keyboardAndViews(ctx) {
+  const ws = tempDir('keys', ctx);
+  for (const f of ['palletizing.xml', 'stamping.xml']) copyFileSync(path.join(REPO_DIR, 'examples', f), path.join(ws, f));
+  const { page, errors } = await session(ctx, ws, { file: 'palletizing.xml', view: 'editor' });
+  await page.waitForSelector(byTestId('op-node'));
+  await waitValid(page, true);
+
+  // Tab to an operation's box and press Enter: its form opens, as on a click.
+  await page.locator('.react-flow__node[data-id="bottle-2"]').focus();
+  await page.keyboard.press('Enter');
+  await page.waitForSelector(`${byTestId('op-form')}[data-op="bottle-2"]`);
+
+  // A drop-down changed with the keyboard keeps the focus; Ctrl+Z there undoes the change.
+  const to = byTestId('param-to');
+  const before = await page.$eval(to, (e) => e.value);
+  const other = await page.$eval(to, (e, b) => [...e.options].map((o) => o.value).find((v) => v && v !== b), before);
+  await page.selectOption(to, other);
+  await page.waitForSelector(byTestId('unsaved-marker'));
+  await page.focus(to);
+  await page.keyboard.press('Control+z');
+  await page.waitForSelector(byTestId('unsaved-marker'), { state: 'detached' });
+  assert((await page.$eval(to, (e) => e.value)) === before, 'Ctrl+Z from the drop-down undid its change');
+
+  // Ctrl+S while typing in a field saves the file with what was typed.
+  const pane = await page.locator('.react-flow__pane').boundingBox();
+  await page.mouse.click(pane.x + pane.width - 30, pane.y + pane.height - 30);
+  await page.waitForSelector(byTestId('task-form'));
+  await page.fill(byTestId('task-name'), 'palletizing-saved-by-keys');
+  await page.keyboard.press('Control+s');
+  await page.waitForFunction(() => /Saved palletizing\.xml/.test(document.querySelector('[data-testid="notice"]')?.textContent ?? ''));
+  const onDisk = readFileSync(path.join(ws, 'palletizing.xml'), 'utf8');
+  assert(onDisk.includes('name="palletizing-saved-by-keys"'), 'Ctrl+S from the field saved the typed name');
+
+  // Opening another file and going Back: the address still names the file shown.
+  await page.click(byTestId('tab-files'));
+  await page.click(`${byTestId('file-item')}[data-path="stamping.xml"] ${byTestId('file-open')}`);
+  await page.waitForFunction(() => document.querySelector('[data-testid="file-name"]')?.textContent === 'stamping.xml');
+  await page.click(byTestId('tab-editor'));
+  await page.goBack();
+  await page.goBack();
+  await page.waitForFunction(() => new URL(window.location.href).searchParams.get('file') === 'stamping.xml');
+  assert((await page.textContent(byTestId('file-name'))) === 'stamping.xml', 'the shown file is the one named');
+
+  // Adding positions one click after another: the table does not move under the pointer.
+  await page.click(byTestId('tab-workcell'));
+  await page.click(byTestId('mode-add-position'));
+  const svg = byTestId('cell-svg');
+  const viewBox = () => page.$eval(svg, (e) => e.getAttribute('viewBox'));
+  const framed = await viewBox();
+  const box = await page.locator(svg).boundingBox();
+  const count = () => page.$$eval(`${svg} ${byTestId('cell-position')}`, (els) => els.length);
+  const positions = await count();
+  await page.mouse.click(box.x + box.width * 0.3, box.y + box.height * 0.25);
+  await page.waitForFunction(
+    ([sel, n]) => document.querySelectorAll(`${sel} [data-testid="cell-position"]`).length === n + 1,
+    [svg, positions],
+  );
+  assert((await viewBox()) === framed, `the view held still: ${framed} then ${await viewBox()}`);
+
+  // A replay of the model as it was says so once the model changed.
+  await page.click(byTestId('tab-simulation'));
+  await waitValid(page, true);
+  await page.click(byTestId('sim-run'));
+  await page.waitForSelector(byTestId('player'));
+  assert((await page.$(byTestId('sim-stale'))) === null, 'a fresh run is not marked stale');
+  await page.click(byTestId('undo'));
+  await page.waitForSelector(byTestId('sim-stale'));
+  await screenshot(page, 'keyboard-and-views-stale');
+  assertNoPageErrors(errors);
+}
