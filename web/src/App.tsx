@@ -92,7 +92,7 @@ export function App() {
         <div className="brand">flexteam studio</div>
         {s.doc && (
           <div className="docinfo">
-            <span className="filename" data-testid="file-name">
+            <span className="filename" data-testid="file-name" title={s.path ?? 'untitled'}>
               {s.path ?? 'untitled'}
             </span>
             {s.dirty && (

@@ -11,7 +11,8 @@ export interface Selection {
   field?: string | null;
 }
 
-export type Notice = { kind: 'error' | 'info'; text: string } | null;
+/** `refused`: a change the server refused, cleared by the next change that is made. */
+export type Notice = { kind: 'error' | 'info'; text: string; refused?: boolean } | null;
 
 export interface Confirm {
   title: string;
@@ -155,9 +156,11 @@ export function StudioProvider({ children }: { children: ReactNode }) {
         latest.current = updated;
         setHistory(updated);
         setVersion((v) => v + 1);
+        // Once a value is taken, the refusal of the one typed before no longer applies.
+        setNotice((n) => (n?.refused ? null : n));
         return true;
       } catch (e) {
-        setNotice({ kind: 'error', text: `That change could not be made: ${message(e)}` });
+        setNotice({ kind: 'error', text: `That change could not be made: ${message(e)}`, refused: true });
         return false;
       }
     };

@@ -147,6 +147,10 @@ export function Palette({ graph }: { graph: RefObject<GraphApi | null> }) {
     if (ok) {
       setTypeForm(null);
       s.select({ kind: 'object_type', id });
+      // Say so when the name was changed to make an id of it, rather than silently.
+      if (id !== typeForm.id.trim()) {
+        s.notify({ kind: 'info', text: `The object type is named \`${id}\`: ids use letters, digits and hyphens.` });
+      }
     }
   };
 

@@ -12,6 +12,8 @@ describe('fresh ids', () => {
   });
   it('turns names into id-friendly prefixes', () => {
     expect(sanitize(' Pick and Place ')).toBe('pick-and-place');
+    expect(sanitize('Bouteille-É')).toBe('bouteille-é');
+    expect(sanitize('日本 ok')).toBe('日本-ok');
     expect(freshId([], '!!!')).toBe('item-1');
   });
 });

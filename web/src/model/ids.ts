@@ -22,12 +22,15 @@ export function freshIds(taken: Iterable<string>, prefix: string, count: number)
   return out;
 }
 
-/** Letters, digits and hyphens, as the task format recommends for ids. */
+/**
+ * Letters, digits and hyphens, as the task format recommends for ids; letters of any
+ * language (`bouteille-é` stays as typed: the format and `flexteam check` accept it).
+ */
 export function sanitize(s: string): string {
   return s
     .trim()
     .toLowerCase()
-    .replace(/[^a-z0-9-]+/g, '-')
+    .replace(/[^\p{L}\p{N}-]+/gu, '-')
     .replace(/-+/g, '-')
     .replace(/^-|-$/g, '');
 }

@@ -10,7 +10,8 @@ export function CommitInput(
   const [text, setText] = useState(value);
   useEffect(() => setText(value), [value]);
   const commit = () => {
-    if (text !== value) onCommit(text);
+    if (text === value) return;
+    onCommit(rest.inputMode === 'decimal' ? decimalPoint(text) : text);
   };
   return (
     <input
@@ -28,6 +29,11 @@ export function CommitInput(
       }}
     />
   );
+}
+
+/** A number written with a decimal comma (`1,5`, as many countries write it) with a point. */
+export function decimalPoint(text: string): string {
+  return /^\s*[+-]?\d*,\d+\s*$/.test(text) ? text.replace(',', '.') : text;
 }
 
 export function Problems({ list, testid = 'field-problem' }: { list: readonly DiagnosticView[]; testid?: string }) {
