@@ -95,6 +95,7 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   // Edits are applied one after another on the newest text, whatever the order of clicks.
   const queue = useRef<Promise<unknown>>(Promise.resolve());
   const latest = useRef<H.History<Document> | null>(null);
+  const openPath = useRef<string | null>(null);
   latest.current = history;
 
   const doc = history?.present ?? null;
@@ -109,6 +110,7 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   }, []);
 
   const load = useCallback((d: Document, p: string | null) => {
+    openPath.current = p;
     setHistory(H.start(d));
     setPath(p);
     setSavedText(d.text);
@@ -234,11 +236,14 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   // Back and Forward move between views only: the address keeps naming the open file
   // (going back past the opening of another file left the address naming the old one, so
   // a reload opened another file than the one shown).
+  // The path through a ref set when a file is loaded: a view switched right after opening a
+  // file (the Files view does) fires popstate before this component renders with the new
+  // path, and the address was put back to the old file.
   useEffect(() => {
-    const keep = () => rememberPath(path);
+    const keep = () => rememberPath(openPath.current);
     window.addEventListener('popstate', keep);
     return () => window.removeEventListener('popstate', keep);
-  }, [path]);
+  }, []);
 
   const dirty = doc !== null && savedText !== null && doc.text !== savedText;
   useEffect(() => {

@@ -42,6 +42,10 @@ export default async function keyboardAndViews(ctx) {
   await page.click(byTestId('tab-files'));
   await page.click(`${byTestId('file-item')}[data-path="stamping.xml"] ${byTestId('file-open')}`);
   await page.waitForFunction(() => document.querySelector('[data-testid="file-name"]')?.textContent === 'stamping.xml');
+  const named = () => page.evaluate(() => new URL(window.location.href).searchParams.get('file'));
+  // Opening from the Files view switches to the editor: the address follows at once.
+  await page.waitForFunction(() => window.location.hash === '#/editor');
+  assert((await named()) === 'stamping.xml', `the address names the opened file: ${await named()}`);
   await page.click(byTestId('tab-editor'));
   await page.goBack();
   await page.goBack();

@@ -10,7 +10,7 @@ import { ObjectForm, PositionForm } from '../graph/Inspector';
 import { useStudio } from '../studio';
 import { CommitInput, Problems } from '../ui/fields';
 import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
-import { describeEdit, keptEdits } from './proposal';
+import { describeEdit, droppedWith, keptEdits } from './proposal';
 import { contains, distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt, type ViewBox } from './geometry';
 
 type Mode = 'select' | 'add' | 'goal';
@@ -330,16 +330,20 @@ export function WorkcellView() {
                 Reset
               </button>
             </div>
-            {proposal && proposal.edits.length > 0 && (
+            {proposal && proposal.edits.length > 0 && (() => {
+              const orphaned = droppedWith(proposal.edits, proposal.dropped);
+              return (
               <div className="proposal" data-testid="proposal">
                 <h4>Proposed</h4>
                 <ul>
                   {proposal.edits.map((e, i) => (
                     <li key={i} data-testid="proposal-item" data-kind={e.kind}>
-                      <label>
+                      <label title={orphaned.has(i) ? 'goes with an operation you unticked' : undefined}>
                         <input
                           type="checkbox"
-                          checked={!proposal.dropped.has(i)}
+                          // An edge of an unticked operation is dropped with it, and shown so.
+                          disabled={orphaned.has(i)}
+                          checked={!proposal.dropped.has(i) && !orphaned.has(i)}
                           onChange={(ev) => {
                             const dropped = new Set(proposal.dropped);
                             if (ev.target.checked) dropped.delete(i);
@@ -356,7 +360,8 @@ export function WorkcellView() {
                   Add to the model
                 </button>
               </div>
-            )}
+              );
+            })()}
           </div>
         ) : sel?.kind === 'position' ? (
           <>

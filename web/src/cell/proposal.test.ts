@@ -1,7 +1,7 @@
 //! Tests of the goal-state proposals as shown and as kept.
 import { describe, expect, it } from 'vitest';
 import type { Edit } from '../api/types';
-import { describeEdit, keptEdits } from './proposal';
+import { describeEdit, droppedWith, keptEdits } from './proposal';
 
 const edits: Edit[] = [
   { kind: 'add_operation', id: 'place-a', template: 'pick-and-place', params: [['object', 'a'], ['from', 'p'], ['to', 'q']] },
@@ -20,5 +20,9 @@ describe('proposals', () => {
   it('drops the edges of an unticked operation', () => {
     expect(keptEdits(edits, new Set([0]))).toEqual([edits[1]]);
     expect(keptEdits(edits, new Set([2]))).toEqual([edits[0], edits[1]]);
+  });
+  it('shows which edges go with an unticked operation', () => {
+    expect([...droppedWith(edits, new Set([1]))]).toEqual([2]);
+    expect([...droppedWith(edits, new Set([2]))]).toEqual([]);
   });
 });

@@ -18,13 +18,19 @@ export function describeEdit(e: Edit): string {
 
 /** The proposals the user kept: unticked operations take their edges with them. */
 export function keptEdits(edits: readonly Edit[], dropped: ReadonlySet<number>): Edit[] {
+  const orphaned = droppedWith(edits, dropped);
+  return edits.filter((_, i) => !dropped.has(i) && !orphaned.has(i));
+}
+
+/** The edges (by index) that go with an operation whose proposal is dropped. */
+export function droppedWith(edits: readonly Edit[], dropped: ReadonlySet<number>): Set<number> {
   const droppedOps = new Set<string>();
   edits.forEach((e, i) => {
     if (dropped.has(i) && e.kind === 'add_operation') droppedOps.add(e.id);
   });
-  return edits.filter((e, i) => {
-    if (dropped.has(i)) return false;
-    if (e.kind === 'add_edge') return !droppedOps.has(e.from) && !droppedOps.has(e.to);
-    return true;
+  const out = new Set<number>();
+  edits.forEach((e, i) => {
+    if (e.kind === 'add_edge' && (droppedOps.has(e.from) || droppedOps.has(e.to))) out.add(i);
   });
+  return out;
 }

@@ -3,7 +3,7 @@
 import { useCallback, useEffect, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
 import type { LiveCommand, LiveRunInfo, OpStateKind } from '../api/types';
-import { applyLive, emptyLive, STATE_LABEL, type LiveState } from './state';
+import { applyLive, emptyLive, STATE_LABEL, whoText, type LiveState } from './state';
 import { controlButtons, phaseText, type ControlInput } from './controls';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
@@ -161,7 +161,7 @@ export function LiveView() {
             {info.controls || live.runEnd ? phaseText(control) : 'this run takes no commands'}
           </span>
           <button type="button" data-testid="live-pause" disabled={!enabled.pause} onClick={() => void send('pause')}>
-            ⏸ Pause
+            ❚❚ Pause
           </button>
           <button type="button" data-testid="live-resume" disabled={!enabled.resume} onClick={() => void send('resume')}>
             ▶ Resume
@@ -207,7 +207,7 @@ export function LiveView() {
                   <li key={id} className={`op-state ${o.state}`} data-testid="live-op" data-op={id} data-state={o.state}>
                     <span className="op-id">{id}</span>
                     <span className="state">{STATE_LABEL[o.state]}</span>
-                    <span className="by">{o.by ? `by ${o.by}` : o.i2.length ? `I2: ${o.i2.join(', ')}` : o.i1.length ? `I1: ${o.i1.join(', ')}` : ''}</span>
+                    <span className="by">{whoText(o)}</span>
                   </li>
                 );
               })}

@@ -1,7 +1,7 @@
 //! Tests of the live monitor's state.
 import { describe, expect, it } from 'vitest';
 import type { RunReport } from '../api/types';
-import { applyLive, emptyLive } from './state';
+import { applyLive, emptyLive, whoText } from './state';
 
 const op = (id: string, state: 'waiting' | 'candidate' | 'executing' | 'done', by: string | null = null) => ({
   op: id,
@@ -58,5 +58,15 @@ describe('live state', () => {
     }
     expect(s.log.length).toBe(400);
     expect(s.log[s.log.length - 1].t).toBe(999);
+  });
+});
+
+describe('who a card names', () => {
+  it('says who may take a candidate and who assumes someone is at it, and who does or did it', () => {
+    expect(whoText({ state: 'candidate', by: 'r1', i1: ['r1'], i2: [] })).toBe('candidate for r1');
+    expect(whoText({ state: 'assumed_in_progress', by: 'r1', i1: [], i2: ['r1'] })).toBe('r1 assumes someone is at it');
+    expect(whoText({ state: 'assumed_in_progress', by: 'r1', i1: [], i2: ['r1', 'r2'] })).toBe('r1, r2 assume someone is at it');
+    expect(whoText({ state: 'executing', by: 'human-1', i1: [], i2: [] })).toBe('by human-1');
+    expect(whoText({ state: 'waiting', by: null, i1: [], i2: [] })).toBe('');
   });
 });

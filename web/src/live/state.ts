@@ -14,6 +14,19 @@ export const STATE_LABEL: Record<OpStateKind, string> = {
   done: 'done',
 };
 
+/**
+ * Who an operation's card names: who executes or did it; for a candidate, the robots that
+ * may take it; for one assumed in progress, the robots that think someone else is at it
+ * ("by robot-1" there read as the robot doing it, the opposite).
+ */
+export function whoText(o: { state: OpStateKind; by: string | null; i1: readonly string[]; i2: readonly string[] }): string {
+  if (o.state === 'candidate' && o.i1.length) return `candidate for ${o.i1.join(', ')}`;
+  if (o.state === 'assumed_in_progress' && o.i2.length) {
+    return `${o.i2.join(', ')} ${o.i2.length === 1 ? 'assumes' : 'assume'} someone is at it`;
+  }
+  return o.by ? `by ${o.by}` : '';
+}
+
 /** One line of the monitor's event log. */
 export interface LogLine {
   t: number;
