@@ -235,10 +235,9 @@ export function StudioProvider({ children }: { children: ReactNode }) {
 
   // Back and Forward move between views only: the address keeps naming the open file
   // (going back past the opening of another file left the address naming the old one, so
-  // a reload opened another file than the one shown).
-  // The path through a ref set when a file is loaded: a view switched right after opening a
-  // file (the Files view does) fires popstate before this component renders with the new
-  // path, and the address was put back to the old file.
+  // a reload opened another file than the one shown). The path comes from a ref set when a
+  // file is loaded, not from `path`: the Files view switches the view right after opening,
+  // and that popstate came before the render with the new path.
   useEffect(() => {
     const keep = () => rememberPath(openPath.current);
     window.addEventListener('popstate', keep);

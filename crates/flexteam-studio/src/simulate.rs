@@ -259,13 +259,7 @@ fn faults(ran: &Ran) -> Vec<Fault> {
         let after = ran.prepared.scenario.stall_after_s;
         let before = out.len();
         for op in &task.operations {
-            let ready = !done.contains(op.id.as_str())
-                && task
-                    .edges
-                    .iter()
-                    .filter(|e| e.to == op.id)
-                    .all(|e| done.contains(e.from.as_str()));
-            if ready {
+            if next_after(task, op, &done) {
                 out.push(Fault {
                     op: Some(op.id.clone()),
                     kind: FaultKind::Stall,
@@ -288,6 +282,20 @@ fn faults(ran: &Ran) -> Vec<Fault> {
     }
     out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
     out
+}
+
+/// Whether `op` is not in `done` and every operation before it is.
+fn next_after(
+    task: &flexteam_model::Task,
+    op: &flexteam_model::model::Operation,
+    done: &HashSet<&str>,
+) -> bool {
+    !done.contains(op.id.as_str())
+        && task
+            .edges
+            .iter()
+            .filter(|e| e.to == op.id)
+            .all(|e| done.contains(e.from.as_str()))
 }
 
 /// A stall with every operation done: a robot never saw some of them done, and waited for
@@ -315,12 +323,7 @@ fn unseen_done(
         let knows = known.remove(robot.id.as_str()).unwrap_or_default();
         for op in &task.operations {
             let id = op.id.as_str();
-            let waited = !knows.contains(id)
-                && task
-                    .edges
-                    .iter()
-                    .filter(|e| e.to == op.id)
-                    .all(|e| knows.contains(e.from.as_str()));
+            let waited = next_after(task, op, &knows);
             let Some(&(who, t)) = by_whom.get(id).filter(|_| waited) else {
                 continue;
             };

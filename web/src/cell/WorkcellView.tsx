@@ -109,6 +109,9 @@ export function WorkcellView() {
 
   if (!model) return <p className="muted pad">This text is not a task model.</p>;
 
+  // The proposed edges of an unticked operation, dropped with it.
+  const orphaned = proposal ? droppedWith(proposal.edits, proposal.dropped) : new Set<number>();
+
   const posMap = new Map(model.positions.map((p) => [p.id, { x: p.x, y: p.y }] as const));
   if (drag?.kind === 'position') posMap.set(drag.id, snap(drag.at));
   const positions = model.positions.map((p) => (drag?.kind === 'position' && drag.id === p.id ? { ...p, ...snap(drag.at) } : p));
@@ -330,9 +333,7 @@ export function WorkcellView() {
                 Reset
               </button>
             </div>
-            {proposal && proposal.edits.length > 0 && (() => {
-              const orphaned = droppedWith(proposal.edits, proposal.dropped);
-              return (
+            {proposal && proposal.edits.length > 0 && (
               <div className="proposal" data-testid="proposal">
                 <h4>Proposed</h4>
                 <ul>
@@ -360,8 +361,7 @@ export function WorkcellView() {
                   Add to the model
                 </button>
               </div>
-              );
-            })()}
+            )}
           </div>
         ) : sel?.kind === 'position' ? (
           <>
