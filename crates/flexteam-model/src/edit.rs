@@ -23,6 +23,12 @@
 //!   last line; when other elements share the line, only the element goes. Removing an
 //!   operation also removes every edge that names it; removing a position, object type or
 //!   object leaves the references to it, which the checker then reports.
+//! - Renaming an element changes its `id` and every reference to it where it stands: an
+//!   object's `type` and `at`, an operation's object and position parameters (of a known
+//!   template), the `position` and `type` of every condition (`override="true"` too), and
+//!   the ends of every edge. When two elements of the kind share the id (the checker
+//!   reports that), only the first is renamed and the references are left to the other:
+//!   that is how a duplicate is mended.
 //! - Changing an object's `at` to a position where objects written after it lie moves its
 //!   line to the end of `<objects>`, so that it lands on top of that stack, as a drag does.
 //!
@@ -41,7 +47,7 @@
 
 use crate::conditions::{Splice, apply_splices, indent_before, newline_of, refresh};
 use crate::error::Error;
-use crate::model::{Capability, Loc, Rgb, Task};
+use crate::model::{Capability, Condition, Loc, Rgb, Task};
 use crate::span::Span;
 use crate::template::{ParamKind, Registry};
 use crate::write::{escape, number};
@@ -137,6 +143,12 @@ pub enum Edit {
         from: String,
         to: String,
     },
+    /// Gives an element a new id, and every reference to it in the model the new id too.
+    Rename {
+        what: IdKind,
+        id: String,
+        to: String,
+    },
 }
 
 impl Edit {
@@ -159,6 +171,7 @@ impl Edit {
             Edit::RemoveOperation { .. } => "remove_operation",
             Edit::AddEdge { .. } => "add_edge",
             Edit::RemoveEdge { .. } => "remove_edge",
+            Edit::Rename { .. } => "rename",
         }
     }
 }
@@ -1096,6 +1109,83 @@ fn apply_one(
             }
             out.extend(matching.into_iter().map(|s| doc.remove(s)));
         }
+        Edit::Rename { what, id, to } => {
+            rename(doc, known, registry, *what, id, to, &mut out)?;
+        }
     }
     Ok(out)
+}
+
+/// The splices of [`Edit::Rename`]: the element's `id`, then every attribute that names it.
+fn rename(
+    doc: &Layout,
+    known: &mut Known,
+    registry: &Registry,
+    what: IdKind,
+    id: &str,
+    to: &str,
+    out: &mut Vec<Splice>,
+) -> Result<(), String> {
+    let task = known.task;
+    let loc = match what {
+        IdKind::Robot => &find(&task.robots, |r| &r.id, what, id)?.loc,
+        IdKind::Position => &find(&task.positions, |p| &p.id, what, id)?.loc,
+        IdKind::ObjectType => &find(&task.object_types, |t| &t.id, what, id)?.loc,
+        IdKind::Object => &find(&task.objects, |o| &o.id, what, id)?.loc,
+        IdKind::Operation => &find(&task.operations, |o| &o.id, what, id)?.loc,
+    };
+    if id == to {
+        return Ok(());
+    }
+    known.claim(what, to)?;
+    out.push(doc.set_attr(loc, "id", to));
+    if what.ids(task).iter().filter(|i| **i == id).count() > 1 {
+        return Ok(());
+    }
+    let mut set = |loc: &Loc, attr: &str| out.push(doc.set_attr(loc, attr, to));
+    for o in &task.objects {
+        match what {
+            IdKind::ObjectType if o.object_type == id => set(&o.loc, "type"),
+            IdKind::Position if o.at == id => set(&o.loc, "at"),
+            _ => {}
+        }
+    }
+    for op in &task.operations {
+        let wanted = match what {
+            IdKind::Position => Some(ParamKind::Position),
+            IdKind::Object => Some(ParamKind::Object),
+            _ => None,
+        };
+        if let (Some(wanted), Some(t)) = (wanted, registry.get(&op.template)) {
+            for spec in t.params().iter().filter(|p| p.kind == wanted) {
+                if op.param(spec.name) == Some(id) {
+                    set(&op.loc, spec.name);
+                }
+            }
+        }
+        for block in [&op.pre, &op.post].into_iter().flatten() {
+            for (c, cloc) in block.conditions.iter().zip(&block.condition_locs) {
+                match (what, c) {
+                    (IdKind::Position, c) if c.position() == id => set(cloc, "position"),
+                    (IdKind::ObjectType, Condition::ObjectAt { object_type, .. })
+                        if object_type == id =>
+                    {
+                        set(cloc, "type")
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    if what == IdKind::Operation {
+        for e in &task.edges {
+            if e.from == id {
+                set(&e.loc, "from");
+            }
+            if e.to == id {
+                set(&e.loc, "to");
+            }
+        }
+    }
+    Ok(())
 }

@@ -186,8 +186,8 @@ pub struct ConditionBlock {
     /// `override="true"`: the author's conditions replace the generated ones.
     pub overridden: bool,
     pub loc: Loc,
-    /// One per condition, the element's start tag.
-    pub condition_spans: Vec<Span>,
+    /// One per condition, where its element and attributes were written.
+    pub condition_locs: Vec<Loc>,
 }
 
 /// What a camera looking down at a position can tell: the top of the stack there.

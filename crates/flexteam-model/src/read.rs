@@ -827,7 +827,7 @@ impl<'r> Reader<'r> {
             }
         };
         let mut conditions = Vec::new();
-        let mut condition_spans = Vec::new();
+        let mut condition_locs = Vec::new();
         let mut ok = true;
         const KINDS: &[&str] = &["object-at", "empty", "stamped", "not-stamped"];
         for c in elements(node) {
@@ -869,7 +869,7 @@ impl<'r> Reader<'r> {
             match condition {
                 Some(cond) => {
                     conditions.push(cond);
-                    condition_spans.push(cloc.span);
+                    condition_locs.push(cloc);
                 }
                 None => ok = false,
             }
@@ -878,7 +878,7 @@ impl<'r> Reader<'r> {
             conditions,
             overridden,
             loc,
-            condition_spans,
+            condition_locs,
         })
     }
 

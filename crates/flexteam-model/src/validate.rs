@@ -250,7 +250,8 @@ impl<'a> Checker<'a> {
             }
             for (block, name) in [(&op.pre, "pre"), (&op.post, "post")] {
                 let Some(block) = block else { continue };
-                for (cond, &span) in block.conditions.iter().zip(&block.condition_spans) {
+                for (cond, cloc) in block.conditions.iter().zip(&block.condition_locs) {
+                    let span = cloc.span;
                     let p = || format!("{}/{name}/{}", path::operation(&op.id), cond.element());
                     if !positions.contains(cond.position()) {
                         self.unknown(

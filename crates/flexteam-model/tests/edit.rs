@@ -1030,7 +1030,30 @@ mod random {
             let pick = |pool: &[String], n: usize| pool[n % pool.len()].clone();
             let (x, y) = (NUMBERS[x % 5], NUMBERS[y % 5]);
             let opt = |on: bool, v: String| on.then_some(v);
-            match kind % 16 {
+            match kind % 17 {
+                16 => {
+                    let what = [
+                        IdKind::Robot,
+                        IdKind::Position,
+                        IdKind::ObjectType,
+                        IdKind::Object,
+                        IdKind::Operation,
+                    ][j % 5];
+                    let pool = match what {
+                        IdKind::Robot => &self.robots,
+                        IdKind::Position => &self.positions,
+                        IdKind::ObjectType => &self.types,
+                        IdKind::Object => &self.objects,
+                        IdKind::Operation => &self.ops,
+                    };
+                    Edit::Rename {
+                        what,
+                        id: pick(pool, i),
+                        to: [Self::new_id(pool, k), " x".to_string()]
+                            [usize::from(flag && s % 8 == 0)]
+                        .clone(),
+                    }
+                }
                 0 => Edit::SetTask {
                     name: opt(flag, NAMES[s % 3].to_string()),
                     description: [None, Some(""), Some(" "), Some(" A new description. ")][k % 4]
@@ -1376,6 +1399,62 @@ mod random {
                     .then_some(())?;
                 t.edges.retain(|e| !(&e.from == from && &e.to == to));
             }
+            Edit::Rename { what, id, to } => {
+                let ids = what.ids(task);
+                let first = ids.iter().position(|i| i == id)?;
+                if id == to {
+                    return Some(t);
+                }
+                plain_id(to)?;
+                (!ids.contains(&to.as_str())).then_some(())?;
+                let unique = ids.iter().filter(|i| *i == id).count() == 1;
+                let renamed = |v: &mut String| {
+                    if unique && v == id {
+                        *v = to.clone();
+                    }
+                };
+                match what {
+                    IdKind::Robot => t.robots[first].id = to.clone(),
+                    IdKind::Position => {
+                        t.positions[first].id = to.clone();
+                        t.objects.iter_mut().for_each(|o| renamed(&mut o.at));
+                    }
+                    IdKind::ObjectType => {
+                        t.object_types[first].id = to.clone();
+                        t.objects
+                            .iter_mut()
+                            .for_each(|o| renamed(&mut o.object_type));
+                    }
+                    IdKind::Object => t.objects[first].id = to.clone(),
+                    IdKind::Operation => {
+                        t.operations[first].id = to.clone();
+                        for e in &mut t.edges {
+                            renamed(&mut e.from);
+                            renamed(&mut e.to);
+                        }
+                    }
+                }
+                let wanted = match what {
+                    IdKind::Position => ParamKind::Position,
+                    IdKind::Object => ParamKind::Object,
+                    _ => return Some(t),
+                };
+                for op in &mut t.operations {
+                    let Some(template) = registry.get(&op.template) else {
+                        continue;
+                    };
+                    for p in &mut op.params {
+                        let kind = template
+                            .params()
+                            .iter()
+                            .find(|s| s.name == p.name)
+                            .map(|s| s.kind);
+                        if kind == Some(wanted) {
+                            renamed(&mut p.value);
+                        }
+                    }
+                }
+            }
         }
         Some(t)
     }
@@ -1389,7 +1468,7 @@ mod random {
                     conditions: Vec::new(),
                     overridden: b.overridden,
                     loc: Default::default(),
-                    condition_spans: Vec::new(),
+                    condition_locs: Vec::new(),
                 });
             }
         }
@@ -1405,7 +1484,7 @@ mod random {
 
     fn raw() -> impl Strategy<Value = Raw> {
         (
-            0u8..16,
+            0u8..17,
             0usize..64,
             0usize..64,
             0usize..64,
@@ -1528,4 +1607,146 @@ fn a_value_an_xml_file_cannot_hold_is_refused_by_name() {
             "{message}"
         );
     }
+}
+
+/// [`MODEL`] with conditions: the move's written by hand (`override`), the stamp's generated.
+const WITH_CONDITIONS: &str = r##"<task name="renames" format="1">
+  <workcell>
+    <robot id="robot-1" x="0.0" y="0.0"/>
+    <position id="a" x="0.30" y="0.00"/>
+    <position id="b" x="0.50" y="0.00"/>
+  </workcell>
+  <object-types>
+    <object-type id="box" color="#ff0000" size="0.05"/>
+  </object-types>
+  <objects>
+    <object id="o" type="box" at="a"/>
+  </objects>
+  <operations>
+    <operation id="move" template="pick-and-place" object="o" from="a" to="b">
+      <pre override="true"><object-at position="a" type="box"/><empty position = 'b'/></pre>
+    </operation>
+    <operation id="stamp" template="stamp" object="o" at="b">
+      <pre><object-at position="b" type="box"/><not-stamped position="b"/></pre>
+      <post><stamped position="b"/></post>
+    </operation>
+  </operations>
+  <precedence>
+    <edge from="move" to="stamp"/>
+  </precedence>
+</task>
+"##;
+
+fn rename(what: IdKind, from: &str, to: &str) -> Edit {
+    Edit::Rename {
+        what,
+        id: id(from),
+        to: id(to),
+    }
+}
+
+#[test]
+fn renaming_a_position_renames_it_in_objects_parameters_and_every_condition() {
+    insta::assert_snapshot!(case(
+        WITH_CONDITIONS,
+        &[rename(IdKind::Position, "b", "station")]
+    ));
+}
+
+#[test]
+fn renaming_a_type_an_object_and_an_operation_renames_their_references() {
+    insta::assert_snapshot!(case(
+        WITH_CONDITIONS,
+        &[
+            rename(IdKind::ObjectType, "box", "crate"),
+            rename(IdKind::Object, "o", "crate-1"),
+            rename(IdKind::Operation, "move", "bring"),
+            rename(IdKind::Robot, "robot-1", "ur5"),
+        ]
+    ));
+}
+
+#[test]
+fn renaming_every_element_of_the_examples_keeps_them_as_valid_and_back_gives_the_same_bytes() {
+    let registry = registry();
+    for (name, text) in examples() {
+        let task = read::read(&text, &registry).task.expect("an example reads");
+        let before = check_source(&text, &registry).diagnostics.len();
+        for what in [
+            IdKind::Robot,
+            IdKind::Position,
+            IdKind::ObjectType,
+            IdKind::Object,
+            IdKind::Operation,
+        ] {
+            for old in what.ids(&task) {
+                let new = format!("{old}-renamed");
+                let there = applied(&text, &[rename(what, old, &new)]);
+                let report = check_source(&there, &registry);
+                assert_eq!(
+                    report.diagnostics.len(),
+                    before,
+                    "{name}: renaming {what:?} `{old}` changed the diagnostics: {:#?}",
+                    report.diagnostics
+                );
+                let renamed = read::read(&there, &registry).task.expect("renamed reads");
+                assert!(
+                    !what.ids(&renamed).contains(&old),
+                    "{name}: there is still {what:?} `{old}` after renaming it:\n{there}"
+                );
+                let back = applied(&there, &[rename(what, &new, old)]);
+                assert_eq!(back, text, "{name}: renaming {what:?} `{old}` and back");
+            }
+        }
+    }
+}
+
+#[test]
+fn renaming_one_of_two_elements_that_share_an_id_mends_the_duplicate_and_leaves_the_references() {
+    let twice = WITH_CONDITIONS.replace(
+        r#"<position id="b" x="0.50" y="0.00"/>"#,
+        r#"<position id="a" x="0.40" y="0.00"/>
+    <position id="b" x="0.50" y="0.00"/>"#,
+    );
+    assert!(!check_source(&twice, &registry()).is_valid());
+    let out = applied(&twice, &[rename(IdKind::Position, "a", "a-2")]);
+    assert!(out.contains(r#"<position id="a-2" x="0.30""#), "{out}");
+    assert!(out.contains(r#"<position id="a" x="0.40""#), "{out}");
+    assert!(
+        out.contains(r#"<object id="o" type="box" at="a"/>"#),
+        "{out}"
+    );
+    assert!(check_source(&out, &registry()).is_valid(), "{out}");
+}
+
+#[test]
+fn renaming_refuses_a_taken_or_blank_id_and_an_element_that_is_not_there() {
+    let cases = [
+        (
+            rename(IdKind::Position, "a", "b"),
+            "there is already a position `b`",
+        ),
+        (
+            rename(IdKind::Operation, "move", " move "),
+            "` move ` cannot be the id of an operation: ids are not blank and have no spaces around them",
+        ),
+        (
+            rename(IdKind::Object, "o", ""),
+            "`` cannot be the id of an object: ids are not blank and have no spaces around them",
+        ),
+        (
+            rename(IdKind::ObjectType, "bottle", "b"),
+            "there is no object type `bottle`",
+        ),
+    ];
+    for (edit, message) in cases {
+        assert_eq!(refused(WITH_CONDITIONS, &[edit]), message);
+    }
+    // A position and an object type may share an id: ids are unique within a kind only.
+    let out = applied(WITH_CONDITIONS, &[rename(IdKind::Position, "a", "box")]);
+    assert!(check_source(&out, &registry()).is_valid(), "{out}");
+    assert_eq!(
+        applied(WITH_CONDITIONS, &[rename(IdKind::Position, "a", "a")]),
+        WITH_CONDITIONS
+    );
 }

@@ -5,7 +5,6 @@
 
 use flexteam_model::generate::{RandomOptions, palletizing, random};
 use flexteam_model::model::ConditionBlock;
-use flexteam_model::span::Span;
 use flexteam_model::{Registry, Task, check_source, conditions::supplement, read, write};
 use proptest::prelude::*;
 
@@ -48,7 +47,7 @@ fn with_conditions(task: &Task, overrides: &[bool]) -> Task {
     for (op, g) in task.operations.iter_mut().zip(generated) {
         for (slot, conditions) in [(&mut op.pre, g.pre), (&mut op.post, g.post)] {
             *slot = Some(ConditionBlock {
-                condition_spans: vec![Span::default(); conditions.len()],
+                condition_locs: vec![Default::default(); conditions.len()],
                 conditions,
                 overridden: flags.next().unwrap_or(false),
                 loc: Default::default(),

@@ -408,6 +408,25 @@ pub enum EditView {
         from: String,
         to: String,
     },
+    /// Gives an element a new id, and every reference to it in the model the new id too.
+    Rename {
+        what: IdKindView,
+        id: String,
+        to: String,
+    },
+}
+
+/// The kinds of element that have ids (unique within a kind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[ts(export_to = "IdKind.ts", rename = "IdKind")]
+#[schema(as = IdKind)]
+pub enum IdKindView {
+    Robot,
+    Position,
+    ObjectType,
+    Object,
+    Operation,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]

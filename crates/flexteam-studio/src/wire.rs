@@ -1,12 +1,12 @@
 //! Conversions between the libraries' types and their API mirrors (`api.rs`), each an exhaustive match or a destructuring without `..`, so the compiler catches a mirror that fell behind.
 
 use crate::api::{
-    EditView, GoalStackView, HowView, RobotTimeView, RunInfo, RunOpState, RunReportView, RunStatus,
-    SeenView, TablePoint, TraceBody, TraceEvent,
+    EditView, GoalStackView, HowView, IdKindView, RobotTimeView, RunInfo, RunOpState,
+    RunReportView, RunStatus, SeenView, TablePoint, TraceBody, TraceEvent,
 };
 use flexteam_journal::{OpState, RunSummary};
 use flexteam_model::derive::GoalStack;
-use flexteam_model::edit::Edit;
+use flexteam_model::edit::{Edit, IdKind};
 use flexteam_sim::RunReport;
 use flexteam_trace::{Body, Event, How};
 
@@ -162,12 +162,18 @@ macro_rules! edits {
     ($( $variant:ident { $($field:ident),* } ),* $(,)?) => {
         impl From<EditView> for Edit {
             fn from(e: EditView) -> Self {
-                match e { $( EditView::$variant { $($field),* } => Edit::$variant { $($field),* }, )* }
+                match e {
+                    $( EditView::$variant { $($field),* } => Edit::$variant { $($field),* }, )*
+                    EditView::Rename { what, id, to } => Edit::Rename { what: what.into(), id, to },
+                }
             }
         }
         impl From<Edit> for EditView {
             fn from(e: Edit) -> Self {
-                match e { $( Edit::$variant { $($field),* } => EditView::$variant { $($field),* }, )* }
+                match e {
+                    $( Edit::$variant { $($field),* } => EditView::$variant { $($field),* }, )*
+                    Edit::Rename { what, id, to } => EditView::Rename { what: what.into(), id, to },
+                }
             }
         }
     };
@@ -190,6 +196,30 @@ edits! {
     RemoveOperation { id },
     AddEdge { from, to },
     RemoveEdge { from, to },
+}
+
+impl From<IdKindView> for IdKind {
+    fn from(k: IdKindView) -> Self {
+        match k {
+            IdKindView::Robot => IdKind::Robot,
+            IdKindView::Position => IdKind::Position,
+            IdKindView::ObjectType => IdKind::ObjectType,
+            IdKindView::Object => IdKind::Object,
+            IdKindView::Operation => IdKind::Operation,
+        }
+    }
+}
+
+impl From<IdKind> for IdKindView {
+    fn from(k: IdKind) -> Self {
+        match k {
+            IdKind::Robot => IdKindView::Robot,
+            IdKind::Position => IdKindView::Position,
+            IdKind::ObjectType => IdKindView::ObjectType,
+            IdKind::Object => IdKindView::Object,
+            IdKind::Operation => IdKindView::Operation,
+        }
+    }
 }
 
 impl From<GoalStackView> for GoalStack {

@@ -134,6 +134,41 @@ async fn an_edit_that_does_not_apply_is_a_bad_request_with_the_reason() {
     assert_error(&unknown_kind, StatusCode::BAD_REQUEST, "bad_request");
 }
 
+#[tokio::test]
+async fn a_rename_reaches_every_reference_and_the_model_stays_valid() {
+    let f = Fixture::new();
+    let text = example("palletizing.conditions.xml");
+    let (status, doc) = f
+        .post(
+            "/api/edit",
+            json!({"text": text, "edits": [
+                {"kind": "rename", "what": "position", "id": "pallet-1", "to": "pallet-front-right"},
+                {"kind": "rename", "what": "operation", "id": "bottle-1", "to": "first-bottle"},
+            ]}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{doc}");
+    let edited = doc["text"].as_str().expect("text");
+    assert!(!edited.contains("\"pallet-1\""), "{edited}");
+    assert!(edited.contains("<edge from=\"first-bottle\""), "{edited}");
+    assert_eq!(doc["valid"], true, "{doc}");
+
+    let taken = f
+        .post(
+            "/api/edit",
+            json!({"text": text, "edits": [{"kind": "rename", "what": "position", "id": "pallet-1", "to": "pallet-2"}]}),
+        )
+        .await;
+    assert_error(&taken, StatusCode::BAD_REQUEST, "bad_request");
+    assert!(
+        taken.1["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("there is already a position `pallet-2`")),
+        "{}",
+        taken.1
+    );
+}
+
 /// Two objects and three positions, no operations: the derivation's whole job.
 const STACKING: &str = r##"<?xml version="1.0" encoding="UTF-8"?>
 <task name="stacking" format="1">

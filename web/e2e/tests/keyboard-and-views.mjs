@@ -1,5 +1,5 @@
 //! E2E 6: what a keyboard user and a returning user rely on, each a regression: an operation
-//! opened from the keyboard, Ctrl+Z after a drop-down, Ctrl+S from a field, the Back button,
+//! opened from the keyboard, Ctrl+Z after a drop-down, renaming it, Ctrl+S from a field, the Back button,
 //! the workcell holding still while positions are added, and a replay marked stale by an edit.
 import { copyFileSync, readFileSync } from 'node:fs';
 import path from 'node:path';
@@ -28,6 +28,18 @@ export default async function keyboardAndViews(ctx) {
   await page.waitForSelector(byTestId('unsaved-marker'), { state: 'detached' });
   assert((await page.$eval(to, (e) => e.value)) === before, 'Ctrl+Z from the drop-down undid its change');
 
+  // Renaming the operation: its box stays where it was, its form stays open, and the
+  // edge to its lid follows (checked in the saved file below).
+  // Where the box stands in the graph (the view may still be fitting itself to the layout).
+  const placed = (id) => page.$eval(`.react-flow__node[data-id="${id}"]`, (e) => e.style.transform).catch(() => null);
+  const was = await placed('bottle-2');
+  await page.fill(byTestId('element-id'), 'second-bottle');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector(`${byTestId('op-form')}[data-op="second-bottle"]`);
+  const now = await placed('second-bottle');
+  assert(was !== null && now === was, `the renamed box stayed where it was: ${was}, then ${now}`);
+  assert((await placed('bottle-2')) === null, 'no box is left under the old id');
+
   // Ctrl+S while typing in a field saves the file with what was typed.
   const pane = await page.locator('.react-flow__pane').boundingBox();
   await page.mouse.click(pane.x + pane.width - 30, pane.y + pane.height - 30);
@@ -37,6 +49,10 @@ export default async function keyboardAndViews(ctx) {
   await page.waitForFunction(() => /Saved palletizing\.xml/.test(document.querySelector('[data-testid="notice"]')?.textContent ?? ''));
   const onDisk = readFileSync(path.join(ws, 'palletizing.xml'), 'utf8');
   assert(onDisk.includes('name="palletizing-saved-by-keys"'), 'Ctrl+S from the field saved the typed name');
+  assert(
+    onDisk.includes('<operation id="second-bottle"') && onDisk.includes('<edge from="second-bottle" to="lid-2"/>'),
+    'the rename reached the operation and its edge',
+  );
 
   // Opening another file and going Back: the address still names the file shown.
   await page.click(byTestId('tab-files'));

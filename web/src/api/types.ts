@@ -18,6 +18,7 @@ export type {
   GanttBar,
   GoalStack,
   How,
+  IdKind,
   LiveCommand,
   LiveControlRequest,
   LiveControlSent,

@@ -18,7 +18,7 @@ import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
+import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, renamed, START_ID, type XY } from './layout';
 import { reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
@@ -53,6 +53,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const drawing = useMemo(() => drawingOf(s.loadId), [s.loadId]);
   const positions = drawing.positions;
   const cache = useRef<DataCache>(new Map());
+  // The operations last drawn, so that a renamed one stays where it was.
+  const drawnIds = useRef<string[]>([]);
   const [nodes, setNodes] = useState<GraphNode[]>([]);
   const [edges, setEdges] = useState<GraphEdge[]>([]);
   const [showConditions, setShowConditions] = useState(true);
@@ -142,6 +144,12 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     if (positions.size === 0) {
       for (const [id, p] of quickLayout({ ops: model.operations, edges: model.edges })) positions.set(id, p);
     }
+    const ids = model.operations.map((o) => o.id);
+    for (const [to, from] of renamed(drawnIds.current, ids)) {
+      const at = positions.get(from);
+      if (at && !positions.has(to)) positions.set(to, at);
+    }
+    drawnIds.current = ids;
     for (const op of model.operations) {
       if (!positions.has(op.id)) positions.set(op.id, placeNear(center(), positions.values()));
     }

@@ -1,6 +1,6 @@
 //! The inspector: a form for the selected operation, edge, object, object type or position,
 //! the task's name and description, and the list of every diagnostic.
-import type { DiagnosticView, Edit, ModelView, OperationView } from '../api/types';
+import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
 import { diagnosticsOf, diagnosticsOfField, summary, targetOf } from '../model/diagnostics';
 import { useStudio, type Selection } from '../studio';
 import { CommitInput, Problems, useIdOptions } from '../ui/fields';
@@ -33,6 +33,34 @@ function DeleteButton({ testid, label, edit }: { testid: string; label: string; 
     >
       {label}
     </button>
+  );
+}
+
+/**
+ * The element's id. Changing it renames the element and every reference the model makes
+ * to it (edges, parameters, conditions), so a domain expert can fix a name at any time.
+ */
+function IdField({ what, id }: { what: IdKind & TargetKind; id: string }) {
+  const s = useStudio();
+  return (
+    <label className="field">
+      <span className="label" title="Renaming also renames every reference to it in the model">
+        id
+      </span>
+      <CommitInput
+        data-testid="element-id"
+        value={id}
+        spellCheck={false}
+        onCommit={async (typed) => {
+          const to = typed.trim();
+          if (to === '') {
+            s.notify({ kind: 'error', text: `An id cannot be blank: type a new one, or press Escape to keep ${id}.`, refused: true });
+            return;
+          }
+          if (to !== id && (await s.edit([{ kind: 'rename', what, id, to }]))) s.select({ kind: what, id: to });
+        }}
+      />
+    </label>
   );
 }
 
@@ -71,6 +99,7 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
       <h3>
         Operation <code>{op.id}</code> <span className="muted">{op.template}</span>
       </h3>
+      <IdField what="operation" id={op.id} />
       {template?.description && <p className="muted">{template.description}</p>}
       {!template && <p className="problems error">Unknown template {op.template}.</p>}
       {(template?.params ?? []).map((p) => {
@@ -242,6 +271,7 @@ export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
       <h3>
         Object <code>{id}</code>
       </h3>
+      <IdField what="object" id={id} />
       <label className="field">
         <span className="label">type</span>
         <select
@@ -299,6 +329,7 @@ function ObjectTypeForm({ id, model }: { id: string; model: ModelView }) {
       <h3>
         Object type <code>{id}</code>
       </h3>
+      <IdField what="object_type" id={id} />
       <label className="field">
         <span className="label">colour of the top face</span>
         <input
@@ -343,6 +374,7 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
       <h3>
         Position <code>{id}</code>
       </h3>
+      <IdField what="position" id={id} />
       <div className="row">
         <label className="field">
           <span className="label">x (m, away from the robot)</span>

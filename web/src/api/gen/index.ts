@@ -21,6 +21,7 @@ export type { FileKind } from "./FileKind";
 export type { GanttBar } from "./GanttBar";
 export type { GoalStack } from "./GoalStack";
 export type { How } from "./How";
+export type { IdKind } from "./IdKind";
 export type { LiveCommand } from "./LiveCommand";
 export type { LiveControlRequest } from "./LiveControlRequest";
 export type { LiveControlSent } from "./LiveControlSent";
