@@ -3,7 +3,7 @@
 import { useCallback, useEffect, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
 import type { LiveCommand, LiveRunInfo, OpStateKind } from '../api/types';
-import { applyLive, emptyLive, STATE_LABEL, whoText, type LiveState } from './state';
+import { applyLive, emptyLive, STATE_LABEL, teamText, whoText, type LiveState } from './state';
 import { controlButtons, phaseText, type ControlInput } from './controls';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
@@ -102,6 +102,7 @@ export function LiveView() {
     }
   };
 
+  const team = teamText(live.agents, live.strategy);
   const counts = new Map<OpStateKind, number>();
   for (const o of live.ops.values()) counts.set(o.state, (counts.get(o.state) ?? 0) + 1);
 
@@ -199,6 +200,11 @@ export function LiveView() {
                 {[...counts.entries()].map(([k, n]) => `${n} ${STATE_LABEL[k]}`).join(' · ')}
               </span>
             </h3>
+            {team && (
+              <p className="muted live-team" data-testid="live-team">
+                {team}
+              </p>
+            )}
             <ul className="op-states" data-testid="live-ops">
               {live.order.map((id) => {
                 const o = live.ops.get(id);

@@ -1,7 +1,7 @@
 //! Tests of the live monitor's state.
 import { describe, expect, it } from 'vitest';
 import type { RunReport } from '../api/types';
-import { applyLive, emptyLive, whoText } from './state';
+import { applyLive, emptyLive, teamText, whoText } from './state';
 
 const op = (id: string, state: 'waiting' | 'candidate' | 'executing' | 'done', by: string | null = null) => ({
   op: id,
@@ -68,5 +68,23 @@ describe('who a card names', () => {
     expect(whoText({ state: 'assumed_in_progress', by: 'r1', i1: [], i2: ['r1', 'r2'] })).toBe('r1, r2 assume someone is at it');
     expect(whoText({ state: 'executing', by: 'human-1', i1: [], i2: [] })).toBe('by human-1');
     expect(whoText({ state: 'waiting', by: null, i1: [], i2: [] })).toBe('');
+  });
+  it("tells the followed run's team, and a simulation's strategy from its start", () => {
+    let s = applyLive(emptyLive(), {
+      type: 'hello',
+      task: 'palletizing',
+      agents: [
+        { id: 'robot-1', kind: 'robot' },
+        { id: 'robot-2', kind: 'robot' },
+        { id: 'human-1', kind: 'human' },
+      ],
+      ops: [],
+    });
+    expect(teamText(s.agents, s.strategy)).toBe('robots robot-1, robot-2 · person human-1');
+    s = applyLive(s, { type: 'event', event: { t: 0, kind: 'start', task: 'palletizing', strategy: 'paper', seed: 1 }, ops: [] });
+    expect(teamText(s.agents, s.strategy)).toBe('robots robot-1, robot-2 · person human-1 · paper strategy');
+    // A real run's hello names its robots only, and no event gives its strategy.
+    expect(teamText([{ id: 'r1', kind: 'robot' }], null)).toBe('robot r1');
+    expect(teamText([], null)).toBe('');
   });
 });

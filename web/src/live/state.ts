@@ -56,10 +56,12 @@ export interface LiveState {
   runEnd: RunEnd | null;
   /** A real run's phase, from its `paused`, `resumed` and `stopped` events. */
   phase: RunPhase;
+  /** A simulated run's strategy, from its trace's `start`; a real run's events do not give it. */
+  strategy: string | null;
 }
 
 export function emptyLive(): LiveState {
-  return { task: '', agents: [], order: [], ops: new Map(), log: [], report: null, runEnd: null, phase: 'running' };
+  return { task: '', agents: [], order: [], ops: new Map(), log: [], report: null, runEnd: null, phase: 'running', strategy: null };
 }
 
 function withEvent(s: LiveState, changed: readonly OpState[], line: LogLine): LiveState {
@@ -85,8 +87,10 @@ export function applyLive(s: LiveState, m: LiveMessage): LiveState {
         order: m.ops.map((o) => o.op),
         ops: new Map(m.ops.map((o) => [o.op, o] as const)),
       };
-    case 'event':
-      return withEvent(s, m.ops, { t: m.event.t, kind: m.event.kind, text: describeEvent(m.event) });
+    case 'event': {
+      const next = withEvent(s, m.ops, { t: m.event.t, kind: m.event.kind, text: describeEvent(m.event) });
+      return m.event.kind === 'start' ? { ...next, strategy: m.event.strategy } : next;
+    }
     case 'run_event': {
       const e = m.event;
       const next = withEvent(s, m.ops, { t: e.t, kind: e.kind, text: e.robot ? `${e.robot} ${e.text}` : e.text });
@@ -106,4 +110,19 @@ function phaseAfter(phase: RunPhase, kind: string): RunPhase {
   if (kind === 'paused') return 'paused';
   if (kind === 'resumed') return 'running';
   return phase;
+}
+
+/**
+ * The followed run's team and strategy, as far as its messages tell: `hello` names the
+ * robots (and a simulation's people), a simulation's first event its strategy. The list of
+ * live runs cannot say it: the server's `LiveRunInfo` carries neither.
+ */
+export function teamText(agents: readonly AgentView[], strategy: string | null): string {
+  const robots = agents.filter((a) => a.kind === 'robot').map((a) => a.id);
+  const people = agents.filter((a) => a.kind === 'human').map((a) => a.id);
+  const parts: string[] = [];
+  if (robots.length) parts.push(`${robots.length === 1 ? 'robot' : 'robots'} ${robots.join(', ')}`);
+  if (people.length) parts.push(`${people.length === 1 ? 'person' : 'people'} ${people.join(', ')}`);
+  if (strategy) parts.push(`${strategy} strategy`);
+  return parts.join(' · ');
 }
