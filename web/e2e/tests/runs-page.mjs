@@ -1,9 +1,11 @@
 //! E2E 5: `flexteam run` executes palletizing in a fast virtual cell and journals it; the
 //! studio's Runs page lists that run and, chosen, shows its events and operation states
-//! (and the replay when the journal holds the virtual cell's trace).
+//! (and the replay when the journal holds the virtual cell's trace, its robot named as the
+//! cell file names it and its controls on a 1280×720 screen); a run it does not hold is
+//! said to be missing.
 import { writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { apiGet, assert, assertNoPageErrors, byTestId, flexteam, REPO_DIR, screenshot, session, tempDir } from '../lib.mjs';
+import { apiGet, assert, assertNoPageErrors, byTestId, flexteam, pageUrl, REPO_DIR, screenshot, session, tempDir } from '../lib.mjs';
 
 export default async function runsPage(ctx) {
   const dir = tempDir('runs', ctx);
@@ -52,5 +54,24 @@ export default async function runsPage(ctx) {
   assert(replay === String(detail.trace.length > 0), `the replay is shown exactly when there is a trace (${detail.trace.length} lines)`);
   if (detail.trace.length > 0) await page.waitForSelector(byTestId('player'));
   await screenshot(page, 'runs-page');
+  if (detail.trace.length > 0) {
+    // The cell file's r1, as in the events and the Gantt chart, not the model's robot-1.
+    const names = await page.$$eval(byTestId('cell-robot'), (els) => els.map((e) => e.textContent));
+    assert(names.length === 1 && names[0] === 'r1', `the robot is drawn under the cell file's name r1: ${names}`);
+    await page.setViewportSize({ width: 1280, height: 720 });
+    const box = await page.locator(byTestId('replay-controls')).boundingBox();
+    assert(box && box.y >= 0 && box.y + box.height <= 720, `the replay's controls show without scrolling at 1280×720: ${JSON.stringify(box)}`);
+    await screenshot(page, 'runs-page-1280x720');
+  }
+
+  // The address names a run the journal does not hold: said so, with no reload that cannot work.
+  const absent = runs[0].id + 100;
+  await page.goto(pageUrl(studio.url, { view: `runs?run=${absent}` }));
+  await page.reload();
+  await page.waitForSelector(byTestId('run-missing'));
+  const missing = await page.textContent(byTestId('run-missing'));
+  assert(missing?.includes(`There is no run ${absent} in this journal`), `the missing run is named: ${missing}`);
+  assert((await page.$(byTestId('run-reload'))) === null, `no "Reload run ${absent}" button`);
+  assert((await page.$(byTestId('runs-error'))) === null, 'a missing run is not an error');
   assertNoPageErrors(errors);
 }

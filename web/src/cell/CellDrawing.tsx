@@ -2,7 +2,7 @@
 //! objects, and the replay's overlays (arm, hands, camera footprint, classifications).
 import { forwardRef, useEffect, useState, type PointerEvent as ReactPointerEvent, type ReactNode } from 'react';
 import type { PositionView, RobotView, Severity } from '../api/types';
-import { toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
+import { robotBases, toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
 
 /** One object as drawn: where, at which level of its stack, in which colour. */
 export interface Piece {
@@ -203,14 +203,14 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           10 cm
         </text>
       </g>
-      {props.robots.map((r) => {
+      {robotBases(props.robots).map((r) => {
         const b = toSvg(r);
         return (
-          <g key={r.id} className="robot" data-testid="cell-robot" data-robot={r.id}>
+          <g key={r.ids.join(' ')} className="robot" data-testid="cell-robot" data-robot={r.ids.join(' ')}>
             {r.reach !== null && <circle cx={b.x} cy={b.y} r={r.reach * UNITS_PER_M} className="reach" />}
             <circle cx={b.x} cy={b.y} r={45} className="base" />
             <text x={b.x} y={b.y + 75} textAnchor="middle">
-              {r.id}
+              {r.ids.join(', ')}
             </text>
           </g>
         );

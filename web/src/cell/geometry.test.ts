@@ -1,6 +1,6 @@
 //! Tests of the top-down drawing convention.
 import { describe, expect, it } from 'vitest';
-import { contains, fromSvg, nearestPosition, snap, toSvg, viewBoxFor } from './geometry';
+import { contains, fromSvg, nearestPosition, robotBases, snap, toSvg, viewBoxFor } from './geometry';
 
 describe('cell geometry', () => {
   it('draws x up and y to the left, in millimetres', () => {
@@ -31,5 +31,15 @@ describe('cell geometry', () => {
     ];
     expect(nearestPosition(ps, { x: 0.08, y: 0 }, 0.05)?.id).toBe('b');
     expect(nearestPosition(ps, { x: 0.5, y: 0 }, 0.05)).toBeNull();
+  });
+  it('draws robots sharing a base as one base under all their names', () => {
+    const bases = robotBases([
+      { id: 'r1', x: 0, y: 0, reach: 0.85 },
+      { id: 'r2', x: 0, y: 0, reach: 0.85 },
+      { id: 'r3', x: 0.5, y: 0, reach: 0.85 },
+      { id: 'r4', x: 0, y: 0, reach: null },
+    ]);
+    expect(bases.map((b) => b.ids)).toEqual([['r1', 'r2'], ['r3'], ['r4']]);
+    expect(bases[0]).toMatchObject({ x: 0, y: 0, reach: 0.85 });
   });
 });

@@ -82,3 +82,26 @@ export function nearestPosition<T extends Pt & { id: string }>(
   }
   return best;
 }
+
+/** Robots sharing a base, drawn as one base under all their names. */
+export interface RobotBase {
+  ids: string[];
+  x: number;
+  y: number;
+  reach: number | null;
+}
+
+/**
+ * The robots' bases, robots at the same spot with the same reach together: a run's robots
+ * all take the model's only robot's base, and their names drawn one over the other could
+ * not be read.
+ */
+export function robotBases(robots: readonly { id: string; x: number; y: number; reach: number | null }[]): RobotBase[] {
+  const out: RobotBase[] = [];
+  for (const r of robots) {
+    const same = out.find((b) => b.reach === r.reach && distance(b, r) < 1e-6);
+    if (same) same.ids.push(r.id);
+    else out.push({ ids: [r.id], x: r.x, y: r.y, reach: r.reach });
+  }
+  return out;
+}

@@ -1,10 +1,10 @@
 //! The runs page: the past runs of `flexteam run` from its journal, and the chosen one
 //! replayed from its trace (a virtual cell) or shown as its event log and operation states.
-import { useCallback, useEffect, useReducer, useState } from 'react';
+import { useCallback, useEffect, useMemo, useReducer, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
 import type { RunDetail } from '../api/types';
 import { Player } from '../sim/SimulationView';
-import { emptyRuns, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer } from './state';
+import { emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow } from './state';
 
 function message(e: unknown): string {
   return e instanceof ApiError ? e.message : String(e);
@@ -18,7 +18,8 @@ function runFromHash(): number | null {
 }
 
 function Detail({ d }: { d: RunDetail }) {
-  const replay = replayOf(d);
+  // Built once per detail: a new replay would rebuild the player's tracks on every refresh.
+  const replay = useMemo(() => replayOf(d), [d]);
   return (
     <div className="run-detail" data-testid="run-detail" data-run={d.run.id} data-replay={String(replay !== null)}>
       <h3>
@@ -101,13 +102,26 @@ export function RunsView() {
     try {
       dispatch({ type: 'loaded', detail: await api.run(id) });
     } catch (e) {
-      dispatch({ type: 'failed', message: `Run ${id} cannot be shown: ${message(e)}` });
+      if (e instanceof ApiError && e.status === 404) dispatch({ type: 'missing', id });
+      else dispatch({ type: 'failed', message: `Run ${id} cannot be shown: ${message(e)}` });
     }
   }, []);
 
   useEffect(() => {
     if (s.selected !== null) void load(s.selected);
   }, [s.selected, load]);
+
+  // A run chosen from the address may be far down a long list, which scrolls on its own.
+  // Only the list is scrolled: scrollIntoView would also pull the page back up to it.
+  const listRef = useRef<HTMLDivElement>(null);
+  useEffect(() => {
+    const list = listRef.current;
+    const row = list?.querySelector<HTMLElement>('tr.chosen');
+    if (!list || !row) return;
+    const header = list.querySelector('thead')?.offsetHeight ?? 0;
+    const top = scrollToShow({ top: row.offsetTop, height: row.offsetHeight }, { top: list.scrollTop, height: list.clientHeight }, header);
+    if (top !== null) list.scrollTop = top;
+  }, [s.selected]);
 
   const choose = (id: number) => {
     window.history.replaceState(null, '', `#/runs?run=${id}`);
@@ -133,54 +147,62 @@ export function RunsView() {
           </span>
         )}
       </div>
+      {s.missing !== null && (
+        <p className="run-missing" role="status" data-testid="run-missing" data-run={s.missing}>
+          {missingText(s.missing, s.runs)}
+        </p>
+      )}
       {s.runs.length === 0 ? (
         <p className="muted pad" data-testid="runs-empty">
           No runs yet. <code>flexteam run TASK.xml</code> records every run in its journal, and they are listed here.
         </p>
       ) : (
-        <table className="runs-table" data-testid="runs-table">
-          <thead>
-            <tr>
-              <th>#</th>
-              <th>task</th>
-              <th>cell</th>
-              <th>robots</th>
-              <th>status</th>
-              <th>start</th>
-              <th>duration</th>
-              <th>ops done</th>
-              <th>resumes</th>
-            </tr>
-          </thead>
-          <tbody>
-            {s.runs.map((r) => {
-              const row = runRow(r, now);
-              return (
-                <tr
-                  key={row.id}
-                  className={`${row.status}${row.id === s.selected ? ' chosen' : ''}`}
-                  data-testid="run-row"
-                  data-run={row.id}
-                  tabIndex={0}
-                  onClick={() => choose(row.id)}
-                  onKeyDown={(e) => {
-                    if (e.key === 'Enter' || e.key === ' ') choose(row.id);
-                  }}
-                >
-                  <td>{row.id}</td>
-                  <td>{row.task}</td>
-                  <td>{row.cell}</td>
-                  <td>{row.robots}</td>
-                  <td className="status">{row.status}</td>
-                  <td>{row.start}</td>
-                  <td>{row.duration}</td>
-                  <td>{row.ops}</td>
-                  <td>{row.resumes}</td>
-                </tr>
-              );
-            })}
-          </tbody>
-        </table>
+        // With a run shown the list keeps to a few rows, so that its replay fits below it.
+        <div ref={listRef} className={`runs-list${s.selected !== null ? ' compact' : ''}`}>
+          <table className="runs-table" data-testid="runs-table">
+            <thead>
+              <tr>
+                <th>#</th>
+                <th>task</th>
+                <th>cell</th>
+                <th>robots</th>
+                <th>status</th>
+                <th>start</th>
+                <th>duration</th>
+                <th>ops done</th>
+                <th>resumes</th>
+              </tr>
+            </thead>
+            <tbody>
+              {s.runs.map((r) => {
+                const row = runRow(r, now);
+                return (
+                  <tr
+                    key={row.id}
+                    className={`${row.status}${row.id === s.selected ? ' chosen' : ''}`}
+                    data-testid="run-row"
+                    data-run={row.id}
+                    tabIndex={0}
+                    onClick={() => choose(row.id)}
+                    onKeyDown={(e) => {
+                      if (e.key === 'Enter' || e.key === ' ') choose(row.id);
+                    }}
+                  >
+                    <td>{row.id}</td>
+                    <td>{row.task}</td>
+                    <td>{row.cell}</td>
+                    <td>{row.robots}</td>
+                    <td className="status">{row.status}</td>
+                    <td>{row.start}</td>
+                    <td>{row.duration}</td>
+                    <td>{row.ops}</td>
+                    <td>{row.resumes}</td>
+                  </tr>
+                );
+              })}
+            </tbody>
+          </table>
+        </div>
       )}
       {s.detail && <Detail key={s.detail.run.id} d={s.detail} />}
     </div>

@@ -1,7 +1,7 @@
 //! Tests of the runs page's state: rows, selection, late answers, what can be replayed.
 import { describe, expect, it } from 'vitest';
 import type { RunDetail, RunInfo } from '../api/types';
-import { emptyRuns, formatDuration, opCounts, replayOf, runRow, runsReducer } from './state';
+import { emptyRuns, formatDuration, missingText, opCounts, replayOf, runRobots, runRow, runsReducer, scrollToShow } from './state';
 import { palletizingCell, palletizingTrace } from '../test/fixtures';
 
 const info = (id: number, over: Partial<RunInfo> = {}): RunInfo => ({
@@ -89,11 +89,77 @@ describe('runs state', () => {
     const trace = palletizingTrace();
     expect(replayOf(detail(1, { trace, cell: null }))).toBeNull();
     const agents = [{ id: 'robot-1', kind: 'robot' as const }];
-    const r = replayOf(detail(1, { trace, cell: palletizingCell, agents }));
+    const r = replayOf(detail(1, { run: info(1, { robots: ['robot-1'] }), trace, cell: palletizingCell, agents }));
     expect(r?.report).toBeNull();
     expect(r?.trace).toHaveLength(trace.length);
-    expect(r?.cell).toBe(palletizingCell);
+    expect(r?.cell.positions).toBe(palletizingCell.positions);
+    expect(r?.cell.robots).toEqual(palletizingCell.robots);
     expect(r?.agents).toBe(agents);
+  });
+
+  it("draws a run's robots under the cell file's names, at the model robot's base", () => {
+    // The model has robot-1 at the origin; the cell file's robots are r1 and r2.
+    const model = [{ id: 'robot-1', x: 0, y: 0, reach: 0.85 }];
+    expect(runRobots(['r1', 'r2'], model)).toEqual([
+      { id: 'r1', x: 0, y: 0, reach: 0.85 },
+      { id: 'r2', x: 0, y: 0, reach: 0.85 },
+    ]);
+    // A robot named like one of the model's takes that one's base and reach.
+    const two = [...model, { id: 'r2', x: 0.4, y: 0.9, reach: null }];
+    expect(runRobots(['r1', 'r2'], two)).toEqual([
+      { id: 'r1', x: 0, y: 0, reach: 0.85 },
+      { id: 'r2', x: 0.4, y: 0.9, reach: null },
+    ]);
+    // A model without a robot has no base to draw.
+    expect(runRobots(['r1'], [])).toEqual([]);
+    const r = replayOf(detail(1, { run: info(1, { robots: ['r1', 'r2'] }), trace: palletizingTrace(), cell: palletizingCell }));
+    expect(r?.cell.robots.map((x) => x.id)).toEqual(['r1', 'r2']);
+    // Without the run's names the model's stay.
+    const bare = replayOf(detail(1, { run: info(1, { robots: [] }), trace: palletizingTrace(), cell: palletizingCell }));
+    expect(bare?.cell.robots).toBe(palletizingCell.robots);
+  });
+
+  it('says plainly that an asked-for run is not in the journal, with nothing to load', () => {
+    let s = runsReducer(emptyRuns(), { type: 'listed', runs: [info(3), info(2), info(1)] });
+    s = runsReducer(s, { type: 'select', id: 5 });
+    // Nothing is chosen, so there is nothing to load or reload.
+    expect(s).toMatchObject({ selected: null, loading: false, missing: 5, error: null });
+    expect(missingText(5, s.runs)).toBe('There is no run 5 in this journal: pick one of its 3 runs from the list.');
+    expect(missingText(5, [info(1)])).toBe('There is no run 5 in this journal: pick run 1, its only one, from the list.');
+    expect(missingText(5, [])).toBe('There is no run 5 in this journal: it holds no runs yet.');
+    // Picking a run that is there ends it.
+    s = runsReducer(s, { type: 'select', id: 2 });
+    expect(s).toMatchObject({ selected: 2, loading: true, missing: null });
+  });
+
+  it('takes a run the server does not have (404) as missing', () => {
+    // Before any list arrives the run is asked for; the server's 404 settles it.
+    let s = runsReducer(emptyRuns(), { type: 'select', id: 5 });
+    expect(s).toMatchObject({ selected: 5, loading: true, missing: null });
+    s = runsReducer(s, { type: 'missing', id: 5 });
+    expect(s).toMatchObject({ selected: null, loading: false, missing: 5 });
+    // A late 404 for a run no longer chosen changes nothing.
+    s = runsReducer(s, { type: 'select', id: 6 });
+    expect(runsReducer(s, { type: 'missing', id: 5 })).toBe(s);
+  });
+
+  it('chooses a missing run once the journal records it', () => {
+    let s = runsReducer(emptyRuns(), { type: 'listed', runs: [info(4)] });
+    s = runsReducer(s, { type: 'select', id: 5 });
+    s = runsReducer(s, { type: 'listed', runs: [info(4)] });
+    expect(s.missing).toBe(5);
+    s = runsReducer(s, { type: 'listed', runs: [info(5), info(4)] });
+    expect(s).toMatchObject({ selected: 5, loading: true, missing: null });
+  });
+
+  it('scrolls a list only as far as needed to show a row below its header', () => {
+    const view = { top: 0, height: 100 };
+    expect(scrollToShow({ top: 30, height: 24 }, view, 24)).toBeNull();
+    // Below the view: scrolled up to show its bottom edge.
+    expect(scrollToShow({ top: 200, height: 24 }, view, 24)).toBe(124);
+    // Above it (or under the header): scrolled down to just below the header.
+    expect(scrollToShow({ top: 40, height: 24 }, { top: 30, height: 100 }, 24)).toBe(16);
+    expect(scrollToShow({ top: 10, height: 24 }, { top: 5, height: 100 }, 24)).toBe(0);
   });
 
   it('counts the operations by state', () => {

@@ -1,6 +1,6 @@
 //! The runs page's state: the past runs of `flexteam run` as listed rows, the chosen run and
 //! its detail, and whether that detail can be replayed from a trace.
-import type { RunDetail, RunInfo, RunOpState } from '../api/types';
+import type { CellView, RobotView, RunDetail, RunInfo, RunOpState } from '../api/types';
 import type { Replayable } from '../sim/SimulationView';
 
 /** One row of the runs table, every cell as shown. */
@@ -24,35 +24,73 @@ export interface RunsState {
   detail: RunDetail | null;
   loading: boolean;
   error: string | null;
+  /** Whether a list has arrived: until then a run cannot be known to be missing. */
+  listed: boolean;
+  /**
+   * A run asked for (by the address) that the journal does not hold: there is nothing to
+   * load or reload, only other runs to pick.
+   */
+  missing: number | null;
 }
 
 export type RunsAction =
   | { type: 'listed'; runs: RunInfo[] }
   | { type: 'select'; id: number | null }
   | { type: 'loaded'; detail: RunDetail }
-  | { type: 'failed'; message: string };
+  | { type: 'failed'; message: string }
+  /** The server has no such run (404), though it may have been listed a moment ago. */
+  | { type: 'missing'; id: number };
 
 export function emptyRuns(): RunsState {
-  return { runs: [], selected: null, detail: null, loading: false, error: null };
+  return { runs: [], selected: null, detail: null, loading: false, error: null, listed: false, missing: null };
 }
 
 export function runsReducer(s: RunsState, a: RunsAction): RunsState {
   switch (a.type) {
     case 'listed': {
+      const listed = { ...s, runs: a.runs, error: null, listed: true };
+      // A missing run that has since been recorded (ids are never reused, so it is the one
+      // asked for) is chosen after all.
+      if (s.missing !== null && a.runs.some((r) => r.id === s.missing)) {
+        return { ...listed, selected: s.missing, detail: null, loading: true, missing: null };
+      }
       // A chosen run that is no longer in the journal is let go (the journal was replaced).
       const still = s.selected !== null && a.runs.some((r) => r.id === s.selected);
-      return still ? { ...s, runs: a.runs, error: null } : { ...s, runs: a.runs, selected: null, detail: null, loading: false, error: null };
+      return still ? listed : { ...listed, selected: null, detail: null, loading: false };
     }
     case 'select':
       if (a.id === s.selected) return s;
-      return { ...s, selected: a.id, detail: null, loading: a.id !== null, error: null };
+      if (a.id !== null && s.listed && !s.runs.some((r) => r.id === a.id)) {
+        return { ...s, selected: null, detail: null, loading: false, error: null, missing: a.id };
+      }
+      return { ...s, selected: a.id, detail: null, loading: a.id !== null, error: null, missing: null };
     case 'loaded':
       // A late answer for a run no longer chosen is dropped.
       if (a.detail.run.id !== s.selected) return s;
       return { ...s, detail: a.detail, loading: false, error: null };
     case 'failed':
       return { ...s, loading: false, error: a.message };
+    case 'missing':
+      if (a.id !== s.selected) return s;
+      return { ...s, selected: null, detail: null, loading: false, error: null, missing: a.id };
   }
+}
+
+/** What the page says of a run the journal does not hold, and what to do instead. */
+export function missingText(id: number, runs: readonly RunInfo[]): string {
+  if (runs.length === 0) return `There is no run ${id} in this journal: it holds no runs yet.`;
+  const which = runs.length === 1 ? `run ${runs[0].id}, its only one,` : `one of its ${runs.length} runs`;
+  return `There is no run ${id} in this journal: pick ${which} from the list.`;
+}
+
+/**
+ * Where to scroll a list (`view`: its scroll offset and height) so that a row is wholly in
+ * view below a header that stays on top; `null` when it is already.
+ */
+export function scrollToShow(row: { top: number; height: number }, view: { top: number; height: number }, header = 0): number | null {
+  if (row.top - header < view.top) return Math.max(0, row.top - header);
+  if (row.top + row.height > view.top + view.height) return row.top + row.height - view.height;
+  return null;
 }
 
 /** `1 h 02 min`, `3 min 05 s`, `12 s`. */
@@ -88,10 +126,27 @@ export function runRow(r: RunInfo, now: number): RunRow {
   };
 }
 
+/**
+ * The robots to draw, under the names the run gave them (the cell file's `r1`, as its
+ * events and Gantt chart say), not the task model's (`robot-1`). `flexteam run` gives a
+ * robot named like one of the model's robots that one's base and reach, and any other the
+ * model's first robot's (docs/run.md), so that is where each is drawn.
+ */
+export function runRobots(names: readonly string[], model: readonly RobotView[]): RobotView[] {
+  const first = model[0];
+  if (!first) return [];
+  return names.map((id) => {
+    const r = model.find((m) => m.id === id) ?? first;
+    return { id, x: r.x, y: r.y, reach: r.reach };
+  });
+}
+
 /** What the replay viewer draws of a run: only a virtual cell's run has a trace and a cell. */
 export function replayOf(d: RunDetail): Replayable | null {
   if (d.trace.length === 0 || d.cell === null) return null;
-  return { trace: d.trace, cell: d.cell, agents: d.agents, gantt: d.gantt, faults: d.faults, report: null };
+  // A run journaled without its robots' names keeps the model's.
+  const cell: CellView = d.run.robots.length > 0 ? { ...d.cell, robots: runRobots(d.run.robots, d.cell.robots) } : d.cell;
+  return { trace: d.trace, cell, agents: d.agents, gantt: d.gantt, faults: d.faults, report: null };
 }
 
 export const OP_STATE_LABEL: Record<RunOpState, string> = {
