@@ -735,6 +735,12 @@ pub struct LiveRunInfo {
     /// The run takes `POST /api/live/{id}/control` (a real run whose process listens, until
     /// it is finished).
     pub controls: bool,
+    /// The team: a simulation's robots and people, a real run's robots (its people are not
+    /// known to it).
+    pub agents: Vec<AgentView>,
+    /// A simulation's strategy; `None` for a real run, whose robots each run their own.
+    #[ts(optional = nullable)]
+    pub strategy: Option<String>,
 }
 
 /// `POST /api/live/{id}/control`: an operator's command to a real run, as `flexteam control`

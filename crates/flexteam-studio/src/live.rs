@@ -112,6 +112,9 @@ pub struct LiveRun {
     pub id: String,
     pub task: String,
     pub speed: f64,
+    /// Who takes part, and a simulation's strategy: for the list, before `hello` is out.
+    agents: Vec<AgentView>,
+    strategy: Option<String>,
     /// How many messages a simulated run sends in all; `None` for a real run's feed.
     planned: Option<usize>,
     /// A real run's way to its process; `None` for a simulation or a run without controls.
@@ -155,6 +158,8 @@ impl LiveRun {
             events,
             real: self.planned.is_none(),
             controls: self.controls.is_some() && !ended,
+            agents: self.agents.clone(),
+            strategy: self.strategy.clone(),
         }
     }
 
@@ -249,6 +254,13 @@ impl Follower {
     }
 }
 
+/// Who takes part in a run, as the list of live runs shows it.
+#[derive(Debug)]
+struct Team {
+    agents: Vec<AgentView>,
+    strategy: Option<String>,
+}
+
 /// The server's live runs, by id.
 #[derive(Debug, Default)]
 pub struct LiveRuns {
@@ -260,7 +272,16 @@ impl LiveRuns {
     /// Starts pacing a run's messages on the current tokio runtime.
     pub fn start(&self, ran: &Ran, speed: f64) -> Arc<LiveRun> {
         let timed = messages(ran);
-        let run = self.add(&ran.result.report.task, speed, Some(timed.len()), None);
+        let run = self.add(
+            &ran.result.report.task,
+            speed,
+            Team {
+                agents: simulate::agents(&ran.prepared.scenario),
+                strategy: Some(ran.prepared.strategy.name().to_string()),
+            },
+            Some(timed.len()),
+            None,
+        );
         let pacer = Arc::clone(&run);
         tokio::spawn(async move {
             let start = Instant::now();
@@ -299,18 +320,23 @@ impl LiveRuns {
         robots: &[String],
         controls: Option<Controls>,
     ) -> Feed {
-        let run = self.add(task, 1.0, None, controls);
+        let agents: Vec<AgentView> = robots
+            .iter()
+            .map(|r| AgentView {
+                id: r.clone(),
+                kind: AgentKind::Robot,
+            })
+            .collect();
+        let team = Team {
+            agents: agents.clone(),
+            strategy: None,
+        };
+        let run = self.add(task, 1.0, team, None, controls);
         let tracker = Tracker::new(plan, robots);
         run.publish(
             LiveMessage::Hello {
                 task: task.to_string(),
-                agents: robots
-                    .iter()
-                    .map(|r| AgentView {
-                        id: r.clone(),
-                        kind: AgentKind::Robot,
-                    })
-                    .collect(),
+                agents,
                 ops: tracker.states(),
             },
             false,
@@ -328,6 +354,7 @@ impl LiveRuns {
         &self,
         task: &str,
         speed: f64,
+        team: Team,
         planned: Option<usize>,
         controls: Option<Controls>,
     ) -> Arc<LiveRun> {
@@ -337,6 +364,8 @@ impl LiveRuns {
             id: format!("run-{n}"),
             task: task.to_string(),
             speed,
+            agents: team.agents,
+            strategy: team.strategy,
             planned,
             controls,
             sent: Mutex::new(Sent::default()),

@@ -137,18 +137,42 @@ async fn live_runs_are_started_listed_and_refused_with_bad_input() {
     let (status, started) = f
         .post(
             "/api/live",
-            json!({"text": example("stamping.xml"), "speed": 10000}),
+            json!({"text": example("stamping.xml"), "speed": 10000, "humans": 2, "strategy": "paper"}),
         )
         .await;
     assert_eq!(status, StatusCode::OK, "{started}");
     let id = started["id"].as_str().expect("an id").to_string();
     let (status, list) = f.get("/api/live").await;
     assert_eq!(status, StatusCode::OK);
-    assert!(
-        list.as_array()
-            .expect("runs")
-            .iter()
-            .any(|r| r["id"] == id.as_str() && r["task"] == "stamping")
+    let run = list
+        .as_array()
+        .expect("runs")
+        .iter()
+        .find(|r| r["id"] == id.as_str())
+        .expect("the run is listed");
+    assert_eq!(run["task"], "stamping");
+    // The list says who takes part and how, so that runs started side by side differ.
+    assert_eq!(run["strategy"], "paper");
+    let team: Vec<(&str, &str)> = run["agents"]
+        .as_array()
+        .expect("agents")
+        .iter()
+        .map(|a| {
+            (
+                a["id"].as_str().unwrap_or(""),
+                a["kind"].as_str().unwrap_or(""),
+            )
+        })
+        .collect();
+    assert_eq!(
+        team.iter().filter(|(_, k)| *k == "human").count(),
+        2,
+        "{team:?}"
+    );
+    assert_eq!(
+        team.iter().filter(|(_, k)| *k == "robot").count(),
+        1,
+        "{team:?}"
     );
     assert_error(
         &f.post(

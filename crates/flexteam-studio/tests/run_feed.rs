@@ -164,6 +164,10 @@ async fn run_events_become_the_monitors_operation_states() {
     assert_eq!(info.sent, pushed.len());
     assert_eq!(info.events, pushed.len());
     assert_eq!(info.state, flexteam_studio::api::LiveRunState::Running);
+    // A real run knows its robots, not its people, and has no one strategy to show.
+    let team: Vec<&str> = info.agents.iter().map(|a| a.id.as_str()).collect();
+    assert_eq!(team, ["robot-1", "robot-2"]);
+    assert_eq!(info.strategy, None);
 }
 
 #[tokio::test]

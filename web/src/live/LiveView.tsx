@@ -3,7 +3,7 @@
 import { useCallback, useEffect, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
 import type { LiveCommand, LiveRunInfo, OpStateKind } from '../api/types';
-import { applyLive, emptyLive, STATE_LABEL, teamText, whoText, type LiveState } from './state';
+import { applyLive, emptyLive, STATE_LABEL, teamCounts, teamText, whoText, type LiveState } from './state';
 import { controlButtons, phaseText, type ControlInput } from './controls';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
@@ -147,7 +147,7 @@ export function LiveView() {
             <option value="">— choose a run —</option>
             {runs.map((r) => (
               <option key={r.id} value={r.id}>
-                {r.task} · {r.id} · {r.real ? 'real run' : 'simulation'} · {r.state} ({r.real ? r.events : `${r.sent}/${r.events}`})
+                {r.task} · {r.id} · {r.real ? 'real run' : 'simulation'} · {teamCounts(r.agents, r.strategy)} · {r.state} ({r.real ? r.events : `${r.sent}/${r.events}`})
               </option>
             ))}
           </select>

@@ -1,7 +1,7 @@
 //! Tests of the live monitor's state.
 import { describe, expect, it } from 'vitest';
 import type { RunReport } from '../api/types';
-import { applyLive, emptyLive, teamText, whoText } from './state';
+import { applyLive, emptyLive, teamCounts, teamText, whoText } from './state';
 
 const op = (id: string, state: 'waiting' | 'candidate' | 'executing' | 'done', by: string | null = null) => ({
   op: id,
@@ -86,5 +86,19 @@ describe('who a card names', () => {
     // A real run's hello names its robots only, and no event gives its strategy.
     expect(teamText([{ id: 'r1', kind: 'robot' }], null)).toBe('robot r1');
     expect(teamText([], null)).toBe('');
+  });
+});
+
+describe('teamCounts', () => {
+  it('counts a simulation\'s robots and people and names its strategy, for the list of runs', () => {
+    const agents = [
+      { id: 'robot-1', kind: 'robot' as const },
+      { id: 'human-1', kind: 'human' as const },
+      { id: 'human-2', kind: 'human' as const },
+    ];
+    expect(teamCounts(agents, 'memory')).toBe('1 robot, 2 people, memory');
+  });
+  it('says only the robots of a real run, which has no one strategy', () => {
+    expect(teamCounts([{ id: 'r1', kind: 'robot' }, { id: 'r2', kind: 'robot' }], null)).toBe('2 robots');
   });
 });

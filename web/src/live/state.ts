@@ -114,8 +114,7 @@ function phaseAfter(phase: RunPhase, kind: string): RunPhase {
 
 /**
  * The followed run's team and strategy, as far as its messages tell: `hello` names the
- * robots (and a simulation's people), a simulation's first event its strategy. The list of
- * live runs cannot say it: the server's `LiveRunInfo` carries neither.
+ * robots (and a simulation's people), a simulation's first event its strategy.
  */
 export function teamText(agents: readonly AgentView[], strategy: string | null): string {
   const robots = agents.filter((a) => a.kind === 'robot').map((a) => a.id);
@@ -125,4 +124,14 @@ export function teamText(agents: readonly AgentView[], strategy: string | null):
   if (people.length) parts.push(`${people.length === 1 ? 'person' : 'people'} ${people.join(', ')}`);
   if (strategy) parts.push(`${strategy} strategy`);
   return parts.join(' · ');
+}
+
+/** A run's team in the list of live runs, in counts: `1 robot, 2 people, memory`. */
+export function teamCounts(agents: readonly AgentView[], strategy: string | null | undefined): string {
+  const n = (kind: AgentView['kind']) => agents.filter((a) => a.kind === kind).length;
+  const [robots, people] = [n('robot'), n('human')];
+  const parts = [`${robots} ${robots === 1 ? 'robot' : 'robots'}`];
+  if (people > 0) parts.push(`${people} ${people === 1 ? 'person' : 'people'}`);
+  if (strategy) parts.push(strategy);
+  return parts.join(', ');
 }
