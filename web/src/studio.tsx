@@ -208,23 +208,29 @@ export function StudioProvider({ children }: { children: ReactNode }) {
         void refreshWorkspace();
       } catch (e) {
         if (e instanceof ApiError && e.code === 'invalid_model' && !allowInvalid) {
-          const errors = h.present.diagnostics.filter((d) => d.severity === 'error');
-          const first = errors[0];
-          setConfirm({
-            title: 'Save a model with errors?',
-            body:
-              `${path} has ${summary(errors)}` +
-              (first ? ` (the first, line ${first.line}: ${first.message})` : '') +
-              '. flexteam check and the robot will refuse the saved file until they are fixed.',
-            confirm: 'Save with errors',
-            onConfirm: () => void write(true),
-          });
+          askInvalid();
           return;
         }
         setNotice({ kind: 'error', text: `${path} was not saved: ${message(e)}` });
       }
     };
-    await write(false);
+    const errors = h.present.diagnostics.filter((d) => d.severity === 'error');
+    const askInvalid = () => {
+      const first = errors[0];
+      setConfirm({
+        title: 'Save a model with errors?',
+        body:
+          `${path} has ${summary(errors)}` +
+          (first ? ` (the first, line ${first.line}: ${first.message})` : '') +
+          '. flexteam check and the robot will refuse the saved file until they are fixed.',
+        confirm: 'Save with errors',
+        onConfirm: () => void write(true),
+      });
+    };
+    // Asked before the request when the model is known to have errors: a refused request
+    // would first log a 422 in the browser's console. The server still refuses on its own.
+    if (errors.length > 0) askInvalid();
+    else await write(false);
   }, [path, refreshWorkspace]);
 
   useEffect(() => {

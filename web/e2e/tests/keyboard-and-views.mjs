@@ -1,6 +1,7 @@
 //! E2E 6: what a keyboard user and a returning user rely on, each a regression: an operation
 //! opened from the keyboard, Ctrl+Z after a drop-down, renaming it, Ctrl+S from a field, the Back button,
-//! the workcell holding still while positions are added, and a replay marked stale by an edit.
+//! the workcell holding still while positions are added, a replay marked stale by an edit, and
+//! saving a model with errors.
 import { copyFileSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { assert, assertNoPageErrors, byTestId, REPO_DIR, screenshot, session, tempDir, waitValid } from '../lib.mjs';
@@ -93,5 +94,18 @@ export default async function keyboardAndViews(ctx) {
   await page.click(byTestId('undo'));
   await page.waitForSelector(byTestId('sim-stale'));
   await screenshot(page, 'keyboard-and-views-stale');
+
+  // Saving a model with errors asks first, without a refused request in the console
+  // (checked by assertNoPageErrors below); cancelling leaves the file as it was.
+  await page.click(byTestId('tab-editor'));
+  await page.click('.react-flow__node[data-id="load-1"]');
+  await page.selectOption(byTestId('param-to'), '');
+  await waitValid(page, false);
+  const kept = readFileSync(path.join(ws, 'stamping.xml'), 'utf8');
+  await page.keyboard.press('Control+s');
+  await page.waitForSelector(byTestId('dialog'));
+  assert(/Save a model with errors\?/.test(await page.textContent(byTestId('dialog'))), 'the save asks first');
+  await page.click(byTestId('dialog-cancel'));
+  assert(readFileSync(path.join(ws, 'stamping.xml'), 'utf8') === kept, 'a cancelled save writes nothing');
   assertNoPageErrors(errors);
 }

@@ -442,10 +442,12 @@ export function DiagnosticsList() {
           const sel = selectionOf(d);
           return (
             <li key={i} className={d.severity} data-testid="diagnostic" data-code={d.code}>
-              <button className="link" disabled={!sel} onClick={() => sel && s.select(sel)} title={`line ${d.line}, column ${d.column}`}>
+              {/* The whole problem, its help too, is one target: a wrapped message was
+                  clickable on its first line only. */}
+              <button className="link problem" disabled={!sel} onClick={() => sel && s.select(sel)} title={`line ${d.line}, column ${d.column}`}>
                 <b>{d.code}</b> {d.message}
+                {d.help && <span className="help">{d.help}</span>}
               </button>
-              {d.help && <div className="help">{d.help}</div>}
             </li>
           );
         })}

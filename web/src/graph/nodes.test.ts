@@ -108,3 +108,33 @@ describe('large graphs', () => {
     expect(edges.map((e) => e.id)).toEqual(['edge:op-0->op-1']);
   });
 });
+
+describe('a cycle', () => {
+  it('marks every box and edge on it, not only the edge the checker underlines', () => {
+    // palletizing has bottle-1 -> lid-1; the edge back closes a cycle.
+    const m: ModelView = JSON.parse(JSON.stringify(palletizing));
+    m.edges.push({ from: 'lid-1', to: 'bottle-1' });
+    const d: DiagnosticView = {
+      severity: 'error',
+      code: 'E201',
+      message: 'the precedence graph has a cycle: `bottle-1` -> `lid-1` -> `bottle-1`',
+      help: null,
+      line: 1,
+      column: 1,
+      path: "/task/precedence/edge[@from='lid-1'][@to='bottle-1']",
+      target: { kind: 'edge', id: 'lid-1->bottle-1', field: null },
+      related: [],
+    };
+    const index = indexDiagnostics([d]);
+    const nodes = build(m, [], new Map(), index);
+    const severity = (id: string) => (nodes.find((n) => n.id === id) as OpNode).data.severity;
+    expect(severity('bottle-1')).toBe('error');
+    expect(severity('lid-1')).toBe('error');
+    expect(severity('bottle-2')).toBe(null);
+    const edges = reconcileEdges([], m, index);
+    const edge = (from: string, to: string) => edges.find((e) => e.id === `edge:${from}->${to}`)?.data?.severity;
+    expect(edge('bottle-1', 'lid-1')).toBe('error');
+    expect(edge('lid-1', 'bottle-1')).toBe('error');
+    expect(edge('bottle-2', 'lid-2')).toBe(null);
+  });
+});

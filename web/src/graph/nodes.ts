@@ -3,7 +3,21 @@
 import type { Edge, Node } from '@xyflow/react';
 import type { DiagnosticView, Fault, ModelView, OpConditions, OperationView, Severity } from '../api/types';
 import { diagnosticsOf, worst, type DiagnosticIndex } from '../model/diagnostics';
+import { cycleOf } from './cycles';
 import { GOAL_ID, START_ID, terminalPositions, type XY } from './layout';
+
+/** The checker's code for a cycle of the precedence graph. */
+const CYCLE = 'E201';
+
+/**
+ * The operations on a cycle, when the checker found one: it underlines only the edge that
+ * closes the cycle, and the boxes and edges of the whole cycle are marked with it.
+ */
+function cycles(model: ModelView, index: DiagnosticIndex): { on: Map<string, number>; problem: DiagnosticView | null } {
+  const problem = index.all.find((d) => d.code === CYCLE) ?? null;
+  if (!problem) return { on: new Map(), problem };
+  return { on: cycleOf(model.operations.map((o) => o.id), model.edges), problem };
+}
 
 export interface OpParam {
   name: string;
@@ -108,6 +122,7 @@ export function reconcileNodes(
   fallback: XY,
 ): GraphNode[] {
   const l = lookups(model);
+  const cyc = cycles(model, index);
   const before = new Map(prev.map((n) => [n.id, n] as const));
   const place = (id: string): XY => positions.get(id) ?? before.get(id)?.position ?? fallback;
   const ops: GraphNode[] = [];
@@ -116,10 +131,11 @@ export function reconcileNodes(
     // A duplicate id (E101) would make two nodes with one key; the first one is drawn.
     if (seen.has(op.id)) continue;
     seen.add(op.id);
-    const data = cachedData(
-      cache,
-      opData(op, l, conditions[op.id], diagnosticsOf(index, 'operation', op.id), faultsByOp.get(op.id)),
-    );
+    let own = diagnosticsOf(index, 'operation', op.id);
+    if (cyc.problem && cyc.on.has(op.id) && !own.some((d) => d.code === CYCLE)) {
+      own = [...own, { ...cyc.problem, message: `on a cycle of the precedence graph: ${cyc.problem.message}` }];
+    }
+    const data = cachedData(cache, opData(op, l, conditions[op.id], own, faultsByOp.get(op.id)));
     const p = place(op.id);
     const old = before.get(op.id) as OpNode | undefined;
     if (old && old.data === data && old.position.x === p.x && old.position.y === p.y) {
@@ -179,6 +195,7 @@ export function reconcileEdges(prev: readonly GraphEdge[], model: ModelView, ind
 function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: DiagnosticIndex): GraphEdge[] {
   const before = new Map(prev.map((e) => [e.id, e] as const));
   const ops = new Set(model.operations.map((o) => o.id));
+  const cyc = cycles(model, index);
   const hasPred = new Set<string>();
   const hasSucc = new Set<string>();
   const out: GraphEdge[] = [];
@@ -204,7 +221,8 @@ function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: Diagnos
     // A duplicate edge (W206) is one arrow: its warning still marks it.
     if (ids.has(id)) continue;
     ids.add(id);
-    const severity = worst(diagnosticsOf(index, 'edge', `${e.from}->${e.to}`));
+    const onCycle = cyc.on.has(e.from) && cyc.on.get(e.from) === cyc.on.get(e.to);
+    const severity = onCycle ? 'error' : worst(diagnosticsOf(index, 'edge', `${e.from}->${e.to}`));
     out.push(
       keep({
         id,
