@@ -92,6 +92,10 @@ export interface CellDrawingProps {
   positionSeverity?: ReadonlyMap<string, Severity>;
   /** Highlighted as a drop target while dragging. */
   dropTarget?: string | null;
+  /** The drop target would refuse the object: drawn as refused, not as welcoming. */
+  dropRefused?: boolean;
+  /** Objects that cannot be dragged off their stack, with the reason (their tooltip). */
+  stuckPieces?: ReadonlyMap<string, string>;
   showLabels?: boolean;
   testid?: string;
   onPointerDown?: (e: ReactPointerEvent<SVGSVGElement>) => void;
@@ -117,7 +121,7 @@ function gridLines(vb: ViewBox): ReactNode[] {
   return lines;
 }
 
-function PieceView({ p, onPointerDown }: { p: Piece; onPointerDown?: CellDrawingProps['onPiecePointerDown'] }) {
+function PieceView({ p, onPointerDown, stuck }: { p: Piece; onPointerDown?: CellDrawingProps['onPiecePointerDown']; stuck?: string }) {
   const c = toSvg(p.at);
   const side = p.size * UNITS_PER_M;
   const dx = p.heldBy ? 0 : p.level * LEVEL_OFFSET;
@@ -125,7 +129,7 @@ function PieceView({ p, onPointerDown }: { p: Piece; onPointerDown?: CellDrawing
   const y = c.y - side / 2 - dx;
   return (
     <g
-      className={`piece${p.ghost ? ' ghost' : ''}${p.heldBy ? ' held' : ''}${onPointerDown && !p.ghost ? ' draggable' : ''}`}
+      className={`piece${p.ghost ? ' ghost' : ''}${p.heldBy ? ' held' : ''}${onPointerDown && !p.ghost ? (stuck ? ' stuck' : ' draggable') : ''}`}
       data-testid={p.ghost ? 'cell-ghost' : 'cell-object'}
       data-object={p.id}
       data-type={p.type}
@@ -133,6 +137,7 @@ function PieceView({ p, onPointerDown }: { p: Piece; onPointerDown?: CellDrawing
       data-level={p.heldBy ? '' : String(p.level)}
       data-held-by={p.heldBy ?? ''}
       data-stamped={String(p.stamped)}
+      data-stuck={stuck ? 'true' : undefined}
       onPointerDown={onPointerDown && !p.ghost ? (e) => onPointerDown(p, e) : undefined}
     >
       <rect x={x} y={y} width={side} height={side} rx={3} fill={p.color} />
@@ -141,6 +146,7 @@ function PieceView({ p, onPointerDown }: { p: Piece; onPointerDown?: CellDrawing
         {p.id} ({p.type}){p.position ? ` at ${p.position}, level ${p.level}` : ''}
         {p.heldBy ? ` held by ${p.heldBy}` : ''}
         {p.stamped ? ', stamped' : ''}
+        {stuck && !p.ghost ? `. ${stuck}` : ''}
       </title>
     </g>
   );
@@ -250,7 +256,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
         const cls = [
           'position',
           props.selectedPosition === p.id ? 'selected' : '',
-          props.dropTarget === p.id ? 'drop' : '',
+          props.dropTarget === p.id ? (props.dropRefused ? 'drop refused' : 'drop') : '',
           sev ?? '',
         ]
           .filter(Boolean)
@@ -279,7 +285,12 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
       })}
       <g className="pieces">
         {onTable.map((p) => (
-          <PieceView key={`${p.ghost ? 'g' : 'o'}-${p.id}`} p={p} onPointerDown={props.onPiecePointerDown} />
+          <PieceView
+            key={`${p.ghost ? 'g' : 'o'}-${p.id}`}
+            p={p}
+            onPointerDown={props.onPiecePointerDown}
+            stuck={p.ghost ? undefined : props.stuckPieces?.get(p.id)}
+          />
         ))}
       </g>
       {props.seen?.map((s) => {

@@ -4,7 +4,7 @@ import { useMemo, useRef, useState, type PointerEvent as ReactPointerEvent } fro
 import { api, ApiError } from '../api/client';
 import type { Edit, ModelView, Severity } from '../api/types';
 import { diagnosticsOf, worst } from '../model/diagnostics';
-import { initialStacks, moveObject, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
+import { dropInGoal, initialStacks, liftRefusals, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
 import { freshId } from '../model/ids';
 import { ObjectForm, PositionForm } from '../graph/Inspector';
 import { useStudio } from '../studio';
@@ -85,6 +85,8 @@ export function WorkcellView() {
     if (model && model.goal.length > 0 && model.operations.length > 0) return stacksFromGoal(model.goal);
     return initial;
   }, [model, initial]);
+  // The objects held down by one that would stay on them: told before a drag, not refused by "Propose".
+  const heldDown = useMemo(() => (mode === 'goal' ? liftRefusals(base, goal ?? base) : new Map<string, string>()), [mode, base, goal]);
 
   // The drawing frames the positions and the robot when a file is opened, and moves only
   // when an edit puts something outside it: refitted after every edit, the table moved
@@ -149,6 +151,9 @@ export function WorkcellView() {
     pieces = pieces.map((p) => (p.id === drag.piece.id && !p.ghost ? { ...p, at: drag.at, heldBy: 'you', position: null } : p));
   }
   const dropTarget = drag?.kind === 'piece' ? (nearestPosition(model.positions, drag.at, DROP_RADIUS)?.id ?? null) : null;
+  // In goal mode a drop that would make the goal unreachable is refused while still hovering.
+  const dropRefusal =
+    mode === 'goal' && drag?.kind === 'piece' && dropTarget ? dropInGoal(base, goal ?? base, drag.piece.id, dropTarget).refusal : null;
   const severity = new Map<string, Severity>();
   for (const p of model.positions) {
     const w = worst(diagnosticsOf(s.diagnostics, 'position', p.id));
@@ -183,7 +188,15 @@ export function WorkcellView() {
     if (mode !== 'goal') startDrag(e, { kind: 'position', id });
   };
   const startPieceDrag = (piece: Piece, e: ReactPointerEvent<SVGGElement>) => {
-    if (mode !== 'add') startDrag(e, { kind: 'piece', piece });
+    if (mode === 'add') return;
+    const why = mode === 'goal' ? heldDown.get(piece.id) : undefined;
+    if (why) {
+      // Not lifted at all: it could go nowhere, and the proposal would refuse it later.
+      e.stopPropagation();
+      s.notify({ kind: 'error', text: why });
+      return;
+    }
+    startDrag(e, { kind: 'piece', piece });
   };
 
   const onMove = (e: ReactPointerEvent<SVGSVGElement>) => {
@@ -218,8 +231,14 @@ export function WorkcellView() {
       return;
     }
     if (mode === 'goal') {
-      setGoal(moveObject(goal ?? base, d.piece.id, target.id));
-      setProposal(null);
+      const current = goal ?? base;
+      const dropped = dropInGoal(base, current, d.piece.id, target.id);
+      if (dropped.refusal) {
+        s.notify({ kind: 'error', text: dropped.refusal });
+      } else if (dropped.stacks !== current) {
+        setGoal(dropped.stacks);
+        setProposal(null);
+      }
     } else if (target.id !== d.piece.position) {
       void s.edit([{ kind: 'set_object', id: d.piece.id, type: null, at: target.id }]);
       s.select({ kind: 'object', id: d.piece.id });
@@ -294,6 +313,8 @@ export function WorkcellView() {
           selectedPosition={selectedPosition}
           positionSeverity={severity}
           dropTarget={dropTarget}
+          dropRefused={dropRefusal !== null}
+          stuckPieces={heldDown}
           onPointerDown={onBackgroundDown}
           onPointerMove={onMove}
           onPointerUp={onUp}
@@ -301,6 +322,12 @@ export function WorkcellView() {
           onPiecePointerDown={startPieceDrag}
           cursor={mode === 'add' ? 'crosshair' : undefined}
         />
+        {/* Over the drawing, not in the toolbar: a line more there would move the table mid-drag. */}
+        {dropRefusal && (
+          <div className="drop-refusal" data-testid="drop-refusal" role="status">
+            ✗ {dropRefusal}
+          </div>
+        )}
       </div>
       <aside className="inspector" data-testid="cell-panel">
         {mode === 'goal' ? (
