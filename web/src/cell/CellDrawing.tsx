@@ -90,6 +90,11 @@ export interface CellDrawingProps {
   arrows?: readonly { from: Pt; to: Pt; id: string }[];
   selectedPosition?: string | null;
   positionSeverity?: ReadonlyMap<string, Severity>;
+  /** Objects with a problem, outlined and badged in its colour. */
+  pieceSeverity?: ReadonlyMap<string, Severity>;
+  robotSeverity?: ReadonlyMap<string, Severity>;
+  /** What the problems of an element say (`position:<id>`, `object:<id>`): its tooltip. */
+  problemTitles?: ReadonlyMap<string, string>;
   /** Highlighted as a drop target while dragging. */
   dropTarget?: string | null;
   /** The drop target would refuse the object: drawn as refused, not as welcoming. */
@@ -121,15 +126,49 @@ function gridLines(vb: ViewBox): ReactNode[] {
   return lines;
 }
 
-function PieceView({ p, onPointerDown, stuck }: { p: Piece; onPointerDown?: CellDrawingProps['onPiecePointerDown']; stuck?: string }) {
+/** Where a piece's square is drawn (SVG units): a stack's levels step up and to the right. */
+function pieceBox(p: Piece): { x: number; y: number; side: number } {
   const c = toSvg(p.at);
   const side = p.size * UNITS_PER_M;
   const dx = p.heldBy ? 0 : p.level * LEVEL_OFFSET;
-  const x = c.x - side / 2 + dx;
-  const y = c.y - side / 2 - dx;
+  return { x: c.x - side / 2 + dx, y: c.y - side / 2 - dx, side };
+}
+
+/** A "!" at the corner of an element with a problem; drawn above every object, which hid an outline. */
+interface Badge {
+  key: string;
+  x: number;
+  y: number;
+  severity: Severity;
+  of: string;
+  title: string;
+}
+
+function ProblemBadge({ b, r }: { b: Badge; r: number }) {
+  return (
+    <g className={`problem-badge ${b.severity}`} data-testid="problem-badge" data-of={b.of} transform={`translate(${b.x} ${b.y})`}>
+      <circle r={r} />
+      <text y={r * 0.42} textAnchor="middle" style={{ fontSize: r * 1.3 }}>
+        !
+      </text>
+      <title>{b.title}</title>
+    </g>
+  );
+}
+
+interface PieceViewProps {
+  p: Piece;
+  onPointerDown?: CellDrawingProps['onPiecePointerDown'];
+  stuck?: string;
+  severity?: Severity;
+  problems?: string;
+}
+
+function PieceView({ p, onPointerDown, stuck, severity, problems }: PieceViewProps) {
+  const { x, y, side } = pieceBox(p);
   return (
     <g
-      className={`piece${p.ghost ? ' ghost' : ''}${p.heldBy ? ' held' : ''}${onPointerDown && !p.ghost ? (stuck ? ' stuck' : ' draggable') : ''}`}
+      className={`piece${p.ghost ? ' ghost' : ''}${p.heldBy ? ' held' : ''}${onPointerDown && !p.ghost ? (stuck ? ' stuck' : ' draggable') : ''}${severity ? ` ${severity}` : ''}`}
       data-testid={p.ghost ? 'cell-ghost' : 'cell-object'}
       data-object={p.id}
       data-type={p.type}
@@ -138,6 +177,7 @@ function PieceView({ p, onPointerDown, stuck }: { p: Piece; onPointerDown?: Cell
       data-held-by={p.heldBy ?? ''}
       data-stamped={String(p.stamped)}
       data-stuck={stuck ? 'true' : undefined}
+      data-severity={severity}
       onPointerDown={onPointerDown && !p.ghost ? (e) => onPointerDown(p, e) : undefined}
     >
       <rect x={x} y={y} width={side} height={side} rx={3} fill={p.color} />
@@ -147,6 +187,7 @@ function PieceView({ p, onPointerDown, stuck }: { p: Piece; onPointerDown?: Cell
         {p.heldBy ? ` held by ${p.heldBy}` : ''}
         {p.stamped ? ', stamped' : ''}
         {stuck && !p.ghost ? `. ${stuck}` : ''}
+        {problems ? `\n${problems}` : ''}
       </title>
     </g>
   );
@@ -184,6 +225,21 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
   const onTable = props.pieces.filter((p) => !p.heldBy);
   const held = props.pieces.filter((p) => p.heldBy);
   const font = scale > 0 ? TEXT_PX / scale : Math.max(14, Math.min(vb.width, vb.height) / 45);
+  // Big enough to see at any zoom, never bigger than a position's corner.
+  const badgeR = Math.min(font * 0.6, 20);
+  const badges: Badge[] = [];
+  for (const p of props.positions) {
+    const severity = props.positionSeverity?.get(p.id);
+    if (!severity) continue;
+    const c = toSvg(p);
+    badges.push({ key: `p-${p.id}`, x: c.x + 36, y: c.y - 36, severity, of: `position:${p.id}`, title: `${p.id}\n${props.problemTitles?.get(`position:${p.id}`) ?? ''}` });
+  }
+  for (const p of onTable) {
+    const severity = p.ghost ? undefined : props.pieceSeverity?.get(p.id);
+    if (!severity) continue;
+    const b = pieceBox(p);
+    badges.push({ key: `o-${p.id}`, x: b.x + b.side, y: b.y, severity, of: `object:${p.id}`, title: `${p.id}\n${props.problemTitles?.get(`object:${p.id}`) ?? ''}` });
+  }
   // The table and its grid reach past the view box, which the element's shape may widen.
   const big = { x: vb.x - vb.width, y: vb.y - vb.height, width: vb.width * 3, height: vb.height * 3 };
   return (
@@ -212,7 +268,12 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
       {robotBases(props.robots).map((r) => {
         const b = toSvg(r);
         return (
-          <g key={r.ids.join(' ')} className="robot" data-testid="cell-robot" data-robot={r.ids.join(' ')}>
+          <g
+            key={r.ids.join(' ')}
+            className={`robot ${r.ids.map((id) => props.robotSeverity?.get(id)).find(Boolean) ?? ''}`}
+            data-testid="cell-robot"
+            data-robot={r.ids.join(' ')}
+          >
             {r.reach !== null && <circle cx={b.x} cy={b.y} r={r.reach * UNITS_PER_M} className="reach" />}
             <circle cx={b.x} cy={b.y} r={45} className="base" />
             <text x={b.x} y={b.y + 75} textAnchor="middle">
@@ -290,7 +351,14 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             p={p}
             onPointerDown={props.onPiecePointerDown}
             stuck={p.ghost ? undefined : props.stuckPieces?.get(p.id)}
+            severity={p.ghost ? undefined : props.pieceSeverity?.get(p.id)}
+            problems={props.problemTitles?.get(`object:${p.id}`)}
           />
+        ))}
+      </g>
+      <g className="problem-badges">
+        {badges.map((b) => (
+          <ProblemBadge key={b.key} b={b} r={badgeR} />
         ))}
       </g>
       {props.seen?.map((s) => {

@@ -1,9 +1,9 @@
 //! The workcell view: positions added by clicking and moved by dragging, objects placed by
 //! dragging, and the goal-state mode that turns dragged objects into proposed operations.
-import { useMemo, useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
+import { forwardRef, useMemo, useRef, useState, type PointerEvent as ReactPointerEvent } from 'react';
 import { api, ApiError } from '../api/client';
-import type { Edit, ModelView, Severity } from '../api/types';
-import { diagnosticsOf, worst } from '../model/diagnostics';
+import type { Edit, ModelView } from '../api/types';
+import { diagnosticsOf, summary } from '../model/diagnostics';
 import { dropInGoal, initialStacks, liftRefusals, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
 import { freshId } from '../model/ids';
 import { ObjectForm, PositionForm } from '../graph/Inspector';
@@ -11,6 +11,7 @@ import { useStudio } from '../studio';
 import { CommitInput, Problems } from '../ui/fields';
 import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
 import { describeEdit, droppedWith, keptEdits } from './proposal';
+import { cellProblems, type CellProblems } from './problems';
 import { contains, distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt, type ViewBox } from './geometry';
 
 type Mode = 'select' | 'add' | 'goal';
@@ -85,6 +86,8 @@ export function WorkcellView() {
     if (model && model.goal.length > 0 && model.operations.length > 0) return stacksFromGoal(model.goal);
     return initial;
   }, [model, initial]);
+  const problems = useMemo(() => (model ? cellProblems(model, s.doc?.diagnostics ?? []) : null), [model, s.doc]);
+  const problemList = useRef<HTMLDivElement>(null);
   // The objects held down by one that would stay on them: told before a drag, not refused by "Propose".
   const heldDown = useMemo(() => (mode === 'goal' ? liftRefusals(base, goal ?? base) : new Map<string, string>()), [mode, base, goal]);
 
@@ -154,11 +157,6 @@ export function WorkcellView() {
   // In goal mode a drop that would make the goal unreachable is refused while still hovering.
   const dropRefusal =
     mode === 'goal' && drag?.kind === 'piece' && dropTarget ? dropInGoal(base, goal ?? base, drag.piece.id, dropTarget).refusal : null;
-  const severity = new Map<string, Severity>();
-  for (const p of model.positions) {
-    const w = worst(diagnosticsOf(s.diagnostics, 'position', p.id));
-    if (w) severity.set(p.id, w);
-  }
 
   const tableAt = (e: { clientX: number; clientY: number }): Pt =>
     svg.current ? pointerToTable(svg.current, e.clientX, e.clientY) : { x: 0, y: 0 };
@@ -303,31 +301,47 @@ export function WorkcellView() {
             {mode === 'goal' && 'Drag each object to where it must end up, then propose the operations.'}
           </span>
         </div>
-        <CellDrawing
-          ref={svg}
-          viewBox={viewBox}
-          positions={positions}
-          robots={model.robots}
-          pieces={pieces}
-          arrows={arrows}
-          selectedPosition={selectedPosition}
-          positionSeverity={severity}
-          dropTarget={dropTarget}
-          dropRefused={dropRefusal !== null}
-          stuckPieces={heldDown}
-          onPointerDown={onBackgroundDown}
-          onPointerMove={onMove}
-          onPointerUp={onUp}
-          onPositionPointerDown={startPositionDrag}
-          onPiecePointerDown={startPieceDrag}
-          cursor={mode === 'add' ? 'crosshair' : undefined}
-        />
-        {/* Over the drawing, not in the toolbar: a line more there would move the table mid-drag. */}
-        {dropRefusal && (
-          <div className="drop-refusal" data-testid="drop-refusal" role="status">
-            ✗ {dropRefusal}
-          </div>
-        )}
+        <div className="cell-stage">
+          <CellDrawing
+            ref={svg}
+            viewBox={viewBox}
+            positions={positions}
+            robots={model.robots}
+            pieces={pieces}
+            arrows={arrows}
+            selectedPosition={selectedPosition}
+            positionSeverity={problems?.positionSeverity}
+            pieceSeverity={problems?.objectSeverity}
+            robotSeverity={problems?.robotSeverity}
+            problemTitles={problems?.titles}
+            dropTarget={dropTarget}
+            dropRefused={dropRefusal !== null}
+            stuckPieces={heldDown}
+            onPointerDown={onBackgroundDown}
+            onPointerMove={onMove}
+            onPointerUp={onUp}
+            onPositionPointerDown={startPositionDrag}
+            onPiecePointerDown={startPieceDrag}
+            cursor={mode === 'add' ? 'crosshair' : undefined}
+          />
+          {/* Over the drawing, not in the toolbar: a line more there would move the table mid-drag. */}
+          {dropRefusal && (
+            <div className="drop-refusal" data-testid="drop-refusal" role="status">
+              ✗ {dropRefusal}
+            </div>
+          )}
+          {problems && problems.list.length > 0 && (
+            <button
+              className={`cell-problem-count ${problems.list.some((p) => p.diagnostic.severity === 'error') ? 'error' : 'warning'}`}
+              data-testid="cell-problem-count"
+              data-count={problems.list.length}
+              title="Show the problems of what is drawn"
+              onClick={() => problemList.current?.scrollIntoView({ block: 'nearest', behavior: 'smooth' })}
+            >
+              ⚠ {summary(problems.list.map((p) => p.diagnostic))}
+            </button>
+          )}
+        </div>
       </div>
       <aside className="inspector" data-testid="cell-panel">
         {mode === 'goal' ? (
@@ -428,7 +442,46 @@ export function WorkcellView() {
             </div>
           </>
         )}
+        {problems && <CellProblemList ref={problemList} problems={problems} />}
       </aside>
     </div>
   );
 }
+
+/**
+ * The problems of what is drawn, under the panel's form (at its top, a list that grows with
+ * an edit would move the form under the pointer). Clicking one selects what it is tied to.
+ */
+const CellProblemList = forwardRef<HTMLDivElement, { problems: CellProblems }>(function CellProblemList({ problems }, ref) {
+  const s = useStudio();
+  const { list, others } = problems;
+  return (
+    <div className="diagnostics" data-testid="cell-problems" ref={ref}>
+      <h3>
+        Problems in the workcell <span className="muted">({summary(list.map((p) => p.diagnostic))})</span>
+      </h3>
+      <ul>
+        {list.map((p, i) => (
+          <li
+            key={i}
+            className={p.diagnostic.severity}
+            data-testid="cell-problem"
+            data-code={p.diagnostic.code}
+            data-position={p.position ?? undefined}
+            data-object={p.object ?? undefined}
+          >
+            <button className="link" disabled={!p.select} onClick={() => p.select && s.select(p.select)} title={`line ${p.diagnostic.line}, column ${p.diagnostic.column}`}>
+              <b>{p.diagnostic.code}</b> {p.diagnostic.message}
+            </button>
+            {p.diagnostic.help && <div className="help">{p.diagnostic.help}</div>}
+          </li>
+        ))}
+      </ul>
+      {others > 0 && (
+        <p className="muted" data-testid="cell-other-problems">
+          {others === 1 ? '1 other problem' : `${others} other problems`} (of operations, edges or the task) in the task editor.
+        </p>
+      )}
+    </div>
+  );
+});
