@@ -3,6 +3,7 @@
 import { forwardRef, useEffect, useState, type PointerEvent as ReactPointerEvent, type ReactNode } from 'react';
 import type { PositionView, RobotView, Severity } from '../api/types';
 import { robotBases, toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
+import { layoutLabels, tagSize } from './labels';
 
 /** One object as drawn: where, at which level of its stack, in which colour. */
 export interface Piece {
@@ -227,6 +228,32 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
   const font = scale > 0 ? TEXT_PX / scale : Math.max(14, Math.min(vb.width, vb.height) / 45);
   // Big enough to see at any zoom, never bigger than a position's corner.
   const badgeR = Math.min(font * 0.6, 20);
+  // What is on screen: the element's shape may show more than the view box on one side.
+  const view =
+    scale > 0
+      ? {
+          x: vb.x + vb.width / 2 - size.width / scale / 2,
+          y: vb.y + vb.height / 2 - size.height / scale / 2,
+          width: size.width / scale,
+          height: size.height / scale,
+        }
+      : vb;
+  const hands = (props.agents ?? []).filter((a) => a.kind === 'human');
+  const layout =
+    hands.length > 0 || (props.seen?.length ?? 0) > 0
+      ? layoutLabels({
+          positions: props.positions.map((p) => ({ id: p.id, at: toSvg(p) })),
+          names: labels,
+          placeHalf: 36,
+          nameBaseline: 54,
+          robots: props.robots.map((r) => ({ id: r.id, at: toSvg(r) })),
+          seen: (props.seen ?? []).map((s) => ({ position: s.position, at: toSvg(s.at), label: s.label })),
+          hands: hands.map((a) => ({ id: a.id, at: toSvg(a.at), label: a.label })),
+          handRadius: 50,
+          font,
+          view,
+        })
+      : null;
   const badges: Badge[] = [];
   for (const p of props.positions) {
     const severity = props.positionSeverity?.get(p.id);
@@ -363,6 +390,8 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
       </g>
       {props.seen?.map((s) => {
         const c = toSvg(s.at);
+        const at = layout?.seen.get(s.position) ?? { x: c.x - 34, y: c.y - 34 };
+        const tag = tagSize(s.label, font);
         return (
           <g
             key={`seen-${s.position}`}
@@ -370,10 +399,10 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             data-testid="cell-seen"
             data-position={s.position}
             data-saw={s.label}
-            transform={`translate(${c.x - 34} ${c.y - 34})`}
+            transform={`translate(${at.x} ${at.y})`}
             style={{ opacity: 0.35 + 0.65 * s.freshness }}
           >
-            <rect x={0} y={0} width={(s.label.length * 0.6 + 0.8) * font * 0.62} height={font * 0.85} rx={3} />
+            <rect x={0} y={0} width={tag.width} height={tag.height} rx={3} />
             <text x={font * 0.25} y={font * 0.66}>
               {s.label}
             </text>
@@ -393,6 +422,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             </g>
           );
         }
+        const spot = layout?.hands.get(a.id) ?? { x: p.x + 56, y: p.y + 5, anchor: 'start' as const };
         return (
           <g
             key={a.id}
@@ -401,7 +431,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             data-agent={a.id}
           >
             <circle cx={p.x} cy={p.y} r={50} />
-            <text x={p.x + 56} y={p.y + 5}>
+            <text x={spot.x} y={spot.y} textAnchor={spot.anchor}>
               {a.label}
             </text>
           </g>

@@ -1,0 +1,179 @@
+//! Placing the drawing's floating labels (a person's "human-1: lid-2", what a camera saw)
+//! where they cover no position name, no other label and as little of the table as can be.
+
+/** An axis-aligned box in SVG units. */
+export interface Box {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/** Something a label should not cover, and how much covering it costs per unit of area. */
+export interface Obstacle {
+  box: Box;
+  weight: number;
+}
+
+export function overlapArea(a: Box, b: Box): number {
+  const w = Math.min(a.x + a.width, b.x + b.width) - Math.max(a.x, b.x);
+  const h = Math.min(a.y + a.height, b.y + b.height) - Math.max(a.y, b.y);
+  return w > 0 && h > 0 ? w * h : 0;
+}
+
+/** Covering another label or a name hides text: nothing is worse, except leaving the view. */
+export const COVER_TEXT = 1;
+/** A position's square or an object under a label can still be made out around it. */
+export const COVER_PLACE = 0.25;
+const OUTSIDE = 4;
+
+/**
+ * For each label (a list of candidate boxes, the preferred first), the index of the
+ * candidate chosen: the one that covers the least, weighted, of the obstacles, of the
+ * labels placed before it and of what lies outside `view`; ties go to the earlier
+ * candidate, so a label stays where it always was when nothing is in its way.
+ */
+export function placeLabels(labels: readonly (readonly Box[])[], obstacles: readonly Obstacle[], view: Box): number[] {
+  const placed: Obstacle[] = [];
+  return labels.map((candidates) => {
+    let best = 0;
+    let bestCost = Infinity;
+    candidates.forEach((c, i) => {
+      let cost = (c.width * c.height - overlapArea(c, view)) * OUTSIDE;
+      for (const o of obstacles) cost += overlapArea(c, o.box) * o.weight;
+      for (const o of placed) cost += overlapArea(c, o.box) * o.weight;
+      if (cost < bestCost - 1e-9) {
+        best = i;
+        bestCost = cost;
+      }
+    });
+    if (candidates.length > 0) placed.push({ box: candidates[best], weight: COVER_TEXT });
+    return best;
+  });
+}
+
+/** Width of a text of `chars` characters at `fontSize` in the drawing's sans-serif font: an estimate on the safe side. */
+export function textWidth(chars: number, fontSize: number): number {
+  return chars * fontSize * 0.62;
+}
+
+/** The box of a text drawn with its baseline at `y`, anchored at `x`. */
+export function textBox(x: number, y: number, width: number, fontSize: number, anchor: 'start' | 'middle' | 'end'): Box {
+  const left = anchor === 'start' ? x : anchor === 'middle' ? x - width / 2 : x - width;
+  return { x: left, y: y - fontSize * 0.8, width, height: fontSize };
+}
+
+/** Where a label beside a round mark of radius `r` at (cx, cy) may go, the right side first. */
+export interface Spot {
+  x: number;
+  y: number;
+  anchor: 'start' | 'middle' | 'end';
+}
+
+export function spotsAround(cx: number, cy: number, r: number, fontSize: number): Spot[] {
+  const gap = fontSize * 0.3;
+  const mid = fontSize * 0.35;
+  const d = (r + gap) * Math.SQRT1_2;
+  return [
+    { x: cx + r + gap, y: cy + mid, anchor: 'start' },
+    { x: cx - r - gap, y: cy + mid, anchor: 'end' },
+    { x: cx, y: cy - r - gap - fontSize * 0.2, anchor: 'middle' },
+    { x: cx, y: cy + r + gap + fontSize * 0.8, anchor: 'middle' },
+    { x: cx + d, y: cy - d, anchor: 'start' },
+    { x: cx + d, y: cy + d + fontSize * 0.8, anchor: 'start' },
+    { x: cx - d, y: cy - d, anchor: 'end' },
+    { x: cx - d, y: cy + d + fontSize * 0.8, anchor: 'end' },
+  ];
+}
+
+/** What the replay draws that its labels must work around, in SVG units. */
+export interface LabelScene {
+  /** Position centres and ids; their names are drawn under them when `names` is set. */
+  positions: readonly { id: string; at: { x: number; y: number } }[];
+  names: boolean;
+  /** Half the side of a position's square, and how far below its centre its name's baseline lies. */
+  placeHalf: number;
+  nameBaseline: number;
+  /** Robot bases: their names are drawn under them. */
+  robots: readonly { id: string; at: { x: number; y: number } }[];
+  /** What a camera saw at a position: a small tag at its square. */
+  seen: readonly { position: string; at: { x: number; y: number }; label: string }[];
+  /** People's hands: a disc with a label beside it. */
+  hands: readonly { id: string; at: { x: number; y: number }; label: string }[];
+  handRadius: number;
+  /** The drawing's 1em (what 12 screen pixels are in SVG units). */
+  font: number;
+  /** What is on screen. */
+  view: Box;
+}
+
+export interface LabelLayout {
+  /** Top-left corner of each seen tag, by position; its size is `tagSize`. */
+  seen: Map<string, { x: number; y: number }>;
+  /** Where each hand's label goes, by agent. */
+  hands: Map<string, Spot>;
+}
+
+/** Font sizes (in em) of the labels, as the stylesheet draws them. */
+export const NAME_EM = 0.8;
+export const TAG_EM = 0.62;
+export const HAND_EM = 0.75;
+
+export function tagSize(label: string, font: number): { width: number; height: number } {
+  return { width: textWidth(label.length, font * TAG_EM) + font * 0.5, height: font * 0.85 };
+}
+
+/**
+ * Where the replay's labels go. The seen tags keep to their own position's square (its top
+ * left corner, else another corner, else above it) and avoid the position names; the
+ * hands' labels then go round their disc to the side where they cover no name, no tag and
+ * the fewest squares: beside the pallet, "human-1: bottle-3" used to sit on the next
+ * position's name.
+ */
+export function layoutLabels(scene: LabelScene): LabelLayout {
+  const { font, placeHalf: half } = scene;
+  const text: Obstacle[] = [];
+  const places: Obstacle[] = [];
+  for (const p of scene.positions) {
+    places.push({ box: { x: p.at.x - half, y: p.at.y - half, width: 2 * half, height: 2 * half }, weight: COVER_PLACE });
+    if (scene.names) {
+      const size = font * NAME_EM;
+      text.push({ box: textBox(p.at.x, p.at.y + scene.nameBaseline, textWidth(p.id.length, size), size, 'middle'), weight: COVER_TEXT });
+    }
+  }
+  for (const r of scene.robots) {
+    text.push({ box: textBox(r.at.x, r.at.y + 75, textWidth(r.id.length, font), font, 'middle'), weight: COVER_TEXT });
+  }
+
+  const inset = half - 2;
+  const tagCandidates = scene.seen.map((s) => {
+    const { width, height } = tagSize(s.label, font);
+    const c = s.at;
+    return [
+      { x: c.x - inset, y: c.y - inset, width, height },
+      { x: c.x + inset - width, y: c.y - inset, width, height },
+      { x: c.x - inset, y: c.y + inset - height, width, height },
+      { x: c.x - width / 2, y: c.y - half - height - 2, width, height },
+    ];
+  });
+  const tagChoice = placeLabels(tagCandidates, text, scene.view);
+  const seen = new Map<string, { x: number; y: number }>();
+  const tags: Obstacle[] = [];
+  scene.seen.forEach((s, i) => {
+    const b = tagCandidates[i][tagChoice[i]];
+    seen.set(s.position, { x: b.x, y: b.y });
+    tags.push({ box: b, weight: COVER_TEXT });
+  });
+
+  const size = font * HAND_EM;
+  const discs: Obstacle[] = scene.hands.map((h) => ({
+    box: { x: h.at.x - scene.handRadius, y: h.at.y - scene.handRadius, width: 2 * scene.handRadius, height: 2 * scene.handRadius },
+    weight: COVER_PLACE,
+  }));
+  const spots = scene.hands.map((h) => spotsAround(h.at.x, h.at.y, scene.handRadius, size));
+  const handCandidates = scene.hands.map((h, i) => spots[i].map((s) => textBox(s.x, s.y, textWidth(h.label.length, size), size, s.anchor)));
+  const handChoice = placeLabels(handCandidates, [...text, ...tags, ...places, ...discs], scene.view);
+  const hands = new Map<string, Spot>();
+  scene.hands.forEach((h, i) => hands.set(h.id, spots[i][handChoice[i]]));
+  return { seen, hands };
+}
