@@ -71,5 +71,27 @@ export default async function goalState(ctx) {
   await page.waitForSelector(byTestId('unsaved-marker'), { state: 'detached' });
   const check = flexteam(['check', path.join(ws, 'stacking.xml')]);
   assert(check.status === 0, `flexteam check accepts the derived model:\n${check.stdout}${check.stderr}`);
+
+  // Now the cup stays on the plate: the plate cannot be taken from under it, and the press
+  // says so at once instead of the proposal refusing the goal later.
+  await page.click(byTestId('tab-workcell'));
+  await page.waitForSelector(byTestId('workcell'));
+  await page.click(byTestId('mode-goal'));
+  await page.waitForSelector(`${piece('plate-1')}[data-stuck="true"]`);
+  const plate = await page.locator(piece('plate-1')).boundingBox();
+  assert(plate, 'plate-1 is drawn');
+  // Its bottom left corner shows from under the cup, which is drawn up and to the right.
+  await drag(page, { x: plate.x + 3, y: plate.y + plate.height - 3 }, await centre(page, place('plate-in')));
+  await page.waitForSelector(`${byTestId('notice')}:has-text("plate-1 cannot be taken from under cup-1")`);
+  assert((await page.$$(byTestId('goal-move'))).length === 0, 'the refused drag moved nothing');
+
+  // Arranging the cup onto the plate's start place breaks both operations: the workcell says
+  // so itself, and marks the place where the cup's operation still picks it up.
+  await page.click(byTestId('mode-select'));
+  await drag(page, await centre(page, piece('cup-1')), await centre(page, place('plate-in')));
+  await page.waitForSelector(byTestId('cell-problem-count'));
+  await page.waitForSelector(`${byTestId('cell-problem')}[data-position="cup-in"]`);
+  await page.waitForSelector(`${byTestId('cell-svg')} ${byTestId('problem-badge')}[data-of="position:cup-in"]`);
+  await screenshot(page, 'goal-state-cell-problems');
   assertNoPageErrors(errors);
 }

@@ -191,7 +191,7 @@ export function WorkcellView() {
     if (why) {
       // Not lifted at all: it could go nowhere, and the proposal would refuse it later.
       e.stopPropagation();
-      s.notify({ kind: 'error', text: why });
+      s.notify({ kind: 'error', text: why, refused: true });
       return;
     }
     startDrag(e, { kind: 'piece', piece });
@@ -232,10 +232,12 @@ export function WorkcellView() {
       const current = goal ?? base;
       const dropped = dropInGoal(base, current, d.piece.id, target.id);
       if (dropped.refusal) {
-        s.notify({ kind: 'error', text: dropped.refusal });
+        s.notify({ kind: 'error', text: dropped.refusal, refused: true });
       } else if (dropped.stacks !== current) {
         setGoal(dropped.stacks);
         setProposal(null);
+        // The refusal of an earlier drop no longer holds once one is taken.
+        if (s.notice?.refused) s.notify(null);
       }
     } else if (target.id !== d.piece.position) {
       void s.edit([{ kind: 'set_object', id: d.piece.id, type: null, at: target.id }]);
