@@ -91,7 +91,7 @@ export interface CellDrawingProps {
   arrows?: readonly { from: Pt; to: Pt; id: string }[];
   selectedPosition?: string | null;
   positionSeverity?: ReadonlyMap<string, Severity>;
-  /** Objects with a problem, outlined and badged in its colour. */
+  /** Objects with a problem: outlined and badged in the colour of its severity. */
   pieceSeverity?: ReadonlyMap<string, Severity>;
   robotSeverity?: ReadonlyMap<string, Severity>;
   /** What the problems of an element say (`position:<id>`, `object:<id>`): its tooltip. */
@@ -135,16 +135,19 @@ function pieceBox(p: Piece): { x: number; y: number; side: number } {
   return { x: c.x - side / 2 + dx, y: c.y - side / 2 - dx, side };
 }
 
-/** A "!" at the corner of an element with a problem; drawn above every object, which hid an outline. */
 interface Badge {
   key: string;
   x: number;
   y: number;
   severity: Severity;
+  /** `position:<id>` or `object:<id>`. */
   of: string;
-  title: string;
 }
 
+/**
+ * A "!" at the corner of an element with a problem, drawn above every object (which hid an
+ * outline). Presses go through it to the element, whose tooltip says what the problem is.
+ */
 function ProblemBadge({ b, r }: { b: Badge; r: number }) {
   return (
     <g className={`problem-badge ${b.severity}`} data-testid="problem-badge" data-of={b.of} transform={`translate(${b.x} ${b.y})`}>
@@ -152,7 +155,6 @@ function ProblemBadge({ b, r }: { b: Badge; r: number }) {
       <text y={r * 0.42} textAnchor="middle" style={{ fontSize: r * 1.3 }}>
         !
       </text>
-      <title>{b.title}</title>
     </g>
   );
 }
@@ -259,13 +261,13 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
     const severity = props.positionSeverity?.get(p.id);
     if (!severity) continue;
     const c = toSvg(p);
-    badges.push({ key: `p-${p.id}`, x: c.x + 36, y: c.y - 36, severity, of: `position:${p.id}`, title: `${p.id}\n${props.problemTitles?.get(`position:${p.id}`) ?? ''}` });
+    badges.push({ key: `p-${p.id}`, x: c.x + 36, y: c.y - 36, severity, of: `position:${p.id}` });
   }
   for (const p of onTable) {
     const severity = p.ghost ? undefined : props.pieceSeverity?.get(p.id);
     if (!severity) continue;
     const b = pieceBox(p);
-    badges.push({ key: `o-${p.id}`, x: b.x + b.side, y: b.y, severity, of: `object:${p.id}`, title: `${p.id}\n${props.problemTitles?.get(`object:${p.id}`) ?? ''}` });
+    badges.push({ key: `o-${p.id}`, x: b.x + b.side, y: b.y, severity, of: `object:${p.id}` });
   }
   // The table and its grid reach past the view box, which the element's shape may widen.
   const big = { x: vb.x - vb.width, y: vb.y - vb.height, width: vb.width * 3, height: vb.height * 3 };
@@ -368,6 +370,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
                 {p.id}
               </text>
             )}
+            {props.problemTitles?.has(`position:${p.id}`) && <title>{`${p.id}\n${props.problemTitles.get(`position:${p.id}`)}`}</title>}
           </g>
         );
       })}

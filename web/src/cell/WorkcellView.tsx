@@ -444,7 +444,7 @@ export function WorkcellView() {
             </div>
           </>
         )}
-        {problems && <CellProblemList ref={problemList} problems={problems} />}
+        {problems && (problems.list.length > 0 || problems.others > 0) && <CellProblemList ref={problemList} problems={problems} />}
       </aside>
     </div>
   );
