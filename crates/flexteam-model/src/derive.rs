@@ -14,8 +14,10 @@
 //!   object or its two positions.
 //!
 //! A goal that would need an object set down somewhere in between (two objects trading
-//! places) is refused with the objects concerned, as are unknown or repeated ids and goals
-//! that leave an object the goal does not name under one that moves.
+//! places, an object left at its place while the one under it goes) is refused with the
+//! objects concerned, as are unknown or repeated ids and goals that leave an object the
+//! goal does not name under one that moves. [`drops`] tells, for one object, which
+//! positions it may be dropped on by these rules: the studio asks it while dragging.
 
 use crate::edit::{Edit, IdKind, fresh_among};
 use crate::error::Error;
@@ -89,13 +91,79 @@ struct Move<'g> {
 
 /// The operations and edges that take the cell from where the model leaves it to `goal`.
 pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result<Vec<Edit>, Error> {
-    if registry.get(PLACE).is_none() {
-        return Err(refuse(format!(
-            "deriving operations needs the `{PLACE}` template"
-        )));
-    }
-    let (world, order) = played(task, registry)?;
+    needs_place(registry)?;
+    derive(task, goal, registry, &played(task, registry)?, false)
+}
 
+/// Where `object` may be put, on top, in `goal`: every position of the model (file order,
+/// each once) with `None` when [`from_goal`] would still reach the goal, else its refusal.
+///
+/// This is what the studio asks while an object is dragged in its goal-state mode, so that
+/// a drop the proposal would refuse is refused there and then, by the same rules.
+pub fn drops(
+    task: &Task,
+    goal: &[GoalStack],
+    object: &str,
+    registry: &Registry,
+) -> Result<Vec<(String, Option<String>)>, Error> {
+    needs_place(registry)?;
+    if task.object(object).is_none() {
+        return Err(refuse(format!("there is no object `{object}`")));
+    }
+    let played = played(task, registry)?;
+    let mut seen = HashSet::new();
+    let mut out = Vec::new();
+    for p in task.positions.iter().filter(|p| seen.insert(p.id.as_str())) {
+        let moved = put_on_top(goal, object, &p.id);
+        let refusal = match derive(task, &moved, registry, &played, true) {
+            Ok(_) => None,
+            Err(Error::Edit { message }) => Some(message),
+            Err(e) => return Err(e),
+        };
+        out.push((p.id.clone(), refusal));
+    }
+    Ok(out)
+}
+
+/// `goal` with `object` taken from its stack (those above it close the gap) and put on top
+/// at `position`, as a drop in the studio does.
+fn put_on_top(goal: &[GoalStack], object: &str, position: &str) -> Vec<GoalStack> {
+    let mut out: Vec<GoalStack> = goal
+        .iter()
+        .map(|g| GoalStack {
+            position: g.position.clone(),
+            stack: g.stack.iter().filter(|o| *o != object).cloned().collect(),
+        })
+        .collect();
+    match out.iter_mut().find(|g| g.position == position) {
+        Some(g) => g.stack.push(object.to_string()),
+        None => out.push(GoalStack {
+            position: position.to_string(),
+            stack: vec![object.to_string()],
+        }),
+    }
+    out.retain(|g| !g.stack.is_empty());
+    out
+}
+
+fn needs_place(registry: &Registry) -> Result<(), Error> {
+    match registry.get(PLACE) {
+        Some(_) => Ok(()),
+        None => Err(refuse(format!(
+            "deriving operations needs the `{PLACE}` template"
+        ))),
+    }
+}
+
+/// [`from_goal`] on the world the model's operations leave; `check_only` stops once the
+/// goal is known to be reachable, with no edits.
+fn derive(
+    task: &Task,
+    goal: &[GoalStack],
+    registry: &Registry,
+    (world, order): &(World, Vec<usize>),
+    check_only: bool,
+) -> Result<Vec<Edit>, Error> {
     // Where each named object must end: position and height.
     let mut target: HashMap<&str, (&str, usize)> = HashMap::new();
     let mut named_positions: HashMap<&str, &GoalStack> = HashMap::new();
@@ -223,6 +291,9 @@ pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result
         }
     }
     let sequence = sequence(&moves, &edges)?;
+    if check_only {
+        return Ok(Vec::new());
+    }
     let edges = reduced(moves.len(), &edges);
 
     // Ids, readable and fresh among the model's operations and the other proposals.
@@ -260,7 +331,7 @@ pub fn from_goal(task: &Task, goal: &[GoalStack], registry: &Registry) -> Result
         to: ids[b].clone(),
     }));
     out.extend(after_existing(
-        task, registry, &order, &moves, &edges, &sequence, &ids,
+        task, registry, order, &moves, &edges, &sequence, &ids,
     ));
     Ok(out)
 }
@@ -290,6 +361,21 @@ fn sequence(moves: &[Move], edges: &BTreeSet<(usize, usize)>) -> Result<Vec<usiz
             .filter(|&i| indegree[i] > 0)
             .map(|i| format!("`{}`", moves[i].object))
             .collect();
+        // An object that ends where it lies but at another height is the case users meet
+        // most (a lid left on its place while the bottle under it is dragged away): say so.
+        if let Some(m) = (0..moves.len())
+            .filter(|&i| indegree[i] > 0)
+            .map(|i| &moves[i])
+            .find(|m| m.from == m.to)
+        {
+            return Err(refuse(format!(
+                "the goal cannot be reached by moving each object once: {} wait for each other, because `{}` ends at `{}`, where it already lies, but at another height, so it would have to be lifted off and put back; move `{}` to where it must end up first",
+                stuck.join(", "),
+                m.object,
+                m.to,
+                m.object
+            )));
+        }
         return Err(refuse(format!(
             "the goal cannot be reached by moving each object once: {} wait for each other (one must leave a place the other goes to first); move one of them to a free position first",
             stuck.join(", ")

@@ -1,6 +1,6 @@
 //! Deriving operations from a goal state: the moves and edges proposed, and that the model they make checks clean.
 
-use flexteam_model::derive::{GoalStack, final_stacks, from_goal, initial_stacks};
+use flexteam_model::derive::{GoalStack, drops, final_stacks, from_goal, initial_stacks};
 use flexteam_model::edit::{Edit, apply};
 use flexteam_model::{Error, Registry, Task, check_source, read};
 use proptest::prelude::*;
@@ -271,7 +271,10 @@ fn impossible_goals_are_refused() {
             "`x`, `z` wait for each other",
         ),
         // Turning the stack at p upside down needs a free place in between as well.
-        (goal(&[("p", &["y", "x"])]), "`x`, `y` wait for each other"),
+        (
+            goal(&[("p", &["y", "x"])]),
+            "`x`, `y` wait for each other, because `x` ends at `p`, where it already lies, but at another height",
+        ),
     ];
     for (g, expected) in cases {
         let message = refusal(TABLE, &g);
@@ -282,6 +285,60 @@ fn impossible_goals_are_refused() {
         "<edge from=\"bottle-4\" to=\"lid-4\"/><edge from=\"lid-4\" to=\"bottle-4\"/>",
     );
     assert!(refusal(&cyclic, &[]).contains("cycle"));
+}
+
+#[test]
+fn drops_tell_where_an_object_may_go_by_the_proposals_own_rules() {
+    let src = example("palletizing.xml");
+    let task = task_of(&src);
+    let reg = registry();
+    let done = final_stacks(&task, &reg).expect("the final world");
+    let positions: Vec<&str> = task.positions.iter().map(|p| p.id.as_str()).collect();
+    let by = |object: &str| drops(&task, &done, object, &reg).expect("drops");
+
+    // The bottle under lid-1 cannot go anywhere else while lid-1 stays at pallet-1 (back
+    // onto its own place is no drop: the studio does not ask).
+    let bottle = by("bottle-1");
+    assert_eq!(
+        bottle.iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>(),
+        positions
+    );
+    for (p, refusal) in bottle.iter().filter(|(p, _)| p != "pallet-1") {
+        let why = refusal
+            .as_deref()
+            .unwrap_or_else(|| panic!("bottle-1 onto {p} was taken"));
+        assert!(
+            why.contains("`lid-1` ends at `pallet-1`, where it already lies"),
+            "{p}: {why}"
+        );
+    }
+    // The lid on top may go to any free feeder place, and every answer is the proposal's own.
+    for (p, refusal) in by("lid-1") {
+        let mut moved: Vec<GoalStack> = done
+            .iter()
+            .map(|g| GoalStack {
+                position: g.position.clone(),
+                stack: g.stack.iter().filter(|o| *o != "lid-1").cloned().collect(),
+            })
+            .filter(|g| !g.stack.is_empty())
+            .collect();
+        match moved.iter_mut().find(|g| g.position == p) {
+            Some(g) => g.stack.push("lid-1".into()),
+            None => moved.push(GoalStack {
+                position: p.clone(),
+                stack: vec!["lid-1".into()],
+            }),
+        }
+        let proposal = from_goal(&task, &moved, &reg);
+        assert_eq!(refusal.is_none(), proposal.is_ok(), "{p}: {refusal:?}");
+        if p.starts_with("lid-in") {
+            assert_eq!(refusal, None, "lid-1 onto the free {p}");
+        }
+    }
+    assert!(
+        drops(&task, &done, "no-such", &reg)
+            .is_err_and(|e| e.to_string().contains("there is no object `no-such`"))
+    );
 }
 
 #[test]

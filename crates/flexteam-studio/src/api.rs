@@ -444,6 +444,32 @@ pub struct DeriveResponse {
     pub edits: Vec<EditView>,
 }
 
+/// `POST /api/derive/drops`: where `object` may be dropped in `goal` (put on top there).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "DropsRequest.ts")]
+pub struct DropsRequest {
+    pub text: String,
+    pub goal: Vec<GoalStackView>,
+    pub object: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "DropsResponse.ts")]
+pub struct DropsResponse {
+    /// Every position of the model, in file order.
+    pub drops: Vec<DropView>,
+}
+
+/// One position an object could be dropped on, and why `POST /api/derive` would then refuse the goal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "DropView.ts")]
+pub struct DropView {
+    pub position: String,
+    /// `null`: the goal stays reachable.
+    #[ts(optional = nullable)]
+    pub refusal: Option<String>,
+}
+
 // ---- simulation -----------------------------------------------------------------------
 
 /// `POST /api/simulate`: one run of the model's text in the simulated cell.

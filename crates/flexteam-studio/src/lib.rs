@@ -6,7 +6,7 @@
 //! ```
 //!
 //! Invariants: the API never re-implements a check or a simulation (it calls
-//! `flexteam_model::check_source`, `edit::apply`, `derive::from_goal`, `load`,
+//! `flexteam_model::check_source`, `edit::apply`, `derive::from_goal` and `drops`, `load`,
 //! `flexteam_sim::simulate` and `flexteam_report::timeline_from_trace`); every failure is
 //! an [`ApiError`]; no request reads or writes outside the workspace folder (but for
 //! reading the run journal it was given, never creating it); a save never loses the previous

@@ -18,6 +18,7 @@ use utoipa::OpenApi;
         routes::analyze,
         routes::edit,
         routes::derive,
+        routes::derive_drops,
         routes::simulate_run,
         routes::live_start,
         routes::live_list,

@@ -1,10 +1,11 @@
 //! The endpoints: each a few lines over `document`, `workspace`, `simulate`, `live` and `runs`, with the file work and the computing moved off the async threads.
 
 use crate::api::{
-    AnalyzeRequest, DeriveRequest, DeriveResponse, Document, EditRequest, EditView, ErrorBody,
-    LiveCommand, LiveControlRequest, LiveControlSent, LiveRequest, LiveRunInfo, LiveStarted,
-    NewFile, ParamInfo, ParamKind, RunDetail, RunInfo, SaveRequest, Saved, SimRequest, SimResult,
-    Starter, TemplateInfo, Workspace,
+    AnalyzeRequest, DeriveRequest, DeriveResponse, Document, DropView, DropsRequest, DropsResponse,
+    EditRequest, EditView, ErrorBody, GoalStackView, LiveCommand, LiveControlRequest,
+    LiveControlSent, LiveRequest, LiveRunInfo, LiveStarted, NewFile, ParamInfo, ParamKind,
+    RunDetail, RunInfo, SaveRequest, Saved, SimRequest, SimResult, Starter, TemplateInfo,
+    Workspace,
 };
 use crate::{ApiError, AppState, assets, document, live, openapi, runs, simulate};
 use axum::Json;
@@ -25,6 +26,7 @@ pub fn router() -> Router<AppState> {
         .route("/api/analyze", post(analyze))
         .route("/api/edit", post(edit))
         .route("/api/derive", post(derive))
+        .route("/api/derive/drops", post(derive_drops))
         .route("/api/simulate", post(simulate_run))
         .route("/api/live", post(live_start).get(live_list))
         .route("/api/live/{id}/ws", get(live_ws))
@@ -275,6 +277,20 @@ pub async fn edit(
     .await
 }
 
+/// The model a goal-state request is about, and its goal in the library's terms.
+fn goal_of(
+    text: &str,
+    goal: Vec<GoalStackView>,
+    registry: &flexteam_model::Registry,
+) -> Result<(flexteam_model::Task, Vec<flexteam_model::derive::GoalStack>), ApiError> {
+    let task = flexteam_model::read::read(text, registry)
+        .task
+        .ok_or_else(|| {
+            ApiError::bad_request("the text is not a task model; fix it before deriving operations")
+        })?;
+    Ok((task, goal.into_iter().map(Into::into).collect()))
+}
+
 #[utoipa::path(post, path = "/api/derive", tag = "models", request_body = DeriveRequest,
     responses((status = 200, body = DeriveResponse), (status = 400, body = ErrorBody)))]
 pub async fn derive(
@@ -284,15 +300,33 @@ pub async fn derive(
     let Json(req) = body?;
     let registry = state.registry().clone();
     blocking(move || {
-        let read = flexteam_model::read::read(&req.text, &registry);
-        let task = read.task.ok_or_else(|| {
-            ApiError::bad_request("the text is not a task model; fix it before deriving operations")
-        })?;
-        let goal: Vec<_> = req.goal.into_iter().map(Into::into).collect();
+        let (task, goal) = goal_of(&req.text, req.goal, &registry)?;
         let edits = flexteam_model::derive::from_goal(&task, &goal, &registry)
             .map_err(|e| ApiError::bad_request(crate::error::model_error(&e)))?;
         Ok(Json(DeriveResponse {
             edits: edits.into_iter().map(EditView::from).collect(),
+        }))
+    })
+    .await
+}
+
+#[utoipa::path(post, path = "/api/derive/drops", tag = "models", request_body = DropsRequest,
+    responses((status = 200, body = DropsResponse), (status = 400, body = ErrorBody)))]
+pub async fn derive_drops(
+    State(state): State<AppState>,
+    body: Result<Json<DropsRequest>, JsonRejection>,
+) -> Result<Json<DropsResponse>, ApiError> {
+    let Json(req) = body?;
+    let registry = state.registry().clone();
+    blocking(move || {
+        let (task, goal) = goal_of(&req.text, req.goal, &registry)?;
+        let drops = flexteam_model::derive::drops(&task, &goal, &req.object, &registry)
+            .map_err(|e| ApiError::bad_request(crate::error::model_error(&e)))?;
+        Ok(Json(DropsResponse {
+            drops: drops
+                .into_iter()
+                .map(|(position, refusal)| DropView { position, refusal })
+                .collect(),
         }))
     })
     .await

@@ -169,6 +169,51 @@ async fn a_rename_reaches_every_reference_and_the_model_stays_valid() {
     );
 }
 
+#[tokio::test]
+async fn drops_say_which_positions_the_proposal_would_refuse_an_object_on() {
+    let f = Fixture::new();
+    // Palletizing at its end: bottle-1 lies under lid-1 on pallet-1.
+    let goal = json!([
+        {"position": "pallet-1", "stack": ["bottle-1", "lid-1"]},
+        {"position": "pallet-2", "stack": ["bottle-2", "lid-2"]},
+        {"position": "pallet-3", "stack": ["bottle-3", "lid-3"]},
+        {"position": "pallet-4", "stack": ["bottle-4", "lid-4"]},
+    ]);
+    let text = example("palletizing.xml");
+    let (status, body) = f
+        .post(
+            "/api/derive/drops",
+            json!({"text": text, "goal": goal, "object": "lid-1"}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{body}");
+    let drops = body["drops"].as_array().expect("drops");
+    assert_eq!(drops.len(), 12, "every position once");
+    let refusal = |p: &str| {
+        drops
+            .iter()
+            .find(|d| d["position"] == p)
+            .map(|d| d["refusal"].clone())
+    };
+    assert_eq!(refusal("lid-in-4"), Some(serde_json::Value::Null));
+    let (_, body) = f
+        .post(
+            "/api/derive/drops",
+            json!({"text": text, "goal": goal, "object": "bottle-1"}),
+        )
+        .await;
+    let why = body["drops"][0]["refusal"].as_str().unwrap_or_default();
+    assert!(why.contains("`lid-1` ends at `pallet-1`"), "{body}");
+
+    let unknown = f
+        .post(
+            "/api/derive/drops",
+            json!({"text": text, "goal": goal, "object": "no-such"}),
+        )
+        .await;
+    assert_error(&unknown, StatusCode::BAD_REQUEST, "bad_request");
+}
+
 /// Two objects and three positions, no operations: the derivation's whole job.
 const STACKING: &str = r##"<?xml version="1.0" encoding="UTF-8"?>
 <task name="stacking" format="1">

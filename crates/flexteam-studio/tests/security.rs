@@ -233,6 +233,7 @@ async fn the_openapi_description_lists_every_endpoint() {
         ("/api/analyze", "post"),
         ("/api/edit", "post"),
         ("/api/derive", "post"),
+        ("/api/derive/drops", "post"),
         ("/api/simulate", "post"),
         ("/api/live", "post"),
         ("/api/live", "get"),

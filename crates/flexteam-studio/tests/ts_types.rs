@@ -16,6 +16,8 @@ fn export_all(dir: &Path) -> Result<(), ts_rs::ExportError> {
     api::AnalyzeRequest::export_all(&cfg)?;
     api::EditRequest::export_all(&cfg)?;
     api::DeriveRequest::export_all(&cfg)?;
+    api::DropsRequest::export_all(&cfg)?;
+    api::DropsResponse::export_all(&cfg)?;
     api::DeriveResponse::export_all(&cfg)?;
     api::SimRequest::export_all(&cfg)?;
     api::SimResult::export_all(&cfg)?;

@@ -72,18 +72,21 @@ export default async function goalState(ctx) {
   const check = flexteam(['check', path.join(ws, 'stacking.xml')]);
   assert(check.status === 0, `flexteam check accepts the derived model:\n${check.stdout}${check.stderr}`);
 
-  // Now the cup stays on the plate: the plate cannot be taken from under it, and the press
-  // says so at once instead of the proposal refusing the goal later.
+  // Now the cup stays on the plate: the plate cannot be taken from under it, and the drag
+  // says so at once (the derivation's own answer) instead of the proposal refusing later.
   await page.click(byTestId('tab-workcell'));
   await page.waitForSelector(byTestId('workcell'));
   await page.click(byTestId('mode-goal'));
-  await page.waitForSelector(`${piece('plate-1')}[data-stuck="true"]`);
   const plate = await page.locator(piece('plate-1')).boundingBox();
   assert(plate, 'plate-1 is drawn');
   // Its bottom left corner shows from under the cup, which is drawn up and to the right.
   await drag(page, { x: plate.x + 3, y: plate.y + plate.height - 3 }, await centre(page, place('plate-in')));
-  await page.waitForSelector(`${byTestId('notice')}:has-text("plate-1 cannot be taken from under cup-1")`);
+  await page.waitForSelector(`${byTestId('notice')}:has-text("plate-1 cannot be moved anywhere in this goal")`);
+  const said = await page.textContent(byTestId('notice'));
+  assert(/`cup-1` ends at `[^`]+`, where it already lies/.test(said), `the notice says why: ${said}`);
   assert((await page.$$(byTestId('goal-move'))).length === 0, 'the refused drag moved nothing');
+  // From then on the plate is marked as held down.
+  await page.waitForSelector(`${piece('plate-1')}[data-stuck="true"]`);
 
   // Arranging the cup onto the plate's start place breaks both operations: the workcell says
   // so itself, and marks the place where the cup's operation still picks it up.

@@ -1,6 +1,7 @@
 //! The typed client of the studio's JSON API and its live WebSocket.
 import type {
   Document,
+  DropsResponse,
   Edit,
   GoalStack,
   LiveCommand,
@@ -123,6 +124,11 @@ export class Client {
   }
   derive(text: string, goal: GoalStack[]): Promise<{ edits: Edit[] }> {
     return this.request('POST', '/api/derive', { text, goal });
+  }
+
+  /** Where `object` may be dropped in `goal`: each position, with why the goal would then be refused. */
+  drops(text: string, goal: GoalStack[], object: string): Promise<DropsResponse> {
+    return this.request('POST', '/api/derive/drops', { text, goal, object });
   }
   simulate(req: SimRequest): Promise<SimResult> {
     return this.request('POST', '/api/simulate', req);

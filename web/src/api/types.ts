@@ -7,6 +7,8 @@ export type {
   CellView,
   DiagnosticView,
   Document,
+  DropsResponse,
+  DropView,
   EdgeView,
   Edit,
   ErrorBody,

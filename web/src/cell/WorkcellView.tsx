@@ -4,7 +4,7 @@ import { forwardRef, useMemo, useRef, useState, type PointerEvent as ReactPointe
 import { api, ApiError } from '../api/client';
 import type { Edit, ModelView } from '../api/types';
 import { diagnosticsOf, summary } from '../model/diagnostics';
-import { dropInGoal, initialStacks, liftRefusals, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
+import { initialStacks, locate, moveObject, movesBetween, stacksFromGoal, toGoal, type Stacks } from '../model/goal';
 import { freshId } from '../model/ids';
 import { ObjectForm, PositionForm } from '../graph/Inspector';
 import { useStudio } from '../studio';
@@ -15,6 +15,12 @@ import { cellProblems, type CellProblems } from './problems';
 import { contains, distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt, type ViewBox } from './geometry';
 
 type Mode = 'select' | 'add' | 'goal';
+
+/** Where one object may be dropped in the goal: each position, with why it is refused there. */
+interface DropCheck {
+  object: string;
+  refusals: Map<string, string | null>;
+}
 
 type Drag =
   | { kind: 'position'; id: string; pointer: number; origin: Pt; at: Pt }
@@ -88,8 +94,13 @@ export function WorkcellView() {
   }, [model, initial]);
   const problems = useMemo(() => (model ? cellProblems(model, s.doc?.diagnostics ?? []) : null), [model, s.doc]);
   const problemList = useRef<HTMLDivElement>(null);
-  // The objects held down by one that would stay on them: told before a drag, not refused by "Propose".
-  const heldDown = useMemo(() => (mode === 'goal' ? liftRefusals(base, goal ?? base) : new Map<string, string>()), [mode, base, goal]);
+  // In goal mode, where the dragged object may go, as the derivation itself says
+  // (`POST /api/derive/drops`): asked when it is picked up, so that a drop "Propose" would
+  // refuse is refused there and then, by the same rules (no second copy of them here).
+  const [dropCheck, setDropCheck] = useState<DropCheck | null>(null);
+  const pendingCheck = useRef<Promise<DropCheck | null> | null>(null);
+  // Objects found to have nowhere to go in this goal (one lying on them stays): marked.
+  const [stuck, setStuck] = useState<{ goal: Stacks; why: Map<string, string> } | null>(null);
 
   // The drawing frames the positions and the robot when a file is opened, and moves only
   // when an edit puts something outside it: refitted after every edit, the table moved
@@ -156,7 +167,10 @@ export function WorkcellView() {
   const dropTarget = drag?.kind === 'piece' ? (nearestPosition(model.positions, drag.at, DROP_RADIUS)?.id ?? null) : null;
   // In goal mode a drop that would make the goal unreachable is refused while still hovering.
   const dropRefusal =
-    mode === 'goal' && drag?.kind === 'piece' && dropTarget ? dropInGoal(base, goal ?? base, drag.piece.id, dropTarget).refusal : null;
+    mode === 'goal' && drag?.kind === 'piece' && dropTarget && dropTarget !== drag.piece.position && dropCheck?.object === drag.piece.id
+      ? (dropCheck.refusals.get(dropTarget) ?? null)
+      : null;
+  const stuckPieces = stuck && stuck.goal === (goal ?? base) ? stuck.why : undefined;
 
   const tableAt = (e: { clientX: number; clientY: number }): Pt =>
     svg.current ? pointerToTable(svg.current, e.clientX, e.clientY) : { x: 0, y: 0 };
@@ -187,14 +201,39 @@ export function WorkcellView() {
   };
   const startPieceDrag = (piece: Piece, e: ReactPointerEvent<SVGGElement>) => {
     if (mode === 'add') return;
-    const why = mode === 'goal' ? heldDown.get(piece.id) : undefined;
+    const why = stuckPieces?.get(piece.id);
     if (why) {
-      // Not lifted at all: it could go nowhere, and the proposal would refuse it later.
       e.stopPropagation();
       s.notify({ kind: 'error', text: why, refused: true });
       return;
     }
+    const pointer = e.pointerId;
     startDrag(e, { kind: 'piece', piece });
+    if (mode === 'goal' && s.doc) checkDrops(s.doc.text, goal ?? base, piece, pointer);
+  };
+
+  /** Asks where `piece` may go; lets go of it at once when nowhere else is allowed. */
+  const checkDrops = (text: string, current: Stacks, piece: Piece, pointer: number) => {
+    setDropCheck(null);
+    const answer = api.drops(text, toGoal(current), piece.id).then(
+      (r): DropCheck => ({ object: piece.id, refusals: new Map(r.drops.map((d) => [d.position, d.refusal ?? null])) }),
+      // Without an answer the drop is taken, and "Propose" says what is wrong, as before.
+      () => null,
+    );
+    pendingCheck.current = answer;
+    void answer.then((check) => {
+      if (pendingCheck.current !== answer || !check) return;
+      setDropCheck(check);
+      const here = locate(current, piece.id)?.position;
+      const elsewhere = [...check.refusals].filter(([p]) => p !== here);
+      const first = elsewhere[0]?.[1];
+      if (!first || elsewhere.some(([, r]) => r === null)) return;
+      const why = `${piece.id} cannot be moved anywhere in this goal: ${first}`;
+      setStuck((st) => ({ goal: current, why: new Map(st && st.goal === current ? st.why : []).set(piece.id, why) }));
+      if (svg.current?.hasPointerCapture(pointer)) svg.current.releasePointerCapture(pointer);
+      setDrag((d) => (d?.kind === 'piece' && d.piece.id === piece.id ? null : d));
+      s.notify({ kind: 'error', text: why, refused: true });
+    });
   };
 
   const onMove = (e: ReactPointerEvent<SVGSVGElement>) => {
@@ -230,15 +269,21 @@ export function WorkcellView() {
     }
     if (mode === 'goal') {
       const current = goal ?? base;
-      const dropped = dropInGoal(base, current, d.piece.id, target.id);
-      if (dropped.refusal) {
-        s.notify({ kind: 'error', text: dropped.refusal, refused: true });
-      } else if (dropped.stacks !== current) {
-        setGoal(dropped.stacks);
+      // Dropped back where it lies: nothing changes (it would not go on top of its own stack).
+      if (locate(current, d.piece.id)?.position === target.id) return;
+      const answer = pendingCheck.current;
+      void (answer ?? Promise.resolve(null)).then((check) => {
+        const refusal = check?.object === d.piece.id ? (check.refusals.get(target.id) ?? null) : null;
+        if (refusal) {
+          s.notify({ kind: 'error', text: refusal, refused: true });
+          return;
+        }
+        // Unless another drop came first: this one was checked against the goal before it.
+        setGoal((g) => ((g ?? base) === current ? moveObject(current, d.piece.id, target.id) : g));
         setProposal(null);
         // The refusal of an earlier drop no longer holds once one is taken.
         if (s.notice?.refused) s.notify(null);
-      }
+      });
     } else if (target.id !== d.piece.position) {
       void s.edit([{ kind: 'set_object', id: d.piece.id, type: null, at: target.id }]);
       s.select({ kind: 'object', id: d.piece.id });
@@ -318,7 +363,7 @@ export function WorkcellView() {
             problemTitles={problems?.titles}
             dropTarget={dropTarget}
             dropRefused={dropRefusal !== null}
-            stuckPieces={heldDown}
+            stuckPieces={stuckPieces}
             onPointerDown={onBackgroundDown}
             onPointerMove={onMove}
             onPointerUp={onUp}
@@ -472,10 +517,15 @@ const CellProblemList = forwardRef<HTMLDivElement, { problems: CellProblems }>(f
             data-position={p.position ?? undefined}
             data-object={p.object ?? undefined}
           >
-            <button className="link" disabled={!p.select} onClick={() => p.select && s.select(p.select)} title={`line ${p.diagnostic.line}, column ${p.diagnostic.column}`}>
+            <button
+              className="link problem"
+              disabled={!p.select}
+              onClick={() => p.select && s.select(p.select)}
+              title={`line ${p.diagnostic.line}, column ${p.diagnostic.column}`}
+            >
               <b>{p.diagnostic.code}</b> {p.diagnostic.message}
+              {p.diagnostic.help && <span className="help">{p.diagnostic.help}</span>}
             </button>
-            {p.diagnostic.help && <div className="help">{p.diagnostic.help}</div>}
           </li>
         ))}
       </ul>
