@@ -4,6 +4,7 @@ import { api, ApiError } from './api/client';
 import type { Document, Edit, Fault, SimResult, TargetKind, Workspace } from './api/types';
 import { indexDiagnostics, summary, type DiagnosticIndex } from './model/diagnostics';
 import * as H from './model/history';
+import { followSelection } from './model/ids';
 
 export interface Selection {
   kind: TargetKind;
@@ -11,8 +12,14 @@ export interface Selection {
   field?: string | null;
 }
 
-/** `refused`: a change the server refused, cleared by the next change that is made. */
-export type Notice = { kind: 'error' | 'info'; text: string; refused?: boolean } | null;
+/**
+ * `refused`: a change the server refused, cleared by the next change that is made; `reason`
+ * says why, for a save that follows it. An `info` notice goes by itself after a while.
+ */
+export type Notice = { kind: 'error' | 'info'; text: string; refused?: boolean; reason?: string } | null;
+
+/** How long an `info` notice stays; errors stay until dismissed or mended. */
+const INFO_FOR_MS = 6000;
 
 export interface Confirm {
   title: string;
@@ -99,6 +106,27 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   latest.current = history;
 
   const doc = history?.present ?? null;
+  // Why the last change was refused, until one is made or the notice is dismissed: set
+  // where the refusal happens, since a save that awaits it runs before the next render.
+  const refusedNow = useRef<string | null>(null);
+  const notify = useCallback((n: Notice) => {
+    refusedNow.current = n?.refused ? (n.reason ?? n.text) : null;
+    setNotice(n);
+  }, []);
+  useEffect(() => {
+    if (notice?.kind !== 'info') return;
+    const t = window.setTimeout(() => setNotice((n) => (n === notice ? null : n)), INFO_FOR_MS);
+    return () => window.clearTimeout(t);
+  }, [notice]);
+  // The selection follows its element through a rename (and an undo of one); an element
+  // gone from the model is no longer selected, so no form shows what is not there.
+  const shownModel = useRef<Document['model']>(null);
+  useEffect(() => {
+    const model = doc?.model ?? null;
+    const before = shownModel.current;
+    shownModel.current = model;
+    if (before !== model) setSelection((cur) => followSelection(cur, before, model));
+  }, [doc]);
   const diagnostics = useMemo(() => indexDiagnostics(doc?.diagnostics ?? []), [doc]);
 
   const refreshWorkspace = useCallback(async () => {
@@ -159,10 +187,12 @@ export function StudioProvider({ children }: { children: ReactNode }) {
         setHistory(updated);
         setVersion((v) => v + 1);
         // Once a value is taken, the refusal of the one typed before no longer applies.
+        refusedNow.current = null;
         setNotice((n) => (n?.refused ? null : n));
         return true;
       } catch (e) {
-        setNotice({ kind: 'error', text: `That change could not be made: ${message(e)}`, refused: true });
+        refusedNow.current = message(e);
+        setNotice({ kind: 'error', text: `That change could not be made: ${message(e)}`, refused: true, reason: message(e) });
         return false;
       }
     };
@@ -201,10 +231,16 @@ export function StudioProvider({ children }: { children: ReactNode }) {
           latest.current = updated;
           setHistory(updated);
         }
-        setNotice({
-          kind: 'info',
-          text: `Saved ${saved.path}${saved.backup ? ` (previous version kept as ${saved.backup})` : ''}.`,
-        });
+        const kept = saved.backup ? ` (previous version kept as ${saved.backup})` : '';
+        // A change refused right before the save (a taken id typed and saved at once) is
+        // not in the file: the notice must not say "Saved" alone, which hid the refusal.
+        const refused = refusedNow.current;
+        refusedNow.current = null;
+        setNotice(
+          refused
+            ? { kind: 'error', text: `Saved ${saved.path}${kept}, without the last change, which could not be made: ${refused}` }
+            : { kind: 'info', text: `Saved ${saved.path}${kept}.` },
+        );
         void refreshWorkspace();
       } catch (e) {
         if (e instanceof ApiError && e.code === 'invalid_model' && !allowInvalid) {
@@ -289,7 +325,7 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     selection,
     select: setSelection,
     notice,
-    notify: setNotice,
+    notify,
     confirm,
     ask: setConfirm,
     sim,

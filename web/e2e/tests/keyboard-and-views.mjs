@@ -95,9 +95,21 @@ export default async function keyboardAndViews(ctx) {
   await page.waitForSelector(byTestId('sim-stale'));
   await screenshot(page, 'keyboard-and-views-stale');
 
+  // A problem about an edge makes that edge the graph's selection: ✕ Delete then removes
+  // the edge, not the box clicked before (which deleted a whole operation).
+  await page.click(byTestId('tab-editor'));
+  await page.click('.react-flow__node[data-id="load-1"]');
+  await page.selectOption(byTestId('add-pred'), 'unload-1');
+  await page.waitForSelector(`${byTestId('diagnostic')}[data-code="E201"]`);
+  await page.click('.react-flow__node[data-id="stamp-2"]');
+  await page.click(`${byTestId('diagnostic')}[data-code="E201"] button`);
+  await page.waitForSelector('.react-flow__edge.selected[data-id="edge:unload-1->load-1"]', { state: 'attached' });
+  await page.click(byTestId('delete-selection'));
+  await page.waitForSelector(`${byTestId('diagnostic')}[data-code="E201"]`, { state: 'detached' });
+  assert((await page.$('.react-flow__node[data-id="stamp-2"]')) !== null, 'the box clicked before is still there');
+
   // Saving a model with errors asks first, without a refused request in the console
   // (checked by assertNoPageErrors below); cancelling leaves the file as it was.
-  await page.click(byTestId('tab-editor'));
   await page.click('.react-flow__node[data-id="load-1"]');
   await page.selectOption(byTestId('param-to'), '');
   await waitValid(page, false);

@@ -18,7 +18,8 @@ import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, renamed, START_ID, type XY } from './layout';
+import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
+import { renamed } from '../model/ids';
 import { reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
@@ -158,15 +159,31 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     setEdges(reconcileEdges(edges, model, s.diagnostics));
   }
 
-  // A selection made elsewhere (a diagnostic, a fault) selects its node and brings it into view.
+  // A selection made elsewhere (a problem, a fault, a rename) is the graph's selection too,
+  // for an edge as for an operation: ✕ Delete acts on what the graph has selected, and it
+  // deleted the box clicked before a problem's edge was chosen. What it selects is brought
+  // into view only when it is not in view already: the view jumped on every rename.
   const sel = s.selection;
   const clicked = useRef<string | null>(null);
   useEffect(() => {
-    if (!sel || sel.kind !== 'operation') return;
-    setNodes((ns) => ns.map((n) => (!!n.selected === (n.id === sel.id) ? n : { ...n, selected: n.id === sel.id })));
+    if (!sel) return;
+    const nodeId = sel.kind === 'operation' ? sel.id : null;
+    const edgeKey = sel.kind === 'edge' ? `edge:${sel.id}` : null;
+    setNodes((ns) => ns.map((n) => (!!n.selected === (n.id === nodeId) ? n : { ...n, selected: n.id === nodeId })));
+    setEdges((es) => es.map((e) => (!!e.selected === (e.id === edgeKey) ? e : { ...e, selected: e.id === edgeKey })));
     if (clicked.current === sel.id) return;
-    const p = positions.get(sel.id);
-    if (p) void rf.setCenter(p.x + OP_WIDTH / 2, p.y + OP_HEIGHT / 2, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
+    const ends = sel.kind === 'edge' ? sel.id.split('->') : nodeId ? [nodeId] : [];
+    const boxes = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
+    const el = wrapper.current;
+    if (boxes.length === 0 || !el) return;
+    const { x, y, zoom } = rf.getViewport();
+    const r = el.getBoundingClientRect();
+    const shown = (p: XY) =>
+      p.x * zoom + x >= 0 && p.y * zoom + y >= 0 && (p.x + OP_WIDTH) * zoom + x <= r.width && (p.y + OP_HEIGHT) * zoom + y <= r.height;
+    if (boxes.every(shown)) return;
+    const cx = boxes.reduce((a, p) => a + p.x, 0) / boxes.length + OP_WIDTH / 2;
+    const cy = boxes.reduce((a, p) => a + p.y, 0) / boxes.length + OP_HEIGHT / 2;
+    void rf.setCenter(cx, cy, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
   }, [sel, rf, positions]);
 
   // The selection through a ref and the (stable) setter: this handler must not change on
@@ -258,7 +275,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const onEdgeClick = useCallback(
     (_: unknown, e: GraphEdge) => {
       if (!e.data || e.data.implicit) return;
-      select({ kind: 'edge', id: `${e.data.from}->${e.data.to}` });
+      clicked.current = `${e.data.from}->${e.data.to}`;
+      select({ kind: 'edge', id: clicked.current });
     },
     [select],
   );

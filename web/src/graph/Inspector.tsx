@@ -55,9 +55,11 @@ function IdField({ what, id }: { what: IdKind & TargetKind; id: string }) {
           const to = typed.trim();
           if (to === '') {
             s.notify({ kind: 'error', text: `An id cannot be blank: type a new one, or press Escape to keep ${id}.`, refused: true });
-            return;
+            return false;
           }
-          if (to !== id && (await s.edit([{ kind: 'rename', what, id, to }]))) s.select({ kind: what, id: to });
+          // The selection follows the rename by itself (see `followSelection`): selecting
+          // here would take it back from another element clicked meanwhile.
+          return to === id || (await s.edit([{ kind: 'rename', what, id, to }]));
         }}
       />
     </label>
@@ -404,7 +406,9 @@ function TaskForm({ model }: { model: ModelView }) {
         <CommitInput
           data-testid="task-name"
           value={model.name}
-          onCommit={(v) => v.trim() && void s.edit([{ kind: 'set_task', name: v.trim(), description: null }])}
+          onCommit={(v) => {
+            if (v.trim()) void s.edit([{ kind: 'set_task', name: v.trim(), description: null }]);
+          }}
         />
       </label>
       <label className="field">

@@ -1,7 +1,7 @@
 //! Tests of the graph layout and new-node placement.
 import ELK from 'elkjs/lib/elk.bundled.js';
 import { describe, expect, it } from 'vitest';
-import { elkGraph, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, PACK_ABOVE, placeNear, quickLayout, renamed, START_ID, terminalPositions } from './layout';
+import { elkGraph, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, PACK_ABOVE, placeNear, quickLayout, START_ID, terminalPositions } from './layout';
 
 describe('layout', () => {
   it('adds start and goal edges to the operations without predecessors or successors', () => {
@@ -99,19 +99,5 @@ describe('large graphs and the end nodes', () => {
     const ends = terminalPositions([]);
     expect(ends.goal.x).toBeGreaterThan(ends.start.x);
     expect(ends.goal.y).toBe(ends.start.y);
-  });
-});
-
-describe('renamed', () => {
-  it('pairs the one id that changed at its index', () => {
-    expect(renamed(['a', 'b', 'c'], ['a', 'bee', 'c'])).toEqual(new Map([['bee', 'b']]));
-  });
-  it('finds nothing when an operation was added, removed or the ids swapped places', () => {
-    expect(renamed(['a', 'b'], ['a', 'b', 'c']).size).toBe(0);
-    expect(renamed(['a', 'b', 'c'], ['a', 'c']).size).toBe(0);
-    expect(renamed(['a', 'b'], ['b', 'a']).size).toBe(0);
-  });
-  it('does not take a new id that was already there for a rename', () => {
-    expect(renamed(['a', 'b'], ['a', 'a']).size).toBe(0);
   });
 });

@@ -166,20 +166,3 @@ export function quickLayout(input: LayoutInput): Map<string, XY> {
   out.set(GOAL_ID, { x: colX(ids.length > 0 ? maxLayer + 1 : 0), y: midY });
   return out;
 }
-
-/**
- * The ids that were renamed between two lists of operation ids, new id to old: a rename
- * keeps the operation where it is in the file, so it is the one id at its index that is
- * in neither list's other. A renamed operation keeps its place in the drawing by this.
- */
-export function renamed(before: readonly string[], after: readonly string[]): Map<string, string> {
-  const out = new Map<string, string>();
-  if (before.length !== after.length) return out;
-  const had = new Set(before);
-  const has = new Set(after);
-  after.forEach((id, i) => {
-    const old = before[i];
-    if (old !== id && !has.has(old) && !had.has(id)) out.set(id, old);
-  });
-  return out;
-}

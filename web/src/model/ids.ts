@@ -1,4 +1,6 @@
-//! Readable fresh ids for new elements, so that a domain expert never has to type one.
+//! Readable fresh ids for new elements, so that a domain expert never has to type one, and
+//! following an element through a rename.
+import type { ModelView, TargetKind } from '../api/types';
 
 /** `prefix-N` with the smallest N >= 1 that no id in `taken` uses. */
 export function freshId(taken: Iterable<string>, prefix: string): string {
@@ -33,4 +35,70 @@ export function sanitize(s: string): string {
     .replace(/[^\p{L}\p{N}-]+/gu, '-')
     .replace(/-+/g, '-')
     .replace(/^-|-$/g, '');
+}
+
+/**
+ * The ids that were renamed between two lists of operation ids, new id to old: a rename
+ * keeps the operation where it is in the file, so it is the one id at its index that is
+ * in neither list's other. A renamed operation keeps its place in the drawing and the selection follows a rename by this.
+ */
+export function renamed(before: readonly string[], after: readonly string[]): Map<string, string> {
+  const out = new Map<string, string>();
+  if (before.length !== after.length) return out;
+  const had = new Set(before);
+  const has = new Set(after);
+  after.forEach((id, i) => {
+    const old = before[i];
+    if (old !== id && !has.has(old) && !had.has(id)) out.set(id, old);
+  });
+  return out;
+}
+
+/** The ids of one kind of element of a model, in file order. */
+function idsOf(model: ModelView, kind: TargetKind): string[] | null {
+  switch (kind) {
+    case 'operation':
+      return model.operations.map((o) => o.id);
+    case 'object':
+      return model.objects.map((o) => o.id);
+    case 'object_type':
+      return model.object_types.map((t) => t.id);
+    case 'position':
+      return model.positions.map((p) => p.id);
+    case 'robot':
+      return model.robots.map((r) => r.id);
+    default:
+      return null;
+  }
+}
+
+/**
+ * The selection after the model changed from `before` to `after`: the same element under
+ * its new id when it was renamed (also by an undo of a rename), none when it is gone, so
+ * that a form never shows an element the model no longer has.
+ */
+export function followSelection<S extends { kind: TargetKind; id: string }>(
+  sel: S | null,
+  before: ModelView | null,
+  after: ModelView | null,
+): S | null {
+  if (!sel || !after || sel.kind === 'task') return sel;
+  const follow = (kind: TargetKind, id: string): string | null => {
+    const now = idsOf(after, kind) ?? [];
+    if (now.includes(id)) return id;
+    const was = before ? (idsOf(before, kind) ?? []) : [];
+    for (const [to, from] of renamed(was, now)) if (from === id) return to;
+    return null;
+  };
+  if (sel.kind === 'edge') {
+    const [from, to] = sel.id.split('->');
+    const f = from === undefined ? null : follow('operation', from);
+    const t = to === undefined ? null : follow('operation', to);
+    const id = f && t ? `${f}->${t}` : null;
+    if (!id || !after.edges.some((e) => `${e.from}->${e.to}` === id)) return null;
+    return id === sel.id ? sel : { ...sel, id };
+  }
+  const id = follow(sel.kind, sel.id);
+  if (id === null) return null;
+  return id === sel.id ? sel : { ...sel, id };
 }

@@ -13,7 +13,8 @@ function message(e: unknown): string {
 /** The run named in the address (`#/runs?run=3`), if any. */
 function runFromHash(): number | null {
   const v = new URLSearchParams(window.location.hash.split('?')[1] ?? '').get('run');
-  const n = v === null ? NaN : Number(v);
+  // `run=` is no run, not run 0.
+  const n = v === null || v.trim() === '' ? NaN : Number(v);
   return Number.isInteger(n) ? n : null;
 }
 
@@ -95,7 +96,13 @@ export function RunsView() {
       if (id !== null) dispatch({ type: 'select', id });
     });
     const timer = window.setInterval(() => void refresh(), 5000);
-    return () => window.clearInterval(timer);
+    // The address can name another run while the page is open (typed, Back, a link).
+    const onHash = () => dispatch({ type: 'select', id: runFromHash() });
+    window.addEventListener('hashchange', onHash);
+    return () => {
+      window.clearInterval(timer);
+      window.removeEventListener('hashchange', onHash);
+    };
   }, [refresh]);
 
   const load = useCallback(async (id: number) => {

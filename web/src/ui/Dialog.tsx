@@ -8,9 +8,11 @@ export function Dialog(props: {
   onConfirm: () => void;
   onCancel: () => void;
 }) {
-  const ok = useRef<HTMLButtonElement>(null);
+  // Cancel has the focus: the dialogs confirm what cannot be taken back (a file saved with
+  // errors, changes discarded), so Enter pressed by habit must not do it.
+  const cancel = useRef<HTMLButtonElement>(null);
   useEffect(() => {
-    ok.current?.focus();
+    cancel.current?.focus();
     const onKey = (e: KeyboardEvent) => {
       if (e.key === 'Escape') props.onCancel();
     };
@@ -30,10 +32,10 @@ export function Dialog(props: {
         <h2>{props.title}</h2>
         <div className="dialog-body">{props.children}</div>
         <div className="dialog-buttons">
-          <button data-testid="dialog-cancel" onClick={props.onCancel}>
+          <button ref={cancel} data-testid="dialog-cancel" onClick={props.onCancel}>
             Cancel
           </button>
-          <button ref={ok} className="primary" data-testid="dialog-confirm" onClick={props.onConfirm}>
+          <button className="primary" data-testid="dialog-confirm" onClick={props.onConfirm}>
             {props.confirmLabel}
           </button>
         </div>

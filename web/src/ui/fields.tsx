@@ -3,15 +3,26 @@
 import { useEffect, useMemo, useState, type InputHTMLAttributes, type ReactElement } from 'react';
 import type { DiagnosticView } from '../api/types';
 
+/**
+ * `onCommit` may answer whether the value was taken: when it resolves to false (refused,
+ * and the notice says why), the field shows the value it had again, so that leaving it
+ * later does not send the refused value once more.
+ */
 export function CommitInput(
-  props: { value: string; onCommit: (v: string) => void } & Omit<InputHTMLAttributes<HTMLInputElement>, 'value' | 'onChange'>,
+  props: { value: string; onCommit: (v: string) => void | boolean | Promise<void | boolean> } & Omit<
+    InputHTMLAttributes<HTMLInputElement>,
+    'value' | 'onChange'
+  >,
 ) {
   const { value, onCommit, ...rest } = props;
   const [text, setText] = useState(value);
   useEffect(() => setText(value), [value]);
   const commit = () => {
     if (text === value) return;
-    onCommit(rest.inputMode === 'decimal' ? decimalPoint(text) : text);
+    const taken = onCommit(rest.inputMode === 'decimal' ? decimalPoint(text) : text);
+    void Promise.resolve(taken).then((ok) => {
+      if (ok === false) setText(value);
+    });
   };
   return (
     <input
