@@ -85,6 +85,8 @@ struct Move<'g> {
     object: &'g str,
     from: String,
     to: &'g str,
+    /// How high it lies where it is now (0: on the table).
+    height: usize,
     /// The object's number in file order: ties in the proposals' order follow the file.
     rank: usize,
 }
@@ -256,7 +258,7 @@ fn derive(
         if staying.contains(id) || move_of.contains_key(id) {
             continue;
         }
-        let Some((from, _)) = now.get(id) else {
+        let Some((from, height)) = now.get(id) else {
             return Err(refuse(format!(
                 "the object `{id}` does not lie at any position of the model, so it cannot be moved"
             )));
@@ -266,6 +268,7 @@ fn derive(
             object: id,
             from: from.clone(),
             to,
+            height: *height,
             rank,
         });
     }
@@ -362,14 +365,16 @@ fn sequence(moves: &[Move], edges: &BTreeSet<(usize, usize)>) -> Result<Vec<usiz
             .map(|i| format!("`{}`", moves[i].object))
             .collect();
         // An object that ends where it lies but at another height is the case users meet
-        // most (a lid left on its place while the bottle under it is dragged away): say so.
+        // most (a lid left on its place while the bottle under it is dragged away): say so,
+        // naming the topmost such object, the one a user can take away first.
         if let Some(m) = (0..moves.len())
             .filter(|&i| indegree[i] > 0)
             .map(|i| &moves[i])
-            .find(|m| m.from == m.to)
+            .filter(|m| m.from == m.to)
+            .max_by_key(|m| (m.height, std::cmp::Reverse(m.rank)))
         {
             return Err(refuse(format!(
-                "the goal cannot be reached by moving each object once: {} wait for each other, because `{}` ends at `{}`, where it already lies, but at another height, so it would have to be lifted off and put back; move `{}` to where it must end up first",
+                "the goal cannot be reached by moving each object once: {} wait for each other, because `{}` ends at `{}`, where it already lies, but at another height, so it would have to be lifted off and put back; give `{}` another place in the goal, or leave what lies under it where it is",
                 stuck.join(", "),
                 m.object,
                 m.to,

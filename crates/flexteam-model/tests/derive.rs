@@ -273,7 +273,7 @@ fn impossible_goals_are_refused() {
         // Turning the stack at p upside down needs a free place in between as well.
         (
             goal(&[("p", &["y", "x"])]),
-            "`x`, `y` wait for each other, because `x` ends at `p`, where it already lies, but at another height",
+            "`x`, `y` wait for each other, because `y` ends at `p`, where it already lies, but at another height",
         ),
     ];
     for (g, expected) in cases {
@@ -335,6 +335,13 @@ fn drops_tell_where_an_object_may_go_by_the_proposals_own_rules() {
             assert_eq!(refusal, None, "lid-1 onto the free {p}");
         }
     }
+    // Under a tower that stays, the refusal names its top, the part a user can take first.
+    let assembly = task_of(&example("assembly.xml"));
+    let tower = final_stacks(&assembly, &reg).expect("the final world");
+    let plate = drops(&assembly, &tower, "plate-1", &reg).expect("drops");
+    let (_, why) = &plate[plate.len() - 1];
+    let why = why.as_deref().unwrap_or_default();
+    assert!(why.contains("because `cap-1` ends at"), "{why}");
     assert!(
         drops(&task, &done, "no-such", &reg)
             .is_err_and(|e| e.to_string().contains("there is no object `no-such`"))

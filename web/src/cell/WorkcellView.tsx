@@ -505,7 +505,7 @@ const CellProblemList = forwardRef<HTMLDivElement, { problems: CellProblems }>(f
   return (
     <div className="diagnostics" data-testid="cell-problems" ref={ref}>
       <h3>
-        Problems in the workcell <span className="muted">({summary(list.map((p) => p.diagnostic))})</span>
+        Problems in the workcell <span className="muted">({list.length > 0 ? summary(list.map((p) => p.diagnostic)) : 'none here'})</span>
       </h3>
       <ul>
         {list.map((p, i) => (
