@@ -297,6 +297,8 @@ export function WorkcellView() {
       const r = await api.derive(s.doc.text, toGoal(goal ?? base));
       setProposal({ edits: r.edits, dropped: new Set() });
       if (r.edits.length === 0) s.notify({ kind: 'info', text: 'Nothing to add: the operations already reach this goal.' });
+      // The goal is reachable: a drop refused before it no longer has anything to say.
+      else if (s.notice?.refused) s.notify(null);
     } catch (e) {
       s.notify({ kind: 'error', text: `No operations could be proposed: ${e instanceof ApiError ? e.message : String(e)}` });
     } finally {

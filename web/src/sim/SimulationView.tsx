@@ -239,13 +239,23 @@ export function Player({ result, onShowOp }: { result: Replayable; onShowOp?: (o
   );
 }
 
+/**
+ * The team last chosen, kept while the page is open: the form is made anew each time the
+ * view is shown, and it went back to 1 human beside the figures of a run with 2. (Not the
+ * scenario: its file may be gone by the time the view is shown again.)
+ */
+const chosen = { humans: 1, robots: 1, strategy: 'memory', seed: 1 };
+
 export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
   const s = useStudio();
-  const [humans, setHumans] = useState(1);
-  const [robots, setRobots] = useState(1);
-  const [strategy, setStrategy] = useState('memory');
-  const [seed, setSeed] = useState(1);
+  const [humans, setHumans] = useState(chosen.humans);
+  const [robots, setRobots] = useState(chosen.robots);
+  const [strategy, setStrategy] = useState(chosen.strategy);
+  const [seed, setSeed] = useState(chosen.seed);
   const [scenario, setScenario] = useState('');
+  useEffect(() => {
+    Object.assign(chosen, { humans, robots, strategy, seed });
+  }, [humans, robots, strategy, seed]);
   const [running, setRunning] = useState(false);
   const [runId, setRunId] = useState(0);
   const scenarios = (s.workspace?.files ?? []).filter((f) => f.kind === 'scenario');
