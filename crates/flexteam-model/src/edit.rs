@@ -1150,12 +1150,13 @@ fn rename(
             _ => {}
         }
     }
+    // Only object and position ids are ever a template's parameter.
+    let wanted = match what {
+        IdKind::Position => Some(ParamKind::Position),
+        IdKind::Object => Some(ParamKind::Object),
+        _ => None,
+    };
     for op in &task.operations {
-        let wanted = match what {
-            IdKind::Position => Some(ParamKind::Position),
-            IdKind::Object => Some(ParamKind::Object),
-            _ => None,
-        };
         if let (Some(wanted), Some(t)) = (wanted, registry.get(&op.template)) {
             for spec in t.params().iter().filter(|p| p.kind == wanted) {
                 if op.param(spec.name) == Some(id) {

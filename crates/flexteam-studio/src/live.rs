@@ -46,6 +46,11 @@ pub struct Timed {
 /// The whole message stream of a run: `hello` with every operation's state, one `event`
 /// per trace line with the operations it (and the notes right after it) changed, `end`.
 pub fn messages(ran: &Ran) -> Vec<Timed> {
+    messages_with(ran, simulate::agents(&ran.prepared.scenario))
+}
+
+/// [`messages`] with the run's agents already worked out.
+fn messages_with(ran: &Ran, agents: Vec<AgentView>) -> Vec<Timed> {
     let robots: Vec<String> = ran
         .prepared
         .scenario
@@ -59,7 +64,7 @@ pub fn messages(ran: &Ran) -> Vec<Timed> {
         t: 0.0,
         message: LiveMessage::Hello {
             task: ran.result.report.task.clone(),
-            agents: simulate::agents(&ran.prepared.scenario),
+            agents,
             ops: tracker.states(),
         },
     });
@@ -113,8 +118,7 @@ pub struct LiveRun {
     pub task: String,
     pub speed: f64,
     /// Who takes part, and a simulation's strategy: for the list, before `hello` is out.
-    agents: Vec<AgentView>,
-    strategy: Option<String>,
+    team: Team,
     /// How many messages a simulated run sends in all; `None` for a real run's feed.
     planned: Option<usize>,
     /// A real run's way to its process; `None` for a simulation or a run without controls.
@@ -158,8 +162,8 @@ impl LiveRun {
             events,
             real: self.planned.is_none(),
             controls: self.controls.is_some() && !ended,
-            agents: self.agents.clone(),
-            strategy: self.strategy.clone(),
+            agents: self.team.agents.clone(),
+            strategy: self.team.strategy.clone(),
         }
     }
 
@@ -271,12 +275,13 @@ pub struct LiveRuns {
 impl LiveRuns {
     /// Starts pacing a run's messages on the current tokio runtime.
     pub fn start(&self, ran: &Ran, speed: f64) -> Arc<LiveRun> {
-        let timed = messages(ran);
+        let agents = simulate::agents(&ran.prepared.scenario);
+        let timed = messages_with(ran, agents.clone());
         let run = self.add(
             &ran.result.report.task,
             speed,
             Team {
-                agents: simulate::agents(&ran.prepared.scenario),
+                agents,
                 strategy: Some(ran.prepared.strategy.name().to_string()),
             },
             Some(timed.len()),
@@ -364,8 +369,7 @@ impl LiveRuns {
             id: format!("run-{n}"),
             task: task.to_string(),
             speed,
-            agents: team.agents,
-            strategy: team.strategy,
+            team,
             planned,
             controls,
             sent: Mutex::new(Sent::default()),

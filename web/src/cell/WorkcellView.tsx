@@ -8,7 +8,7 @@ import { initialStacks, locate, moveObject, movesBetween, stacksFromGoal, toGoal
 import { freshId } from '../model/ids';
 import { ObjectForm, PositionForm } from '../graph/Inspector';
 import { useStudio } from '../studio';
-import { CommitInput, Problems } from '../ui/fields';
+import { CommitInput, ProblemButton, Problems } from '../ui/fields';
 import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
 import { describeEdit, droppedWith, keptEdits } from './proposal';
 import { cellProblems, type CellProblems } from './problems';
@@ -519,15 +519,7 @@ const CellProblemList = forwardRef<HTMLDivElement, { problems: CellProblems }>(f
             data-position={p.position ?? undefined}
             data-object={p.object ?? undefined}
           >
-            <button
-              className="link problem"
-              disabled={!p.select}
-              onClick={() => p.select && s.select(p.select)}
-              title={`line ${p.diagnostic.line}, column ${p.diagnostic.column}`}
-            >
-              <b>{p.diagnostic.code}</b> {p.diagnostic.message}
-              {p.diagnostic.help && <span className="help">{p.diagnostic.help}</span>}
-            </button>
+            <ProblemButton diagnostic={p.diagnostic} onSelect={p.select ? () => p.select && s.select(p.select) : undefined} />
           </li>
         ))}
       </ul>

@@ -19,8 +19,8 @@ import { useStudio } from '../studio';
 import { pageElk } from './elk';
 import { Inspector } from './Inspector';
 import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
-import { renamed } from '../model/ids';
-import { reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
+import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
+import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
 import { drawingOf } from './positions';
@@ -168,11 +168,11 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   useEffect(() => {
     if (!sel) return;
     const nodeId = sel.kind === 'operation' ? sel.id : null;
-    const edgeKey = sel.kind === 'edge' ? `edge:${sel.id}` : null;
+    const edgeKey = sel.kind === 'edge' ? edgeId(...edgeEnds(sel.id)) : null;
     setNodes((ns) => ns.map((n) => (!!n.selected === (n.id === nodeId) ? n : { ...n, selected: n.id === nodeId })));
     setEdges((es) => es.map((e) => (!!e.selected === (e.id === edgeKey) ? e : { ...e, selected: e.id === edgeKey })));
     if (clicked.current === sel.id) return;
-    const ends = sel.kind === 'edge' ? sel.id.split('->') : nodeId ? [nodeId] : [];
+    const ends = sel.kind === 'edge' ? edgeEnds(sel.id) : nodeId ? [nodeId] : [];
     const boxes = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
     const el = wrapper.current;
     if (boxes.length === 0 || !el) return;
@@ -275,7 +275,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const onEdgeClick = useCallback(
     (_: unknown, e: GraphEdge) => {
       if (!e.data || e.data.implicit) return;
-      clicked.current = `${e.data.from}->${e.data.to}`;
+      clicked.current = edgeTargetId(e.data.from, e.data.to);
       select({ kind: 'edge', id: clicked.current });
     },
     [select],

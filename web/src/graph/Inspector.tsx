@@ -2,8 +2,9 @@
 //! the task's name and description, and the list of every diagnostic.
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
 import { diagnosticsOf, diagnosticsOfField, summary, targetOf } from '../model/diagnostics';
+import { edgeEnds } from '../model/ids';
 import { useStudio, type Selection } from '../studio';
-import { CommitInput, Problems, useIdOptions } from '../ui/fields';
+import { CommitInput, ProblemButton, Problems, useIdOptions } from '../ui/fields';
 import { templatesOf } from './Palette';
 
 const CAPABILITIES = ['', 'robot-preferred', 'human-preferred', '0', '0.5', '1', '2', '5', '10'];
@@ -241,7 +242,7 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
 
 function EdgeForm({ id }: { id: string }) {
   const s = useStudio();
-  const [from, to] = id.split('->');
+  const [from, to] = edgeEnds(id);
   return (
     <div className="form" data-testid="edge-form">
       <h3>Edge</h3>
@@ -446,12 +447,7 @@ export function DiagnosticsList() {
           const sel = selectionOf(d);
           return (
             <li key={i} className={d.severity} data-testid="diagnostic" data-code={d.code}>
-              {/* The whole problem, its help too, is one target: a wrapped message was
-                  clickable on its first line only. */}
-              <button className="link problem" disabled={!sel} onClick={() => sel && s.select(sel)} title={`line ${d.line}, column ${d.column}`}>
-                <b>{d.code}</b> {d.message}
-                {d.help && <span className="help">{d.help}</span>}
-              </button>
+              <ProblemButton diagnostic={d} onSelect={sel ? () => s.select(sel) : undefined} />
             </li>
           );
         })}

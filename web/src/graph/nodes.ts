@@ -3,6 +3,7 @@
 import type { Edge, Node } from '@xyflow/react';
 import type { DiagnosticView, Fault, ModelView, OpConditions, OperationView, Severity } from '../api/types';
 import { diagnosticsOf, worst, type DiagnosticIndex } from '../model/diagnostics';
+import { edgeTargetId } from '../model/ids';
 import { cycleOf } from './cycles';
 import { GOAL_ID, START_ID, terminalPositions, type XY } from './layout';
 
@@ -222,7 +223,7 @@ function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: Diagnos
     if (ids.has(id)) continue;
     ids.add(id);
     const onCycle = cyc.on.has(e.from) && cyc.on.get(e.from) === cyc.on.get(e.to);
-    const severity = onCycle ? 'error' : worst(diagnosticsOf(index, 'edge', `${e.from}->${e.to}`));
+    const severity = onCycle ? 'error' : worst(diagnosticsOf(index, 'edge', edgeTargetId(e.from, e.to)));
     out.push(
       keep({
         id,

@@ -1,5 +1,6 @@
 //! Attaching each diagnostic to the model element (and attribute) it concerns.
 import type { DiagnosticView, Severity, Target, TargetKind } from '../api/types';
+import { edgeTargetId } from './ids';
 
 /** The element kinds of a `path` (`/task/workcell/position[@id='p']/@x`) and their target kinds. */
 const PATH_KINDS: Record<string, TargetKind> = {
@@ -38,7 +39,7 @@ export function targetFromPath(path: string): Target | null {
     }
     const e = /^edge\[@from='((?:[^']|'')*)'\]\[@to='((?:[^']|'')*)'\]$/.exec(step);
     if (e) {
-      found = { kind: 'edge', id: `${e[1]}->${e[2]}`, field: null };
+      found = { kind: 'edge', id: edgeTargetId(e[1], e[2]), field: null };
       field = null;
     }
   }

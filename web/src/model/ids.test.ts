@@ -1,7 +1,7 @@
 //! Tests of fresh id generation and of following an element through a rename.
 import { describe, expect, it } from 'vitest';
 import { palletizing } from '../test/fixtures';
-import { followSelection, freshId, freshIds, renamed, sanitize } from './ids';
+import { edgeEnds, edgeTargetId, followSelection, freshId, freshIds, renamed, sanitize } from './ids';
 
 describe('fresh ids', () => {
   it('takes the first free number', () => {
@@ -52,5 +52,20 @@ describe('followSelection', () => {
     const without = JSON.parse(JSON.stringify(palletizing)) as typeof palletizing;
     without.positions = without.positions.filter((p) => p.id !== 'pallet-1');
     expect(followSelection({ kind: 'position', id: 'pallet-1' }, palletizing, without)).toBeNull();
+  });
+});
+
+describe('edge target ids', () => {
+  it('split back into the ends they were made of, a hyphen in an id included', () => {
+    for (const [from, to] of [
+      ['a', 'b'],
+      ['place-1', 'stamp-2'],
+      ['x-', '-y'],
+    ] as const) {
+      expect(edgeEnds(edgeTargetId(from, to))).toEqual([from, to]);
+    }
+  });
+  it('give an empty second end for an id without an arrow', () => {
+    expect(edgeEnds('a')).toEqual(['a', '']);
   });
 });

@@ -2,6 +2,17 @@
 //! following an element through a rename.
 import type { ModelView, TargetKind } from '../api/types';
 
+/** The id the server gives an edge in a problem's target, and the studio in a selection. */
+export function edgeTargetId(from: string, to: string): string {
+  return `${from}->${to}`;
+}
+
+/** The two ends of an edge's target id. */
+export function edgeEnds(id: string): [string, string] {
+  const at = id.indexOf('->');
+  return at < 0 ? [id, ''] : [id.slice(0, at), id.slice(at + 2)];
+}
+
 /** `prefix-N` with the smallest N >= 1 that no id in `taken` uses. */
 export function freshId(taken: Iterable<string>, prefix: string): string {
   const used = new Set(taken);
@@ -91,11 +102,11 @@ export function followSelection<S extends { kind: TargetKind; id: string }>(
     return null;
   };
   if (sel.kind === 'edge') {
-    const [from, to] = sel.id.split('->');
-    const f = from === undefined ? null : follow('operation', from);
-    const t = to === undefined ? null : follow('operation', to);
-    const id = f && t ? `${f}->${t}` : null;
-    if (!id || !after.edges.some((e) => `${e.from}->${e.to}` === id)) return null;
+    const [from, to] = edgeEnds(sel.id);
+    const f = follow('operation', from);
+    const t = follow('operation', to);
+    const id = f && t ? edgeTargetId(f, t) : null;
+    if (!id || !after.edges.some((e) => edgeTargetId(e.from, e.to) === id)) return null;
     return id === sel.id ? sel : { ...sel, id };
   }
   const id = follow(sel.kind, sel.id);

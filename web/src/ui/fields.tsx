@@ -99,3 +99,17 @@ export function CountField(props: {
     </label>
   );
 }
+
+/**
+ * One problem of a list, its help too, as one target: a wrapped message was clickable on
+ * its first line only. Without `onSelect` (a problem of the task as a whole) it is shown
+ * but does nothing.
+ */
+export function ProblemButton({ diagnostic: d, onSelect }: { diagnostic: DiagnosticView; onSelect?: () => void }) {
+  return (
+    <button className="link problem" disabled={!onSelect} onClick={() => onSelect?.()} title={`line ${d.line}, column ${d.column}`}>
+      <b>{d.code}</b> {d.message}
+      {d.help && <span className="help">{d.help}</span>}
+    </button>
+  );
+}
