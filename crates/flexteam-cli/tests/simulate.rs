@@ -237,6 +237,19 @@ fn bad_inputs_exit_non_zero_with_a_message() {
     assert_eq!(code, 2);
     assert!(err.contains("spede"), "names the unknown key: {err}");
 
+    // Regression: a cell file given as a scenario got only "unknown field `name`".
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--scenario",
+        "examples/cells/virtual.toml",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("this is a cell file for `flexteam run --cell`"),
+        "{err}"
+    );
+
     let (code, _, err) = flexteam(&["simulate", "no-such-file.xml"]);
     assert_eq!(code, 2);
     assert!(err.contains("no-such-file.xml"), "{err}");

@@ -92,6 +92,30 @@ pub struct Break {
     pub for_s: f64,
 }
 
+/// The top-level keys of a cell file (`flexteam run --cell`, docs/run.md) that a scenario
+/// never has. Both are TOML and sit side by side in a project, so they are easily mixed up.
+const CELL_FILE_KEYS: [&str; 7] = [
+    "name",
+    "robots",
+    "strategy",
+    "network",
+    "virtual",
+    "journal",
+    "perception",
+];
+
+/// The keys of `src` that only a cell file has (in a fixed order): empty for a scenario,
+/// however broken, and for text that is not TOML.
+pub fn cell_file_keys(src: &str) -> Vec<&'static str> {
+    let Ok(table) = src.parse::<toml::Table>() else {
+        return Vec::new();
+    };
+    CELL_FILE_KEYS
+        .into_iter()
+        .filter(|k| table.contains_key(*k))
+        .collect()
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
@@ -196,8 +220,20 @@ impl Scenario {
 
     /// Reads a scenario file's text and checks every value.
     pub fn from_toml(src: &str) -> Result<Scenario, SimError> {
-        let raw: RawScenario = toml::from_str(src)
-            .map_err(|e| SimError::Scenario(e.to_string().trim_end().to_string()))?;
+        let raw: RawScenario = toml::from_str(src).map_err(|e| {
+            let mut why = e.to_string().trim_end().to_string();
+            let keys = cell_file_keys(src);
+            if !keys.is_empty() {
+                why.push_str(&format!(
+                    "\nthis is a cell file for `flexteam run --cell` (it has {}), not a simulation scenario: give `--scenario` a file with `seed`, `stall_after_s`, `max_time_s`, `[[robot]]` and `[[human]]` (docs/simulation.md)",
+                    keys.iter()
+                        .map(|k| format!("`{k}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
+            SimError::Scenario(why)
+        })?;
         let mut robots = Vec::new();
         for r in raw.robot {
             let d = RobotConfig::new(r.id);
@@ -412,6 +448,35 @@ for_s = 20.0
         let e = Scenario::from_toml(&src).expect_err("typo").to_string();
         assert!(e.contains("spede"), "{e}");
         assert!(e.contains("line 8"), "{e}");
+    }
+
+    /// examples/cells/virtual.toml writes out every field a cell file has (docs/run.md).
+    const FULL_CELL: &str = include_str!("../../../examples/cells/virtual.toml");
+
+    #[test]
+    fn a_cell_file_given_as_a_scenario_is_named_as_one() {
+        let e = Scenario::from_toml(FULL_CELL)
+            .expect_err("a cell file")
+            .to_string();
+        assert!(e.contains("line 10"), "the toml error's place stays: {e}");
+        assert!(
+            e.contains("this is a cell file for `flexteam run --cell` (it has `name`, `robots`"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_key_of_a_cell_file_is_known_as_one_and_no_key_of_a_scenario_is() {
+        let table: toml::Table = FULL_CELL.parse().expect("toml");
+        let mut keys: Vec<&str> = table.keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        let mut known = cell_file_keys(FULL_CELL);
+        known.sort_unstable();
+        assert_eq!(known, keys);
+        assert!(cell_file_keys(SPEC).is_empty());
+        // A broken scenario is still a scenario, and so is what is not TOML at all.
+        assert!(cell_file_keys(&SPEC.replace("speed = 0.5", "spede = 0.5")).is_empty());
+        assert!(cell_file_keys("robots = [").is_empty());
     }
 
     #[test]

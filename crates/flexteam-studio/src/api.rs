@@ -49,6 +49,9 @@ pub enum FileKind {
     Model,
     /// A simulation scenario, `*.toml`.
     Scenario,
+    /// A cell file for `flexteam run --cell` (docs/run.md): a `*.toml` with a cell's keys
+    /// (`robots`, `[network]`, …). Listed, so that it is not taken for a scenario.
+    Cell,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]

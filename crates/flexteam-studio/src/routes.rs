@@ -139,7 +139,10 @@ fn describe(
 ) -> Document {
     match file.kind {
         crate::api::FileKind::Model => document::analyze(Some(file.rel.clone()), text, registry),
-        crate::api::FileKind::Scenario => document::scenario(Some(file.rel.clone()), text),
+        // A cell file is read as a scenario too: the error then says what it is.
+        crate::api::FileKind::Scenario | crate::api::FileKind::Cell => {
+            document::scenario(Some(file.rel.clone()), text)
+        }
     }
 }
 

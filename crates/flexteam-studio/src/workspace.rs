@@ -173,6 +173,12 @@ impl Workspace {
                 let Ok(meta) = std::fs::metadata(&resolved.path) else {
                     continue;
                 };
+                let kind = match kind {
+                    FileKind::Scenario if is_cell_file(&resolved.path, meta.len()) => {
+                        FileKind::Cell
+                    }
+                    k => k,
+                };
                 out.push(FileEntry {
                     path: rel,
                     kind,
@@ -360,6 +366,17 @@ pub fn kind_of(rel: &str) -> Option<FileKind> {
     } else {
         None
     }
+}
+
+/// Cell files are small; a large `.toml` is not read for the listing and stays a scenario
+/// (opening it says what it is).
+const CELL_SNIFF_BYTES: u64 = 64 * 1024;
+
+/// Whether the `.toml` at `path` is a cell file rather than a scenario, by its keys.
+fn is_cell_file(path: &Path, len: u64) -> bool {
+    len <= CELL_SNIFF_BYTES
+        && std::fs::read_to_string(path)
+            .is_ok_and(|text| !flexteam_sim::scenario::cell_file_keys(&text).is_empty())
 }
 
 fn with_suffix(path: &Path, suffix: &str) -> PathBuf {

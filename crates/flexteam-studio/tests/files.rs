@@ -96,6 +96,45 @@ async fn a_scenario_is_read_and_checked_as_the_simulator_reads_it() {
     assert_eq!(bad["diagnostics"][0]["line"], 2, "{bad}");
 }
 
+/// Regression: `cells/virtual.toml` was listed as a scenario, offered in the simulation
+/// form, and picking it gave a bare TOML error about the key `name`.
+#[tokio::test]
+async fn a_cell_file_is_listed_as_a_cell_not_as_a_scenario() {
+    let f = Fixture::new();
+    std::fs::create_dir(f.root().join("cells")).expect("mkdir");
+    std::fs::write(
+        f.root().join("cells/virtual.toml"),
+        include_str!("../../../examples/cells/virtual.toml"),
+    )
+    .expect("write");
+    let (_, ws) = f.get("/api/workspace").await;
+    let kinds: Vec<(&str, &str)> = ws["files"]
+        .as_array()
+        .expect("files")
+        .iter()
+        .filter(|f| f["path"].as_str().is_some_and(|p| p.ends_with(".toml")))
+        .map(|f| {
+            (
+                f["path"].as_str().unwrap_or(""),
+                f["kind"].as_str().unwrap_or(""),
+            )
+        })
+        .collect();
+    assert_eq!(
+        kinds,
+        [("cells/virtual.toml", "cell"), ("team.toml", "scenario")]
+    );
+    let (status, doc) = f.get("/api/files/cells/virtual.toml").await;
+    assert_eq!(status, StatusCode::OK, "{doc}");
+    assert_eq!(doc["valid"], false);
+    let message = doc["diagnostics"][0]["message"].as_str().unwrap_or("");
+    assert!(
+        message.contains("this is a cell file for `flexteam run --cell`"),
+        "{doc}"
+    );
+    assert_eq!(doc["diagnostics"][0]["line"], 10, "{doc}");
+}
+
 #[tokio::test]
 async fn missing_files_and_other_kinds_of_file_are_refused() {
     let f = Fixture::new();
