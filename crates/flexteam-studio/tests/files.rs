@@ -6,14 +6,9 @@ use axum::http::StatusCode;
 use common::{Fixture, assert_error, example};
 use serde_json::json;
 
-#[tokio::test]
-async fn the_workspace_lists_models_and_scenarios_templates_and_strategies() {
-    let f = Fixture::new();
-    let (status, ws) = f.get("/api/workspace").await;
-    assert_eq!(status, StatusCode::OK, "{ws}");
-    assert_eq!(ws["name"], "ws");
-    assert_eq!(ws["has_files"], true);
-    let files: Vec<(&str, &str)> = ws["files"]
+/// The workspace's files as (path, kind).
+fn listed(ws: &serde_json::Value) -> Vec<(&str, &str)> {
+    ws["files"]
         .as_array()
         .expect("files")
         .iter()
@@ -23,9 +18,18 @@ async fn the_workspace_lists_models_and_scenarios_templates_and_strategies() {
                 f["kind"].as_str().unwrap_or(""),
             )
         })
-        .collect();
+        .collect()
+}
+
+#[tokio::test]
+async fn the_workspace_lists_models_and_scenarios_templates_and_strategies() {
+    let f = Fixture::new();
+    let (status, ws) = f.get("/api/workspace").await;
+    assert_eq!(status, StatusCode::OK, "{ws}");
+    assert_eq!(ws["name"], "ws");
+    assert_eq!(ws["has_files"], true);
     assert_eq!(
-        files,
+        listed(&ws),
         [
             ("palletizing.xml", "model"),
             ("sub/stamping.xml", "model"),
@@ -108,21 +112,14 @@ async fn a_cell_file_is_listed_as_a_cell_not_as_a_scenario() {
     )
     .expect("write");
     let (_, ws) = f.get("/api/workspace").await;
-    let kinds: Vec<(&str, &str)> = ws["files"]
-        .as_array()
-        .expect("files")
+    let listed = listed(&ws);
+    let tomls: Vec<_> = listed
         .iter()
-        .filter(|f| f["path"].as_str().is_some_and(|p| p.ends_with(".toml")))
-        .map(|f| {
-            (
-                f["path"].as_str().unwrap_or(""),
-                f["kind"].as_str().unwrap_or(""),
-            )
-        })
+        .filter(|(p, _)| p.ends_with(".toml"))
         .collect();
     assert_eq!(
-        kinds,
-        [("cells/virtual.toml", "cell"), ("team.toml", "scenario")]
+        tomls,
+        [&("cells/virtual.toml", "cell"), &("team.toml", "scenario")]
     );
     let (status, doc) = f.get("/api/files/cells/virtual.toml").await;
     assert_eq!(status, StatusCode::OK, "{doc}");
