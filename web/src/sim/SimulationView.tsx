@@ -7,11 +7,11 @@ import { CellDrawing, stackPieces, type AgentMark, type CameraMark, type Piece, 
 import { viewBoxFor, type Pt } from '../cell/geometry';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
-import { describeEvent } from './describe';
+import { describeEvent, seconds } from './describe';
 import { Gantt } from './Gantt';
 import { buildReplay, frameAt, reachedGoal, type Frame, type Replay } from './replay';
+import { firstSpeed, speedLabel, speedsFor } from './speeds';
 
-const SPEEDS = [0.5, 1, 2, 5, 10, 20];
 /** Seconds of simulated time over which a picture's footprint fades. */
 const CAMERA_FADE_S = 2.5;
 
@@ -75,7 +75,7 @@ export type Replayable = Omit<SimResult, 'report'> & { report: RunReport | null 
 
 function Metrics({ report: r }: { report: RunReport }) {
   const rows: [string, string][] = [
-    ['outcome', r.completed ? `completed in ${r.makespan_s.toFixed(1)} s` : r.stalled ? `stalled at ${r.makespan_s.toFixed(1)} s` : `not completed at ${r.makespan_s.toFixed(1)} s`],
+    ['outcome', `${r.completed ? 'completed in' : r.stalled ? 'stalled at' : 'not completed at'} ${seconds(r.makespan_s)}`],
     ['team', `${r.robots} robot${r.robots === 1 ? '' : 's'}, ${r.humans} human${r.humans === 1 ? '' : 's'} · ${r.strategy} · seed ${r.seed}`],
     ['who did what', Object.entries(r.done_by).map(([a, n]) => `${a} ${n}`).join(', ')],
     ['sensor operations', `${r.sensor_ops} (${r.images} images)`],
@@ -103,7 +103,11 @@ export function Player({ result, onShowOp }: { result: Replayable; onShowOp?: (o
   const replay = useMemo(() => buildReplay(result), [result]);
   const [t, setT] = useState(0);
   const [playing, setPlaying] = useState(false);
-  const [speed, setSpeed] = useState(2);
+  const speeds = useMemo(() => speedsFor(replay.duration), [replay]);
+  // The speed follows the run's length until one is picked; a picked one is kept for the
+  // next run, as far as that run offers it.
+  const [picked, setPicked] = useState<number | null>(null);
+  const speed = picked === null ? firstSpeed(speeds, replay.duration) : Math.min(picked, speeds[speeds.length - 1]!);
   const tRef = useRef(0);
   tRef.current = t;
 
@@ -166,10 +170,10 @@ export function Player({ result, onShowOp }: { result: Replayable; onShowOp?: (o
           </button>
           <label>
             speed
-            <select data-testid="replay-speed" value={speed} onChange={(e) => setSpeed(Number(e.target.value))}>
-              {SPEEDS.map((v) => (
+            <select data-testid="replay-speed" value={speed} onChange={(e) => setPicked(Number(e.target.value))}>
+              {speeds.map((v) => (
                 <option key={v} value={v}>
-                  {v}×
+                  {speedLabel(v)}
                 </option>
               ))}
             </select>

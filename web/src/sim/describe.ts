@@ -31,3 +31,13 @@ export function describeEvent(e: TraceEvent): string {
       return e.completed ? 'end: completed' : e.stalled ? 'end: stalled' : 'end: not completed';
   }
 }
+
+/** "16.1 s"; a long run also in hours or days: "295215.7 s (3 d 10 h)". */
+export function seconds(s: number): string {
+  const plain = `${s.toFixed(1)} s`;
+  if (!(s >= 3600) || !Number.isFinite(s)) return plain;
+  const minutes = Math.floor(s / 60);
+  const hours = Math.floor(minutes / 60);
+  const long = hours >= 24 ? `${Math.floor(hours / 24)} d ${hours % 24} h` : `${hours} h ${minutes % 60} min`;
+  return `${plain} (${long})`;
+}

@@ -1,7 +1,7 @@
 //! Tests of the Gantt chart model.
 import { describe, expect, it } from 'vitest';
 import type { TraceEvent } from '../api/types';
-import { ganttModel, niceTicks } from './gantt';
+import { ganttModel, niceTicks, senseTickPaths } from './gantt';
 
 describe('gantt bars', () => {
   const trace: TraceEvent[] = [
@@ -58,5 +58,26 @@ describe('ticks', () => {
     expect(niceTicks(137.8, 8)).toEqual([0, 20, 40, 60, 80, 100, 120]);
     expect(niceTicks(0.3, 3)).toEqual([0, 0.1, 0.2, 0.3]);
     expect(niceTicks(0)).toEqual([0]);
+  });
+});
+
+describe('senseTickPaths', () => {
+  it('draws the pictures of each row as one path, one stroke a column', () => {
+    const senses = [
+      { row: 1, t: 2 },
+      { row: 0, t: 1 },
+      { row: 0, t: 1.03 },
+      { row: 0, t: 3 },
+    ];
+    const paths = senseTickPaths(senses, (t) => t * 10, (row) => 100 + row * 30, 6);
+    expect(paths).toEqual([
+      { row: 0, d: 'M10 100v6M10.25 100v6M30 100v6' },
+      { row: 1, d: 'M20 130v6' },
+    ]);
+  });
+  it('keeps 200,000 pictures to the columns they fall in', () => {
+    const senses = Array.from({ length: 200_000 }, (_, i) => ({ row: 0, t: i * 1.5 }));
+    const [p] = senseTickPaths(senses, (t) => 110 + (t / 300_000) * 880, () => 25, 6);
+    expect(p!.d.split('M').length - 1).toBeLessThanOrEqual(880 * 4 + 1);
   });
 });

@@ -93,3 +93,23 @@ export function ganttModel(input: {
   const span = Math.max(last, ...bars.map((b) => b.end), ...faults.map((f) => f.t), 0);
   return { rows, bars, senses, faults, span, ticks: niceTicks(span) };
 }
+
+/**
+ * The pictures of each row as one SVG path of short vertical strokes, one a drawn column
+ * (`x` rounded to a quarter unit): a run of 200,000 pictures was 200,000 elements, and the
+ * chart took seconds for each frame of the replay.
+ */
+export function senseTickPaths(senses: readonly Mark[], x: (t: number) => number, top: (row: number) => number, length: number): { row: number; d: string }[] {
+  const columns = new Map<number, Set<number>>();
+  for (const m of senses) {
+    let row = columns.get(m.row);
+    if (!row) columns.set(m.row, (row = new Set()));
+    row.add(Math.round(x(m.t) * 4) / 4);
+  }
+  return [...columns]
+    .sort(([a], [b]) => a - b)
+    .map(([row, xs]) => {
+      const y = top(row);
+      return { row, d: [...xs].sort((a, b) => a - b).map((v) => `M${v} ${y}v${length}`).join('') };
+    });
+}

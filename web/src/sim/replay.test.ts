@@ -2,7 +2,7 @@
 import { describe, expect, it } from 'vitest';
 import type { TraceEvent } from '../api/types';
 import { palletizingCell, palletizingTrace } from '../test/fixtures';
-import { buildReplay, eventsUpTo, frameAt, objectPlaces, reachedGoal, trackAt } from './replay';
+import { buildReplay, CHECKPOINT_EVERY, eventsUpTo, frameAt, objectPlaces, reachedGoal, trackAt } from './replay';
 
 const agents = [
   { id: 'robot-1', kind: 'robot' as const },
@@ -125,5 +125,23 @@ describe('tracks and event lookup', () => {
     expect(eventsUpTo(ev, -1)).toBe(0);
     expect(eventsUpTo(ev, 1)).toBe(3);
     expect(eventsUpTo(ev, 5)).toBe(4);
+  });
+});
+
+describe('checkpoints', () => {
+  const replay = buildReplay({ trace: palletizingTrace(), cell: palletizingCell, agents });
+  const times = [...new Set(replay.events.flatMap((e) => [e.t - 0.01, e.t, e.t + 0.01])), replay.duration + 1, -1];
+
+  it('give every frame that replaying from the first event gives', () => {
+    const all = Number.MAX_SAFE_INTEGER;
+    for (const every of [1, 2, 3, 7, CHECKPOINT_EVERY]) {
+      for (const t of times) expect(frameAt(replay, t, every)).toEqual(frameAt(replay, t, all));
+    }
+  });
+  it('are not changed by the frames made from them', () => {
+    const end = frameAt(replay, replay.duration, 4);
+    end.stacks.clear();
+    end.done.clear();
+    expect(frameAt(replay, replay.duration, 4)).toEqual(frameAt(replay, replay.duration, Number.MAX_SAFE_INTEGER));
   });
 });

@@ -240,90 +240,168 @@ function near(a: Pt, b: Pt): boolean {
   return Math.abs(a.x - b.x) < 1e-6 && Math.abs(a.y - b.y) < 1e-6;
 }
 
-/** The cell at time t. */
-export function frameAt(replay: Replay, t: number): Frame {
+/** What the events up to some point have made of the cell. */
+interface CellState {
+  stacks: Map<string, string[]>;
+  stamped: Set<string>;
+  holding: Map<string, string>;
+  ops: Map<string, string>;
+  present: Map<string, boolean>;
+  onBreak: Set<string>;
+  cameras: Map<string, CameraFrame>;
+  seen: Map<string, SeenAt>;
+  done: Set<string>;
+  failed: Set<string>;
+  ended: boolean;
+}
+
+function startState(replay: Replay): CellState {
   const stacks = new Map<string, string[]>();
   for (const [p, s] of replay.initial) stacks.set(p, [...s]);
-  const stamped = new Set<string>();
-  const holding = new Map<string, string>();
-  const ops = new Map<string, string>();
-  const present = new Map<string, boolean>();
-  const onBreak = new Set<string>();
-  const cameras = new Map<string, CameraFrame>();
-  const seen = new Map<string, SeenAt>();
-  const done = new Set<string>();
-  const failed = new Set<string>();
-  let ended = false;
   // People present from the start join at 0; robots are there from the start.
+  const present = new Map<string, boolean>();
   for (const a of replay.agents) present.set(a.id, a.kind === 'robot');
   const hasJoin = new Set(replay.events.filter((e) => e.kind === 'join').map((e) => agentOf(e)));
   for (const a of replay.agents) if (a.kind === 'human' && !hasJoin.has(a.id)) present.set(a.id, true);
+  return {
+    stacks,
+    stamped: new Set(),
+    holding: new Map(),
+    ops: new Map(),
+    present,
+    onBreak: new Set(),
+    cameras: new Map(),
+    seen: new Map(),
+    done: new Set(),
+    failed: new Set(),
+    ended: false,
+  };
+}
 
-  const n = eventsUpTo(replay.events, t);
-  for (let i = 0; i < n; i++) {
-    const e = replay.events[i];
-    switch (e.kind) {
-      case 'join':
-        present.set(e.agent, true);
-        break;
-      case 'leave':
-        present.set(e.agent, false);
-        break;
-      case 'break_start':
-        onBreak.add(e.agent);
-        break;
-      case 'break_end':
-        onBreak.delete(e.agent);
-        break;
-      case 'sense':
-        cameras.set(e.agent, { agent: e.agent, at: e.camera, t: e.t, seen: e.seen });
-        for (const s of e.seen) {
-          seen.set(s.position, { saw: s.saw, stamped: s.stamped ?? false, t: e.t, agent: e.agent });
-        }
-        break;
-      case 'dispatch':
-        ops.set(e.agent, e.op);
-        break;
-      case 'pick': {
-        const s = stacks.get(e.position);
-        if (s) {
-          const at = s.lastIndexOf(e.object);
-          if (at >= 0) s.splice(at, 1);
-          if (s.length === 0) stacks.delete(e.position);
-        }
-        holding.set(e.agent, e.object);
-        ops.set(e.agent, e.op);
-        break;
+function copyState(s: CellState): CellState {
+  const stacks = new Map<string, string[]>();
+  for (const [p, st] of s.stacks) stacks.set(p, [...st]);
+  return {
+    stacks,
+    stamped: new Set(s.stamped),
+    holding: new Map(s.holding),
+    ops: new Map(s.ops),
+    present: new Map(s.present),
+    onBreak: new Set(s.onBreak),
+    cameras: new Map(s.cameras),
+    seen: new Map(s.seen),
+    done: new Set(s.done),
+    failed: new Set(s.failed),
+    ended: s.ended,
+  };
+}
+
+function apply(replay: Replay, st: CellState, e: TraceEvent) {
+  const { stacks, stamped, holding, ops, present, onBreak, cameras, seen, done, failed } = st;
+  switch (e.kind) {
+    case 'join':
+      present.set(e.agent, true);
+      break;
+    case 'leave':
+      present.set(e.agent, false);
+      break;
+    case 'break_start':
+      onBreak.add(e.agent);
+      break;
+    case 'break_end':
+      onBreak.delete(e.agent);
+      break;
+    case 'sense':
+      cameras.set(e.agent, { agent: e.agent, at: e.camera, t: e.t, seen: e.seen });
+      for (const s of e.seen) {
+        seen.set(s.position, { saw: s.saw, stamped: s.stamped ?? false, t: e.t, agent: e.agent });
       }
-      case 'place': {
-        if (holding.get(e.agent) === e.object) holding.delete(e.agent);
-        const s = stacks.get(e.position);
-        if (s) s.push(e.object);
-        else stacks.set(e.position, [e.object]);
-        if (!isRobot(replay, e.agent)) ops.delete(e.agent);
-        break;
+      break;
+    case 'dispatch':
+      ops.set(e.agent, e.op);
+      break;
+    case 'pick': {
+      const s = stacks.get(e.position);
+      if (s) {
+        const at = s.lastIndexOf(e.object);
+        if (at >= 0) s.splice(at, 1);
+        if (s.length === 0) stacks.delete(e.position);
       }
-      case 'stamp': {
-        const s = stacks.get(e.position);
-        if (s && s.length > 0) stamped.add(s[s.length - 1]);
-        if (!isRobot(replay, e.agent)) ops.delete(e.agent);
-        break;
-      }
-      case 'complete':
-        done.add(e.op);
-        if (ops.get(e.agent) === e.op) ops.delete(e.agent);
-        break;
-      case 'fail':
-        failed.add(e.op);
-        if (ops.get(e.agent) === e.op) ops.delete(e.agent);
-        break;
-      case 'end':
-        ended = true;
-        break;
-      case 'start':
-        break;
+      holding.set(e.agent, e.object);
+      ops.set(e.agent, e.op);
+      break;
     }
+    case 'place': {
+      if (holding.get(e.agent) === e.object) holding.delete(e.agent);
+      const s = stacks.get(e.position);
+      if (s) s.push(e.object);
+      else stacks.set(e.position, [e.object]);
+      if (!isRobot(replay, e.agent)) ops.delete(e.agent);
+      break;
+    }
+    case 'stamp': {
+      const s = stacks.get(e.position);
+      if (s && s.length > 0) stamped.add(s[s.length - 1]);
+      if (!isRobot(replay, e.agent)) ops.delete(e.agent);
+      break;
+    }
+    case 'complete':
+      done.add(e.op);
+      if (ops.get(e.agent) === e.op) ops.delete(e.agent);
+      break;
+    case 'fail':
+      failed.add(e.op);
+      if (ops.get(e.agent) === e.op) ops.delete(e.agent);
+      break;
+    case 'end':
+      st.ended = true;
+      break;
+    case 'start':
+      break;
   }
+}
+
+/** A copy of the state after the first `n` events. */
+interface Checkpoint {
+  n: number;
+  state: CellState;
+}
+
+/**
+ * Events between two checkpoints: a frame replays at most this many. Replaying from the
+ * first event on every frame made a run of 200,000 pictures (an imported graph timed in
+ * hours) play at a few frames a second.
+ */
+export const CHECKPOINT_EVERY = 512;
+
+const checkpointsOf = new WeakMap<Replay, Map<number, Checkpoint[]>>();
+
+/** The checkpoints of a replay (worked out on its first frame), the start state first. */
+function checkpoints(replay: Replay, every: number): Checkpoint[] {
+  let byEvery = checkpointsOf.get(replay);
+  if (!byEvery) checkpointsOf.set(replay, (byEvery = new Map()));
+  const known = byEvery.get(every);
+  if (known) return known;
+  const st = startState(replay);
+  const out: Checkpoint[] = [{ n: 0, state: copyState(st) }];
+  for (let i = 0; i < replay.events.length; i++) {
+    apply(replay, st, replay.events[i]);
+    if ((i + 1) % every === 0) out.push({ n: i + 1, state: copyState(st) });
+  }
+  byEvery.set(every, out);
+  return out;
+}
+
+/**
+ * The cell at time t. `every` is the spacing of the checkpoints it starts from (tests
+ * compare spacings; a spacing past the trace's length replays from the start).
+ */
+export function frameAt(replay: Replay, t: number, every = CHECKPOINT_EVERY): Frame {
+  const n = eventsUpTo(replay.events, t);
+  const cps = checkpoints(replay, every);
+  const from = cps[Math.min(cps.length - 1, Math.floor(n / every))];
+  const st = copyState(from.state);
+  for (let i = from.n; i < n; i++) apply(replay, st, replay.events[i]);
 
   const agents: AgentFrame[] = replay.agents.map((a) => {
     const track = replay.tracks.get(a.id) ?? [];
@@ -332,25 +410,25 @@ export function frameAt(replay: Replay, t: number): Frame {
     return {
       id: a.id,
       kind: a.kind,
-      present: present.get(a.id) ?? false,
-      onBreak: onBreak.has(a.id),
+      present: st.present.get(a.id) ?? false,
+      onBreak: st.onBreak.has(a.id),
       pos,
       atRest: near(pos, home),
-      holding: holding.get(a.id) ?? null,
-      op: ops.get(a.id) ?? null,
+      holding: st.holding.get(a.id) ?? null,
+      op: st.ops.get(a.id) ?? null,
     };
   });
 
   return {
     t,
-    stacks,
-    stamped,
+    stacks: st.stacks,
+    stamped: st.stamped,
     agents,
-    cameras: [...cameras.values()],
-    seen,
-    done,
-    failed,
-    ended,
+    cameras: [...st.cameras.values()],
+    seen: st.seen,
+    done: st.done,
+    failed: st.failed,
+    ended: st.ended,
     eventCount: n,
   };
 }
