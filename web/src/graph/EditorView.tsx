@@ -285,7 +285,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const anySelected = nodes.some((n) => n.selected && n.type === 'op') || edges.some((e) => e.selected && !e.data?.implicit);
 
   return (
-    <div className="graph-wrap" ref={wrapper} onKeyDown={onKeyDown} tabIndex={-1} data-testid="graph">
+    <div className="graph-wrap" onKeyDown={onKeyDown} tabIndex={-1} data-testid="graph">
       <div className="graph-toolbar">
         <button data-testid="auto-layout" onClick={() => void runLayout(true)} disabled={layingOut}>
           {layingOut ? 'Laying out…' : '⇄ Auto layout'}
@@ -306,30 +306,32 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
           conditions
         </label>
       </div>
-      <ReactFlow<GraphNode, GraphEdge>
-        nodes={nodes}
-        edges={edges}
-        nodeTypes={nodeTypes}
-        defaultEdgeOptions={defaultEdgeOptions}
-        onNodesChange={onNodesChange}
-        onEdgesChange={onEdgesChange}
-        onNodeDragStop={onNodeDragStop}
-        onConnect={onConnect}
-        isValidConnection={isValidConnection}
-        onNodeClick={onNodeClick}
-        onEdgeClick={onEdgeClick}
-        onPaneClick={onPaneClick}
-        deleteKeyCode={null}
-        minZoom={0.05}
-        maxZoom={2}
-        onlyRenderVisibleElements={ops > VISIBLE_ONLY_ABOVE}
-        connectionRadius={30}
-        zoomOnDoubleClick={false}
-      >
-        <Background gap={24} />
-        <Controls showInteractive={false} />
-        {ops > MINIMAP_FROM && ops <= MINIMAP_UP_TO && <MiniMap pannable zoomable className="minimap" />}
-      </ReactFlow>
+      <div className="graph-canvas" ref={wrapper}>
+        <ReactFlow<GraphNode, GraphEdge>
+          nodes={nodes}
+          edges={edges}
+          nodeTypes={nodeTypes}
+          defaultEdgeOptions={defaultEdgeOptions}
+          onNodesChange={onNodesChange}
+          onEdgesChange={onEdgesChange}
+          onNodeDragStop={onNodeDragStop}
+          onConnect={onConnect}
+          isValidConnection={isValidConnection}
+          onNodeClick={onNodeClick}
+          onEdgeClick={onEdgeClick}
+          onPaneClick={onPaneClick}
+          deleteKeyCode={null}
+          minZoom={0.05}
+          maxZoom={2}
+          onlyRenderVisibleElements={ops > VISIBLE_ONLY_ABOVE}
+          connectionRadius={30}
+          zoomOnDoubleClick={false}
+        >
+          <Background gap={24} />
+          <Controls showInteractive={false} />
+          {ops > MINIMAP_FROM && ops <= MINIMAP_UP_TO && <MiniMap pannable zoomable className="minimap" />}
+        </ReactFlow>
+      </div>
     </div>
   );
 }
