@@ -20,12 +20,14 @@ import { pageElk } from './elk';
 import { Inspector } from './Inspector';
 import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
 import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
+import { ModelEdge } from './ModelEdge';
 import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
 import { drawingOf } from './positions';
 
 const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
+const edgeTypes = { model: ModelEdge };
 const defaultEdgeOptions = { markerEnd: { type: MarkerType.ArrowClosed, width: 18, height: 18 } };
 /** Fitting never zooms in past 1: a two-node graph stays at its natural size. */
 const FIT = { padding: 0.08, maxZoom: 1, duration: 0 };
@@ -311,6 +313,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
           nodes={nodes}
           edges={edges}
           nodeTypes={nodeTypes}
+          edgeTypes={edgeTypes}
           defaultEdgeOptions={defaultEdgeOptions}
           onNodesChange={onNodesChange}
           onEdgesChange={onEdgesChange}

@@ -229,7 +229,8 @@ function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: Diagnos
         id,
         source: e.from,
         target: e.to,
-        type: 'default',
+        // Drawn by ModelEdge: round the boxes when it points backwards, as a cycle's last edge does.
+        type: 'model',
         className: severity ? `model-edge ${severity}` : 'model-edge',
         data: { from: e.from, to: e.to, implicit: false, severity },
       }),
