@@ -2,8 +2,9 @@
 //! objects, and the replay's overlays (arm, hands, camera footprint, classifications).
 import { forwardRef, useEffect, useState, type PointerEvent as ReactPointerEvent, type ReactNode } from 'react';
 import type { PositionView, RobotView, Severity } from '../api/types';
-import { robotBases, toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
+import { pieceBox, PLACE_HALF, robotBases, toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
 import { layoutLabels, tagSize } from './labels';
+import { problemRims } from './rims';
 
 /** One object as drawn: where, at which level of its stack, in which colour. */
 export interface Piece {
@@ -19,9 +20,6 @@ export interface Piece {
   /** Drawn faintly: where an object was at the start, in goal mode. */
   ghost?: boolean;
 }
-
-/** Each level of a stack is drawn a little up and to the right, so stacks read as stacks. */
-const LEVEL_OFFSET = 7;
 
 export function stackPieces(
   stacks: ReadonlyMap<string, readonly string[]>,
@@ -125,14 +123,6 @@ function gridLines(vb: ViewBox): ReactNode[] {
     lines.push(<line key={`hy${y}`} x1={vb.x} y1={y} x2={vb.x + vb.width} y2={y} className={y === 0 ? 'axis' : 'grid'} />);
   }
   return lines;
-}
-
-/** Where a piece's square is drawn (SVG units): a stack's levels step up and to the right. */
-function pieceBox(p: Piece): { x: number; y: number; side: number } {
-  const c = toSvg(p.at);
-  const side = p.size * UNITS_PER_M;
-  const dx = p.heldBy ? 0 : p.level * LEVEL_OFFSET;
-  return { x: c.x - side / 2 + dx, y: c.y - side / 2 - dx, side };
 }
 
 interface Badge {
@@ -246,7 +236,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
       ? layoutLabels({
           positions: props.positions.map((p) => ({ id: p.id, at: toSvg(p) })),
           names: labels,
-          placeHalf: 36,
+          placeHalf: PLACE_HALF,
           nameBaseline: 54,
           robots: props.robots.map((r) => ({ id: r.id, at: toSvg(r) })),
           seen: (props.seen ?? []).map((s) => ({ position: s.position, at: toSvg(s.at), label: s.label })),
@@ -256,12 +246,13 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           view,
         })
       : null;
+  // Above the objects, as the badges are: under them the outline of a tower was hidden.
+  const rims = problemRims(props.positions, onTable, props.positionSeverity, props.pieceSeverity, PLACE_HALF, Math.max(6, font * 0.35));
   const badges: Badge[] = [];
-  for (const p of props.positions) {
-    const severity = props.positionSeverity?.get(p.id);
+  for (const r of rims) {
+    const severity = props.positionSeverity?.get(r.position);
     if (!severity) continue;
-    const c = toSvg(p);
-    badges.push({ key: `p-${p.id}`, x: c.x + 36, y: c.y - 36, severity, of: `position:${p.id}` });
+    badges.push({ key: `p-${r.position}`, x: r.box.x + r.box.width, y: r.box.y, severity, of: `position:${r.position}` });
   }
   for (const p of onTable) {
     const severity = p.ghost ? undefined : props.pieceSeverity?.get(p.id);
@@ -362,7 +353,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             transform={`translate(${c.x} ${c.y})`}
             onPointerDown={props.onPositionPointerDown ? (e) => props.onPositionPointerDown?.(p.id, e) : undefined}
           >
-            <rect x={-36} y={-36} width={72} height={72} rx={8} className="place" />
+            <rect x={-PLACE_HALF} y={-PLACE_HALF} width={2 * PLACE_HALF} height={2 * PLACE_HALF} rx={8} className="place" />
             <line x1={-8} y1={0} x2={8} y2={0} className="cross" />
             <line x1={0} y1={-8} x2={0} y2={8} className="cross" />
             {labels && (
@@ -383,6 +374,22 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             stuck={p.ghost ? undefined : props.stuckPieces?.get(p.id)}
             severity={p.ghost ? undefined : props.pieceSeverity?.get(p.id)}
             problems={props.problemTitles?.get(`object:${p.id}`)}
+          />
+        ))}
+      </g>
+      <g className="problem-rims">
+        {rims.map((r) => (
+          <rect
+            key={r.position}
+            className={`problem-rim ${r.severity}`}
+            data-testid="problem-rim"
+            data-position={r.position}
+            x={r.box.x}
+            y={r.box.y}
+            width={r.box.width}
+            height={r.box.height}
+            rx={10}
+            style={{ strokeWidth: Math.max(4, font * 0.22) }}
           />
         ))}
       </g>

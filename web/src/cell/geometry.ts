@@ -55,6 +55,29 @@ export function contains(box: ViewBox, points: readonly Pt[], marginM = 0.05): b
   });
 }
 
+/** Half the side of a position's square, in SVG units. */
+export const PLACE_HALF = 36;
+
+/** Each level of a stack is drawn a little up and to the right, so stacks read as stacks. */
+export const LEVEL_OFFSET = 7;
+
+/** What fixes where an object's square is drawn. */
+export interface PieceSpot {
+  at: Pt;
+  /** Side of the square, metres. */
+  size: number;
+  level: number;
+  heldBy: string | null;
+}
+
+/** Where a piece's square is drawn (SVG units): a stack's levels step up and to the right. */
+export function pieceBox(p: PieceSpot): { x: number; y: number; side: number } {
+  const c = toSvg(p.at);
+  const side = p.size * UNITS_PER_M;
+  const dx = p.heldBy ? 0 : p.level * LEVEL_OFFSET;
+  return { x: c.x - side / 2 + dx, y: c.y - side / 2 - dx, side };
+}
+
 /** Coordinates rounded to 5 mm, which is finer than any real fixture and keeps files tidy. */
 export function snap(p: Pt, step = 0.005): Pt {
   const r = (v: number) => Number((Math.round(v / step) * step).toFixed(3));
