@@ -186,6 +186,9 @@ function PieceView({ p, onPointerDown, stuck, severity, problems }: PieceViewPro
   );
 }
 
+/** How far below a position's centre the baseline of its name lies, when under its square. */
+const NAME_BASELINE = 54;
+
 /** Text stays this many screen pixels high whatever the drawing's scale. */
 const TEXT_PX = 12;
 
@@ -232,12 +235,12 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
       : vb;
   const hands = (props.agents ?? []).filter((a) => a.kind === 'human');
   const layout =
-    hands.length > 0 || (props.seen?.length ?? 0) > 0
+    labels || hands.length > 0 || (props.seen?.length ?? 0) > 0
       ? layoutLabels({
           positions: props.positions.map((p) => ({ id: p.id, at: toSvg(p) })),
           names: labels,
           placeHalf: PLACE_HALF,
-          nameBaseline: 54,
+          nameBaseline: NAME_BASELINE,
           robots: props.robots.map((r) => ({ id: r.id, at: toSvg(r) })),
           seen: (props.seen ?? []).map((s) => ({ position: s.position, at: toSvg(s.at), label: s.label })),
           hands: hands.map((a) => ({ id: a.id, at: toSvg(a.at), label: a.label })),
@@ -356,11 +359,6 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             <rect x={-PLACE_HALF} y={-PLACE_HALF} width={2 * PLACE_HALF} height={2 * PLACE_HALF} rx={8} className="place" />
             <line x1={-8} y1={0} x2={8} y2={0} className="cross" />
             <line x1={0} y1={-8} x2={0} y2={8} className="cross" />
-            {labels && (
-              <text y={54} textAnchor="middle" className="label">
-                {p.id}
-              </text>
-            )}
             {props.problemTitles?.has(`position:${p.id}`) && <title>{`${p.id}\n${props.problemTitles.get(`position:${p.id}`)}`}</title>}
           </g>
         );
@@ -392,6 +390,20 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             style={{ strokeWidth: Math.max(4, font * 0.22) }}
           />
         ))}
+      </g>
+      {/* Above the objects and rims: a tower stepped up and to the right covered the name of
+          the position beyond it. */}
+      <g className="names">
+        {labels &&
+          props.positions.map((p) => {
+            const spot = layout?.names.get(p.id);
+            if (!spot) return null;
+            return (
+              <text key={p.id} x={spot.x} y={spot.y} textAnchor={spot.anchor} className="label" data-testid="cell-name" data-position={p.id}>
+                {p.id}
+              </text>
+            );
+          })}
       </g>
       <g className="problem-badges">
         {badges.map((b) => (

@@ -1,6 +1,6 @@
 //! Tests of where the replay's labels go.
 import { describe, expect, it } from 'vitest';
-import { layoutLabels, overlapArea, placeLabels, textBox, textWidth, NAME_EM, HAND_EM, type LabelScene } from './labels';
+import { layoutLabels, nameSpots, overlapArea, placeLabels, textBox, textWidth, NAME_EM, HAND_EM, type Box, type LabelScene } from './labels';
 
 const view = { x: -1000, y: -1000, width: 2000, height: 2000 };
 
@@ -64,5 +64,73 @@ describe('label placement', () => {
     const crowded: LabelScene = { ...s, positions: [s.positions[0], { id: 'pallet-3', at: { x: 30, y: -630 } }] };
     const at = layoutLabels(crowded).seen.get('pallet-1');
     expect(at).not.toEqual({ x: 50 - 34, y: -550 - 34 });
+  });
+
+  // The palletizing example's 2 x 2 pallet, 100 units apart, drawn as the table's SVG has it.
+  const pallet = [
+    { id: 'pallet-1', at: { x: 50, y: -550 } },
+    { id: 'pallet-2', at: { x: -50, y: -550 } },
+    { id: 'pallet-3', at: { x: 50, y: -650 } },
+    { id: 'pallet-4', at: { x: -50, y: -650 } },
+  ];
+  const named = (positions: LabelScene['positions'], f: number): LabelScene => ({
+    ...scene({ x: 0, y: 300 }),
+    positions,
+    hands: [],
+    font: f,
+  });
+  const nameBoxes = (s: LabelScene): Box[] => {
+    const layout = layoutLabels(s);
+    const size = s.font * NAME_EM;
+    return s.positions.map((p) => {
+      const spot = layout.names.get(p.id)!;
+      return textBox(spot.x, spot.y, textWidth(p.id.length, size), size, spot.anchor);
+    });
+  };
+  const square = (at: { x: number; y: number }): Box => ({ x: at.x - 36, y: at.y - 36, width: 72, height: 72 });
+
+  it('offers a name its place under the square first, then beside and above it', () => {
+    const spots = nameSpots({ x: 0, y: 0 }, 36, 54, 20);
+    expect(spots[0]).toEqual({ x: 0, y: 54, anchor: 'middle' });
+    expect(spots.slice(1).map((s) => s.anchor)).toEqual(['start', 'end', 'middle']);
+    // None of them on the square itself.
+    for (const s of spots) expect(overlapArea(textBox(s.x, s.y, 60, 20, s.anchor), square({ x: 0, y: 0 }))).toBe(0);
+  });
+
+  it('keeps every name under its square when they do not run into each other', () => {
+    const s = named(pallet, 20);
+    const layout = layoutLabels(s);
+    for (const p of pallet) expect(layout.names.get(p.id)).toEqual({ x: p.at.x, y: p.at.y + 54, anchor: 'middle' });
+  });
+
+  it("moves a pallet's names apart when drawn too small for them to sit side by side", () => {
+    // At this scale "pallet-4" is wider than the 100 units between the pallet's places.
+    const s = named(pallet, 32);
+    expect(textWidth('pallet-4'.length, 32 * NAME_EM)).toBeGreaterThan(100);
+    const boxes = nameBoxes(s);
+    boxes.forEach((a, i) =>
+      boxes.forEach((b, j) => {
+        if (i !== j) expect(overlapArea(a, b)).toBe(0);
+      }),
+    );
+    // A name that left its usual place covers no other position's square.
+    const layout = layoutLabels(s);
+    const moved = pallet.filter((p) => layout.names.get(p.id)!.y !== p.at.y + 54);
+    expect(moved.length).toBeGreaterThan(0);
+    for (const p of moved) {
+      const i = pallet.indexOf(p);
+      for (const q of pallet) if (q !== p) expect(overlapArea(boxes[i], square(q.at))).toBe(0);
+    }
+  });
+
+  it('alternates the names of a crowded row under and above it, the last one beside it', () => {
+    const row = [0, 1, 2, 3].map((i) => ({ id: `feeder-${i + 1}`, at: { x: i * 100, y: 0 } }));
+    const layout = layoutLabels(named(row, 32));
+    const side = (p: (typeof row)[number]) => {
+      const spot = layout.names.get(p.id)!;
+      return spot.anchor !== 'middle' ? 'beside' : spot.y > p.at.y ? 'under' : 'above';
+    };
+    // Between two squares of the row a name would read as either one's: only the end is free.
+    expect(row.map(side)).toEqual(['under', 'above', 'under', 'beside']);
   });
 });

@@ -33,13 +33,19 @@ const OUTSIDE = 4;
  * labels placed before it and of what lies outside `view`; ties go to the earlier
  * candidate, so a label stays where it always was when nothing is in its way.
  */
-export function placeLabels(labels: readonly (readonly Box[])[], obstacles: readonly Obstacle[], view: Box): number[] {
+export function placeLabels(
+  labels: readonly (readonly Box[])[],
+  obstacles: readonly Obstacle[],
+  view: Box,
+  /** A cost of its own for some candidates, by label and candidate: what else they cover. */
+  extra?: readonly (readonly number[])[],
+): number[] {
   const placed: Obstacle[] = [];
-  return labels.map((candidates) => {
+  return labels.map((candidates, l) => {
     let best = 0;
     let bestCost = Infinity;
     candidates.forEach((c, i) => {
-      let cost = (c.width * c.height - overlapArea(c, view)) * OUTSIDE;
+      let cost = (c.width * c.height - overlapArea(c, view)) * OUTSIDE + (extra?.[l]?.[i] ?? 0);
       for (const o of obstacles) cost += overlapArea(c, o.box) * o.weight;
       for (const o of placed) cost += overlapArea(c, o.box) * o.weight;
       if (cost < bestCost - 1e-9) {
@@ -88,10 +94,10 @@ export function spotsAround(cx: number, cy: number, r: number, fontSize: number)
 
 /** What the replay draws that its labels must work around, in SVG units. */
 export interface LabelScene {
-  /** Position centres and ids; their names are drawn under them when `names` is set. */
+  /** Position centres and ids; their names are drawn when `names` is set. */
   positions: readonly { id: string; at: { x: number; y: number } }[];
   names: boolean;
-  /** Half the side of a position's square, and how far below its centre its name's baseline lies. */
+  /** Half the side of a position's square, and how far below its centre its name's baseline lies when under it. */
   placeHalf: number;
   nameBaseline: number;
   /** Robot bases: their names are drawn under them. */
@@ -108,6 +114,8 @@ export interface LabelScene {
 }
 
 export interface LabelLayout {
+  /** Where each position's name goes (none when `names` is not set), by position. */
+  names: Map<string, Spot>;
   /** Top-left corner of each seen tag, by position; its size is `tagSize`. */
   seen: Map<string, { x: number; y: number }>;
   /** Where each hand's label goes, by agent. */
@@ -124,7 +132,19 @@ export function tagSize(label: string, font: number): { width: number; height: n
 }
 
 /**
- * Where the replay's labels go. The seen tags keep to their own position's square (its top
+ * Where a position's name may go: under its square, where it always was, else beside it
+ * (right, then left) or above it.
+ */
+export function nameSpots(at: { x: number; y: number }, half: number, baseline: number, size: number): Spot[] {
+  return [{ x: at.x, y: at.y + baseline, anchor: 'middle' }, ...spotsAround(at.x, at.y, half, size).slice(0, 3)];
+}
+
+/**
+ * Where the drawing's labels go. The position names stay under their squares unless that
+ * covers a name placed before (or a robot's); then they go beside or above their square,
+ * on a side where they cover no other square either, which would make them read as that
+ * one's name: on a pallet's grid drawn small the neighbours' names ran into one another.
+ * The seen tags keep to their own position's square (its top
  * left corner, else another corner, else above it) and avoid the position names; the
  * hands' labels then go round their disc to the side where they cover no name, no tag and
  * the fewest squares: beside the pallet, "human-1: bottle-3" used to sit on the next
@@ -132,17 +152,29 @@ export function tagSize(label: string, font: number): { width: number; height: n
  */
 export function layoutLabels(scene: LabelScene): LabelLayout {
   const { font, placeHalf: half } = scene;
-  const text: Obstacle[] = [];
-  const places: Obstacle[] = [];
-  for (const p of scene.positions) {
-    places.push({ box: { x: p.at.x - half, y: p.at.y - half, width: 2 * half, height: 2 * half }, weight: COVER_PLACE });
-    if (scene.names) {
-      const size = font * NAME_EM;
-      text.push({ box: textBox(p.at.x, p.at.y + scene.nameBaseline, textWidth(p.id.length, size), size, 'middle'), weight: COVER_TEXT });
-    }
-  }
-  for (const r of scene.robots) {
-    text.push({ box: textBox(r.at.x, r.at.y + 75, textWidth(r.id.length, font), font, 'middle'), weight: COVER_TEXT });
+  const places: Obstacle[] = scene.positions.map((p) => ({
+    box: { x: p.at.x - half, y: p.at.y - half, width: 2 * half, height: 2 * half },
+    weight: COVER_PLACE,
+  }));
+  const robotNames: Obstacle[] = scene.robots.map((r) => ({
+    box: textBox(r.at.x, r.at.y + 75, textWidth(r.id.length, font), font, 'middle'),
+    weight: COVER_TEXT,
+  }));
+  const names = new Map<string, Spot>();
+  const text: Obstacle[] = [...robotNames];
+  if (scene.names) {
+    const size = font * NAME_EM;
+    const spots = scene.positions.map((p) => nameSpots(p.at, half, scene.nameBaseline, size));
+    const boxes = scene.positions.map((p, i) => spots[i].map((s) => textBox(s.x, s.y, textWidth(p.id.length, size), size, s.anchor)));
+    // Under its own square a name covers what it always did; elsewhere a square is as bad as a name.
+    const squares = boxes.map((cands) =>
+      cands.map((b, i) => (i === 0 ? 0 : places.reduce((sum, o) => sum + overlapArea(b, o.box) * COVER_TEXT, 0))),
+    );
+    const choice = placeLabels(boxes, robotNames, scene.view, squares);
+    scene.positions.forEach((p, i) => {
+      names.set(p.id, spots[i][choice[i]]);
+      text.push({ box: boxes[i][choice[i]], weight: COVER_TEXT });
+    });
   }
 
   const inset = half - 2;
@@ -175,5 +207,5 @@ export function layoutLabels(scene: LabelScene): LabelLayout {
   const handChoice = placeLabels(handCandidates, [...text, ...tags, ...places, ...discs], scene.view);
   const hands = new Map<string, Spot>();
   scene.hands.forEach((h, i) => hands.set(h.id, spots[i][handChoice[i]]));
-  return { seen, hands };
+  return { names, seen, hands };
 }
