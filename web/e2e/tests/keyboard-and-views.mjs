@@ -33,7 +33,16 @@ export default async function keyboardAndViews(ctx) {
   // edge to its lid follows (checked in the saved file below).
   // Where the box stands in the graph (the view may still be fitting itself to the layout).
   const placed = (id) => page.$eval(`.react-flow__node[data-id="${id}"]`, (e) => e.style.transform).catch(() => null);
-  const was = await placed('bottle-2');
+  // elk's layout lands some time after the quick one: read the place once it stands still
+  // (read before, the rename seemed to move the box by elk's shift of every box).
+  await page.waitForSelector(`${byTestId('auto-layout')}:not([disabled])`);
+  let was = await placed('bottle-2');
+  for (let settled = 0; settled < 3; ) {
+    await page.waitForTimeout(150);
+    const again = await placed('bottle-2');
+    settled = again === was ? settled + 1 : 0;
+    was = again;
+  }
   await page.fill(byTestId('element-id'), 'second-bottle');
   await page.keyboard.press('Enter');
   await page.waitForSelector(`${byTestId('op-form')}[data-op="second-bottle"]`);
