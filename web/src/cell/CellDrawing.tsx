@@ -359,7 +359,8 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             <rect x={-PLACE_HALF} y={-PLACE_HALF} width={2 * PLACE_HALF} height={2 * PLACE_HALF} rx={8} className="place" />
             <line x1={-8} y1={0} x2={8} y2={0} className="cross" />
             <line x1={0} y1={-8} x2={0} y2={8} className="cross" />
-            {props.problemTitles?.has(`position:${p.id}`) && <title>{`${p.id}\n${props.problemTitles.get(`position:${p.id}`)}`}</title>}
+            {/* The name on hover too: a name left out of a crowded grid is found here. */}
+            <title>{props.problemTitles?.has(`position:${p.id}`) ? `${p.id}\n${props.problemTitles.get(`position:${p.id}`)}` : p.id}</title>
           </g>
         );
       })}

@@ -1,6 +1,6 @@
 //! Tests of where the replay's labels go.
 import { describe, expect, it } from 'vitest';
-import { layoutLabels, nameSpots, overlapArea, placeLabels, textBox, textWidth, NAME_EM, HAND_EM, type Box, type LabelScene } from './labels';
+import { layoutLabels, nameSpots, overlapArea, placeLabels, textBox, textWidth, HIDDEN_NAME_SHARE, NAME_EM, HAND_EM, type Box, type LabelScene } from './labels';
 
 const view = { x: -1000, y: -1000, width: 2000, height: 2000 };
 
@@ -132,5 +132,41 @@ describe('label placement', () => {
     };
     // Between two squares of the row a name would read as either one's: only the end is free.
     expect(row.map(side)).toEqual(['under', 'above', 'under', 'beside']);
+  });
+});
+
+describe('crowded names', () => {
+  const scene = (font: number): LabelScene => ({
+    positions: [0, 1, 2].flatMap((r) => [0, 1, 2, 3].map((c) => ({ id: `fixture-${r * 4 + c + 1}`, at: { x: c * 60, y: r * 60 } }))),
+    names: true,
+    placeHalf: 22,
+    nameBaseline: 34,
+    robots: [],
+    seen: [],
+    hands: [],
+    handRadius: 50,
+    font,
+    view: { x: -400, y: -400, width: 1200, height: 1200 },
+  });
+  const boxesOf = (s: LabelScene) => {
+    const layout = layoutLabels(s);
+    const size = s.font * NAME_EM;
+    return [...layout.names].map(([id, spot]) => textBox(spot.x, spot.y, textWidth(id.length, size), size, spot.anchor));
+  };
+
+  it('leave out a name that would run into another wherever it went, and draw the rest apart', () => {
+    // A 4 x 3 grid 60 units apart, with names wider than that: as in an imported graph's cell.
+    const s = scene(40);
+    const boxes = boxesOf(s);
+    expect(boxes.length).toBeGreaterThan(0);
+    expect(boxes.length).toBeLessThan(12);
+    boxes.forEach((a, i) =>
+      boxes.forEach((b, j) => {
+        if (i !== j) expect(overlapArea(a, b)).toBeLessThanOrEqual(HIDDEN_NAME_SHARE * a.width * a.height);
+      }),
+    );
+  });
+  it('draw every name where there is room', () => {
+    expect(layoutLabels(scene(6)).names.size).toBe(12);
   });
 });

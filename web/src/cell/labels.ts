@@ -114,7 +114,10 @@ export interface LabelScene {
 }
 
 export interface LabelLayout {
-  /** Where each position's name goes (none when `names` is not set), by position. */
+  /**
+   * Where each position's name goes, by position: none when `names` is not set, nor for a
+   * name that would cover another one wherever it went.
+   */
   names: Map<string, Spot>;
   /** Top-left corner of each seen tag, by position; its size is `tagSize`. */
   seen: Map<string, { x: number; y: number }>;
@@ -124,6 +127,8 @@ export interface LabelLayout {
 
 /** Font sizes (in em) of the labels, as the stylesheet draws them. */
 export const NAME_EM = 0.8;
+/** A name covering more than this share of itself with another name is not drawn. */
+export const HIDDEN_NAME_SHARE = 0.1;
 export const TAG_EM = 0.62;
 export const HAND_EM = 0.75;
 
@@ -172,8 +177,13 @@ export function layoutLabels(scene: LabelScene): LabelLayout {
     );
     const choice = placeLabels(boxes, robotNames, scene.view, squares);
     scene.positions.forEach((p, i) => {
+      const box = boxes[i][choice[i]];
+      // Where even the best place runs into a name already there (a dense grid drawn
+      // small), both would be unreadable: this one is left out, and the square's tooltip
+      // gives it.
+      if (text.some((o) => overlapArea(box, o.box) > HIDDEN_NAME_SHARE * box.width * box.height)) return;
       names.set(p.id, spots[i][choice[i]]);
-      text.push({ box: boxes[i][choice[i]], weight: COVER_TEXT });
+      text.push({ box, weight: COVER_TEXT });
     });
   }
 
