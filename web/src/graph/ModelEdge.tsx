@@ -1,4 +1,4 @@
-//! An edge of the precedence graph: a curve from box to box, or, when it points backwards (the edge closing a cycle), a line round the boxes in its way.
+//! An edge of the precedence graph: a curve from box to box, or, for the edge that closes a cycle by pointing backwards, a line round the boxes in its way.
 import { BaseEdge, getBezierPath, useStore, type EdgeProps, type InternalNode, type ReactFlowState } from '@xyflow/react';
 import { memo, useCallback } from 'react';
 import { OP_HEIGHT, OP_WIDTH } from './layout';
@@ -15,7 +15,9 @@ function* boxesOf(nodes: ReadonlyMap<string, InternalNode>): Iterable<Rect> {
 
 function ModelEdgeView(props: EdgeProps<GraphEdge>) {
   const { sourceX, sourceY, targetX, targetY, sourcePosition, targetPosition } = props;
-  const back = runsBack({ x: sourceX, y: sourceY }, { x: targetX, y: targetY });
+  // Only a cycle's edge: an edge that merely points left, because of where boxes were
+  // dragged, drawn as a loop round the graph looked like a cycle.
+  const back = props.data?.onCycle === true && runsBack({ x: sourceX, y: sourceY }, { x: targetX, y: targetY });
   // Worked out from the boxes as they stand, so the detour follows a box being dragged; a
   // forward edge, nearly all of them, looks at none.
   const lane = useStore(

@@ -136,5 +136,8 @@ describe('a cycle', () => {
     expect(edge('bottle-1', 'lid-1')).toBe('error');
     expect(edge('lid-1', 'bottle-1')).toBe('error');
     expect(edge('bottle-2', 'lid-2')).toBe(null);
+    // Only the cycle's edges may be drawn round the boxes (ModelEdge).
+    const onCycle = (from: string, to: string) => edges.find((e) => e.id === `edge:${from}->${to}`)?.data?.onCycle;
+    expect([onCycle('bottle-1', 'lid-1'), onCycle('lid-1', 'bottle-1'), onCycle('bottle-2', 'lid-2')]).toEqual([true, true, false]);
   });
 });

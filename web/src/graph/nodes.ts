@@ -173,6 +173,8 @@ export interface EdgeData extends Record<string, unknown> {
   to: string;
   implicit: boolean;
   severity: Severity | null;
+  /** On a cycle (E201): drawn round the boxes when it points backwards. */
+  onCycle?: boolean;
 }
 
 export type GraphEdge = Edge<EdgeData>;
@@ -229,10 +231,10 @@ function buildEdges(prev: readonly GraphEdge[], model: ModelView, index: Diagnos
         id,
         source: e.from,
         target: e.to,
-        // Drawn by ModelEdge: round the boxes when it points backwards, as a cycle's last edge does.
+        // Drawn by ModelEdge: round the boxes when it closes a cycle by pointing backwards.
         type: 'model',
         className: severity ? `model-edge ${severity}` : 'model-edge',
-        data: { from: e.from, to: e.to, implicit: false, severity },
+        data: { from: e.from, to: e.to, implicit: false, severity, onCycle },
       }),
     );
   }
