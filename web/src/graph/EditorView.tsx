@@ -18,7 +18,7 @@ import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type XY } from './layout';
+import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
 import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
 import { ModelEdge } from './ModelEdge';
 import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
@@ -72,7 +72,21 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     return rf.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 });
   }, [rf]);
 
-  const freeSpot = useCallback((): XY => placeNear(center(), positions.values()), [center, positions]);
+  /** What the graph shows, in flow coordinates. */
+  const shownArea = useCallback((): Area | undefined => {
+    const el = wrapper.current;
+    if (!el) return undefined;
+    const r = el.getBoundingClientRect();
+    const a = rf.screenToFlowPosition({ x: r.left, y: r.top });
+    const b = rf.screenToFlowPosition({ x: r.right, y: r.bottom });
+    return { x: a.x, y: a.y, width: b.x - a.x, height: b.y - a.y };
+  }, [rf]);
+
+  // Where the operations' boxes stand: elk's layout also gives start and goal places, but
+  // those nodes are drawn beside the boxes wherever they are, and counted as boxes they
+  // kept new ones off the middle of an empty model's view.
+  const boxes = useCallback(() => [...positions].filter(([id]) => id !== START_ID && id !== GOAL_ID).map(([, p]) => p), [positions]);
+  const freeSpot = useCallback((): XY => placeNear(center(), boxes(), shownArea()), [center, boxes, shownArea]);
 
   useEffect(() => {
     onApi({
@@ -144,7 +158,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const [synced, setSynced] = useState<readonly unknown[] | null>(null);
   if (model && s.doc && (synced === null || sources.some((v, i) => v !== synced[i]))) {
     setSynced(sources);
-    if (positions.size === 0) {
+    if (!drawing.placed) {
+      drawing.placed = true;
       for (const [id, p] of quickLayout({ ops: model.operations, edges: model.edges })) positions.set(id, p);
     }
     const ids = model.operations.map((o) => o.id);
@@ -154,7 +169,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     }
     drawnIds.current = ids;
     for (const op of model.operations) {
-      if (!positions.has(op.id)) positions.set(op.id, placeNear(center(), positions.values()));
+      if (!positions.has(op.id)) positions.set(op.id, placeNear(center(), boxes(), shownArea()));
     }
     const conditions = showConditions ? s.doc.conditions : {};
     setNodes(reconcileNodes(nodes, model, s.diagnostics, conditions, s.faultsByOp, positions, cache.current, center()));

@@ -1,7 +1,7 @@
 //! Tests of the graph layout and new-node placement.
 import ELK from 'elkjs/lib/elk.bundled.js';
 import { describe, expect, it } from 'vitest';
-import { elkGraph, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, PACK_ABOVE, placeNear, quickLayout, START_ID, terminalPositions } from './layout';
+import { elkGraph, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, PACK_ABOVE, PLACE_GAP_X, PLACE_GAP_Y, placeNear, quickLayout, START_ID, terminalPositions } from './layout';
 
 describe('layout', () => {
   it('adds start and goal edges to the operations without predecessors or successors', () => {
@@ -45,6 +45,41 @@ describe('layout', () => {
     const taken = [{ x: 500 - OP_WIDTH / 2, y: 300 - OP_HEIGHT / 2 }];
     const p = placeNear({ x: 500, y: 300 }, taken);
     expect(Math.abs(p.x - taken[0].x) >= OP_WIDTH || Math.abs(p.y - taken[0].y) >= OP_HEIGHT).toBe(true);
+  });
+
+  it('fills the view from the first box rightwards and down, with room for the dots between', () => {
+    const placed: { x: number; y: number }[] = [];
+    for (let i = 0; i < 5; i++) placed.push(placeNear({ x: 500, y: 300 }, placed));
+    const [first] = placed;
+    const cells = placed.map((p) => [(p.x - first!.x) / (OP_WIDTH + PLACE_GAP_X), (p.y - first!.y) / (OP_HEIGHT + PLACE_GAP_Y)]);
+    expect(cells).toEqual([
+      [0, 0],
+      [1, 0],
+      [0, 1],
+      [-1, 0],
+      [0, -1],
+    ]);
+    expect(PLACE_GAP_X).toBeGreaterThanOrEqual(40);
+  });
+
+  it('keeps a new box in view while there is room there', () => {
+    // A view one box wide and three high, centred on the first box.
+    const view = { x: 500 - 370, y: 300 - 280, width: 740, height: 560 };
+    const placed: { x: number; y: number }[] = [];
+    for (let i = 0; i < 3; i++) placed.push(placeNear({ x: 500, y: 300 }, placed, view));
+    for (const p of placed) {
+      expect(p.x).toBeGreaterThanOrEqual(view.x);
+      expect(p.x + OP_WIDTH).toBeLessThanOrEqual(view.x + view.width);
+      expect(p.y).toBeGreaterThanOrEqual(view.y);
+      expect(p.y + OP_HEIGHT).toBeLessThanOrEqual(view.y + view.height);
+    }
+    // The box in the middle, then below and above it: beside it there is no room in view.
+    expect(placed.map((p) => p.y - placed[0]!.y)).toEqual([0, OP_HEIGHT + PLACE_GAP_Y, -(OP_HEIGHT + PLACE_GAP_Y)]);
+    // Once the view is full, the nearest free spot outside it: on the right.
+    expect(placeNear({ x: 500, y: 300 }, placed, view)).toEqual({ x: placed[0]!.x + OP_WIDTH + PLACE_GAP_X, y: placed[0]!.y });
+    const many: { x: number; y: number }[] = [];
+    for (let i = 0; i < 12; i++) many.push(placeNear({ x: 500, y: 300 }, many, view));
+    expect(new Set(many.map((p) => `${p.x},${p.y}`)).size).toBe(12);
   });
 });
 

@@ -6,6 +6,9 @@ export const GOAL_ID = '__goal__';
 
 export const OP_WIDTH = 230;
 export const OP_HEIGHT = 118;
+/** The least room between a new box and the boxes around it. */
+export const PLACE_GAP_X = 70;
+export const PLACE_GAP_Y = 40;
 export const END_SIZE = 64;
 
 export interface XY {
@@ -99,28 +102,57 @@ export async function layoutGraph(elk: ElkLike, input: LayoutInput): Promise<Map
   return positions;
 }
 
+/** A rectangle in flow coordinates. */
+export interface Area {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
 /**
  * A free spot for a new node near `center`: the nearest cell of a grid the node's size
- * that no existing node overlaps, searched ring by ring.
+ * that no existing node overlaps, searched ring by ring; with `view`, the nearest that is
+ * wholly in view when there is one (else the view moved to each new box in turn, and boxes
+ * added one after another marched off to the right).
  */
-export function placeNear(center: XY, occupied: Iterable<XY>, w = OP_WIDTH, h = OP_HEIGHT): XY {
+export function placeNear(center: XY, occupied: Iterable<XY>, view?: Area, w = OP_WIDTH, h = OP_HEIGHT): XY {
   const taken = [...occupied];
+  // Room between boxes for their connection dots and an edge's arrow: 20 units left the
+  // dots of neighbours touching, as if they were already joined.
   const free = (p: XY) =>
-    taken.every((q) => Math.abs(q.x - p.x) >= w + 10 || Math.abs(q.y - p.y) >= h + 10);
+    taken.every((q) => Math.abs(q.x - p.x) >= w + PLACE_GAP_X || Math.abs(q.y - p.y) >= h + PLACE_GAP_Y);
+  const shown = (p: XY) =>
+    !view || (p.x >= view.x && p.y >= view.y && p.x + w <= view.x + view.width && p.y + h <= view.y + view.height);
   const origin = { x: Math.round(center.x - w / 2), y: Math.round(center.y - h / 2) };
   if (free(origin)) return origin;
-  const stepX = w + 20;
-  const stepY = h + 20;
+  const stepX = w + PLACE_GAP_X;
+  const stepY = h + PLACE_GAP_Y;
+  // Past this ring no cell is in view any more.
+  const inViewUpTo = view ? Math.ceil(Math.max(view.width / stepX, view.height / stepY)) : 0;
+  let nearest: XY | null = null;
   for (let ring = 1; ring < 60; ring++) {
+    if (nearest && ring > inViewUpTo) return nearest;
+    const onRing: { dx: number; dy: number }[] = [];
     for (let dy = -ring; dy <= ring; dy++) {
       for (let dx = -ring; dx <= ring; dx++) {
-        if (Math.max(Math.abs(dx), Math.abs(dy)) !== ring) continue;
-        const p = { x: origin.x + dx * stepX, y: origin.y + dy * stepY };
-        if (free(p)) return p;
+        if (Math.max(Math.abs(dx), Math.abs(dy)) === ring) onRing.push({ dx, dy });
       }
     }
+    // The nearest cells of the grid first; between equals right, below, left, above (then
+    // below before above, right before left): boxes added one after another fill the
+    // view from the first one rightwards and down, as text is read.
+    const rank = ({ dx, dy }: { dx: number; dy: number }) =>
+      dy === 0 ? (dx > 0 ? 0 : 2) : dx === 0 ? (dy > 0 ? 1 : 3) : (dy > 0 ? 4 : 6) + (dx > 0 ? 0 : 1);
+    onRing.sort((a, b) => Math.hypot(a.dx, a.dy) - Math.hypot(b.dx, b.dy) || rank(a) - rank(b));
+    for (const { dx, dy } of onRing) {
+      const p = { x: origin.x + dx * stepX, y: origin.y + dy * stepY };
+      if (!free(p)) continue;
+      if (shown(p)) return p;
+      nearest ??= p;
+    }
   }
-  return origin;
+  return nearest ?? origin;
 }
 
 /**

@@ -8,6 +8,12 @@ export interface Drawing {
   positions: Map<string, XY>;
   /** elk's layout was asked for (once per opened document; later only on demand). */
   laidOut: boolean;
+  /**
+   * The operations the document was opened with have their first places (the quick
+   * layout). Later ones go near the middle of the view: the first operation added to an
+   * empty model went to the quick layout's first column, at the edge of the view.
+   */
+  placed: boolean;
   viewport: Viewport | null;
 }
 
@@ -16,7 +22,7 @@ let current: { loadId: number; drawing: Drawing } | null = null;
 /** The drawing of one opened document (`loadId` counts the documents opened). */
 export function drawingOf(loadId: number): Drawing {
   if (!current || current.loadId !== loadId) {
-    current = { loadId, drawing: { positions: new Map(), laidOut: false, viewport: null } };
+    current = { loadId, drawing: { positions: new Map(), laidOut: false, placed: false, viewport: null } };
   }
   return current.drawing;
 }
