@@ -44,10 +44,10 @@ function RobotForm({ model }: { model: ModelView }) {
   const r = model.robots[0];
   const set = (x: number, y: number, reach: number | null) => {
     if (![x, y].every(Number.isFinite) || (reach !== null && !(reach > 0))) {
-      s.notify({ kind: 'error', text: 'The robot base is at x, y metres; its reach is a number of metres above 0.' });
-      return;
+      s.notify({ kind: 'error', text: 'The robot base is at x, y metres; its reach is a number of metres above 0.', refused: true });
+      return Promise.resolve(false);
     }
-    void s.edit([{ kind: 'set_robot', id: r?.id ?? 'robot-1', x, y, reach }]);
+    return s.edit([{ kind: 'set_robot', id: r?.id ?? 'robot-1', x, y, reach }]);
   };
   return (
     <div className="form" data-testid="robot-form">

@@ -136,7 +136,7 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
                 inputMode="decimal"
                 placeholder={who === 'robot' ? "from the arm's travel" : 'nominal'}
                 value={v === null ? '' : String(v)}
-                onCommit={(text) => void s.edit([setOp(op.id, [], { [key]: text.trim() })])}
+                onCommit={(text) => s.edit([setOp(op.id, [], { [key]: text.trim() })])}
               />
               <Problems list={field(`${who}-duration-s`)} />
             </label>
@@ -351,8 +351,9 @@ function ObjectTypeForm({ id, model }: { id: string; model: ModelView }) {
           value={String(t.size)}
           onCommit={(v) => {
             const size = Number(v);
-            if (size > 0) void s.edit([{ kind: 'set_object_type', id, color: null, size }]);
-            else s.notify({ kind: 'error', text: 'The size must be a number of metres above 0.' });
+            if (size > 0) return s.edit([{ kind: 'set_object_type', id, color: null, size }]);
+            s.notify({ kind: 'error', text: 'The size must be a number of metres above 0.', refused: true });
+            return false;
           }}
         />
         <Problems list={field('size')} />
@@ -369,8 +370,9 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
   if (!p) return null;
   const here = model.objects.filter((o) => o.at === id);
   const move = (x: number, y: number) => {
-    if (Number.isFinite(x) && Number.isFinite(y)) void s.edit([{ kind: 'move_position', id, x, y }]);
-    else s.notify({ kind: 'error', text: 'Coordinates are numbers of metres, e.g. 0.35.' });
+    if (Number.isFinite(x) && Number.isFinite(y)) return s.edit([{ kind: 'move_position', id, x, y }]);
+    s.notify({ kind: 'error', text: 'Coordinates are numbers of metres, e.g. 0.35.', refused: true });
+    return Promise.resolve(false);
   };
   return (
     <div className="form" data-testid="position-form" data-position={id}>
@@ -408,7 +410,9 @@ function TaskForm({ model }: { model: ModelView }) {
           data-testid="task-name"
           value={model.name}
           onCommit={(v) => {
-            if (v.trim()) void s.edit([{ kind: 'set_task', name: v.trim(), description: null }]);
+            if (v.trim()) return s.edit([{ kind: 'set_task', name: v.trim(), description: null }]);
+            s.notify({ kind: 'error', text: 'A task needs a name: type one, or press Escape to keep the old one.', refused: true });
+            return false;
           }}
         />
       </label>
@@ -417,7 +421,7 @@ function TaskForm({ model }: { model: ModelView }) {
         <CommitInput
           data-testid="task-description"
           value={model.description ?? ''}
-          onCommit={(v) => void s.edit([{ kind: 'set_task', name: null, description: v.trim() }])}
+          onCommit={(v) => s.edit([{ kind: 'set_task', name: null, description: v.trim() }])}
         />
       </label>
       <p className="muted">

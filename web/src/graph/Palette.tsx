@@ -136,11 +136,11 @@ export function Palette({ graph }: { graph: RefObject<GraphApi | null> }) {
     const id = sanitize(typeForm.id);
     const size = Number(typeForm.size);
     if (!id) {
-      s.notify({ kind: 'error', text: 'Give the object type a name (letters, digits and hyphens).' });
+      s.notify({ kind: 'error', text: 'Give the object type a name (letters, digits and hyphens).', refused: true });
       return;
     }
     if (!(size > 0)) {
-      s.notify({ kind: 'error', text: 'The size is the edge of the top face in metres, e.g. 0.05.' });
+      s.notify({ kind: 'error', text: `The size must be a number of metres above 0 (the edge of the top face, e.g. 0.05), not ${typeForm.size.trim() || 'nothing'}.`, refused: true });
       return;
     }
     const ok = await s.edit([{ kind: 'add_object_type', id, color: typeForm.color, size }]);

@@ -7,6 +7,7 @@ import {
   indexDiagnostics,
   summary,
   targetFromPath,
+  studioHelp,
   targetOf,
   worst,
 } from './diagnostics';
@@ -106,5 +107,22 @@ describe('the diagnostic index', () => {
     expect(summary(list)).toBe('4 errors, 1 warning');
     expect(summary([])).toBe('no problems');
     expect(summary(list.slice(2, 3))).toBe('1 warning');
+  });
+});
+
+describe('studioHelp', () => {
+  const missing = diag({
+    code: 'E107',
+    message: 'operation `place-1` (pick-and-place) needs the parameter `object`: the object to move',
+    help: 'add object="..." to the operation',
+    target: { kind: 'operation', id: 'place-1', field: 'object' },
+  });
+  it("points at the form's drop-down instead of the XML for a missing parameter", () => {
+    expect(studioHelp(missing, true)).toBe('choose the object above');
+    expect(studioHelp(missing)).toBe("choose its object in the operation's form");
+  });
+  it("keeps the checker's help otherwise", () => {
+    expect(studioHelp(diag({ help: 'pick it at `plate-in-1`' }))).toBe('pick it at `plate-in-1`');
+    expect(studioHelp({ ...missing, target: null, path: '' })).toBe('add object="..." to the operation');
   });
 });

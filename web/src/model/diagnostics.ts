@@ -121,3 +121,14 @@ export function summary(list: readonly DiagnosticView[]): string {
   if (errors === 0) return part(warnings, 'warning');
   return `${part(errors, 'error')}, ${part(warnings, 'warning')}`;
 }
+
+/**
+ * A problem's help as the studio shows it. The checker's help is written for the XML file
+ * (E107: "add object=\"...\" to the operation"), where the studio has a drop-down: told to
+ * edit XML, a domain expert is lost. `atField`: shown under the field it is about.
+ */
+export function studioHelp(d: DiagnosticView, atField = false): string | null {
+  const field = targetOf(d)?.field;
+  if (d.code === 'E107' && field) return atField ? `choose the ${field} above` : `choose its ${field} in the operation's form`;
+  return d.help;
+}

@@ -2,6 +2,7 @@
 //! messages shown under a field.
 import { useEffect, useMemo, useState, type InputHTMLAttributes, type ReactElement } from 'react';
 import type { DiagnosticView } from '../api/types';
+import { studioHelp } from '../model/diagnostics';
 
 /**
  * `onCommit` may answer whether the value was taken: when it resolves to false (refused,
@@ -47,16 +48,20 @@ export function decimalPoint(text: string): string {
   return /^\s*[+-]?\d*,\d+\s*$/.test(text) ? text.replace(',', '.') : text;
 }
 
+/** The problems of one field (or element), under it. */
 export function Problems({ list, testid = 'field-problem' }: { list: readonly DiagnosticView[]; testid?: string }) {
   if (list.length === 0) return null;
   return (
     <ul className="problems">
-      {list.map((d, i) => (
-        <li key={i} className={d.severity} data-testid={testid} data-code={d.code}>
-          <b>{d.code}</b> {d.message}
-          {d.help && <div className="help">{d.help}</div>}
-        </li>
-      ))}
+      {list.map((d, i) => {
+        const help = studioHelp(d, true);
+        return (
+          <li key={i} className={d.severity} data-testid={testid} data-code={d.code}>
+            <b>{d.code}</b> {d.message}
+            {help && <div className="help">{help}</div>}
+          </li>
+        );
+      })}
     </ul>
   );
 }
@@ -106,10 +111,11 @@ export function CountField(props: {
  * but does nothing.
  */
 export function ProblemButton({ diagnostic: d, onSelect }: { diagnostic: DiagnosticView; onSelect?: () => void }) {
+  const help = studioHelp(d);
   return (
     <button className="link problem" disabled={!onSelect} onClick={() => onSelect?.()} title={`line ${d.line}, column ${d.column}`}>
       <b>{d.code}</b> {d.message}
-      {d.help && <span className="help">{d.help}</span>}
+      {help && <span className="help">{help}</span>}
     </button>
   );
 }
