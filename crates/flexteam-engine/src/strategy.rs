@@ -65,6 +65,17 @@ impl Strategy {
         }
     }
 
+    /// What the strategy is, in a line for the people who choose one (the studio's
+    /// simulation form).
+    pub fn about(self) -> &'static str {
+        match self {
+            Strategy::Paper => "the paper's algorithm, faithfully: one image per condition, nothing remembered; the baseline",
+            Strategy::Memory => "remembers what it saw and forgets as the scene ages, one image for many conditions, verifies before every dispatch; the default",
+            Strategy::Oracle => "reads the true state of the cell without looking: a yardstick for the others, in simulation only",
+            Strategy::VerifiedOracle => "the oracle's choices, with the images that verify each dispatch: what verifying costs, in simulation only",
+        }
+    }
+
     /// Whether the strategy needs [`Command::Peek`], which only a simulator answers.
     pub fn needs_truth(self) -> bool {
         matches!(self, Strategy::Oracle | Strategy::VerifiedOracle)

@@ -25,6 +25,8 @@ pub struct Workspace {
     pub templates: Vec<TemplateInfo>,
     /// Strategy names for `SimRequest.strategy`.
     pub strategies: Vec<String>,
+    /// What each strategy is, in a line, by name.
+    pub strategy_about: BTreeMap<String, String>,
     /// False for the monitor-only server of `flexteam simulate --monitor`: no files.
     pub has_files: bool,
 }

@@ -96,6 +96,10 @@ pub async fn workspace(State(state): State<AppState>) -> Result<Json<Workspace>,
         .iter()
         .map(|s| s.name().to_string())
         .collect();
+    let strategy_about = flexteam_sim::Strategy::ALL
+        .iter()
+        .map(|s| (s.name().to_string(), s.about().to_string()))
+        .collect();
     let (name, files, has_files) = match state.workspace().cloned() {
         Some(ws) => {
             let name = ws.name();
@@ -108,6 +112,7 @@ pub async fn workspace(State(state): State<AppState>) -> Result<Json<Workspace>,
         files,
         templates,
         strategies,
+        strategy_about,
         has_files,
     }))
 }

@@ -57,6 +57,15 @@ async fn the_workspace_lists_models_and_scenarios_templates_and_strategies() {
         ws["strategies"],
         json!(["paper", "memory", "oracle", "verified-oracle"])
     );
+    for name in ["paper", "memory", "oracle", "verified-oracle"] {
+        assert!(
+            ws["strategy_about"][name]
+                .as_str()
+                .is_some_and(|a| a.len() > 20),
+            "{name}: {}",
+            ws["strategy_about"]
+        );
+    }
 }
 
 #[tokio::test]

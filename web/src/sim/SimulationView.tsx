@@ -8,6 +8,7 @@ import { viewBoxFor, type Pt } from '../cell/geometry';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
 import { describeEvent, seconds } from './describe';
+import { summary } from '../model/diagnostics';
 import { Gantt } from './Gantt';
 import { buildReplay, frameAt, reachedGoal, type Frame, type Replay } from './replay';
 import { firstSpeed, speedLabel, speedsFor } from './speeds';
@@ -306,9 +307,14 @@ export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
         </label>
         <label>
           strategy
-          <select data-testid="sim-strategy" value={strategy} onChange={(e) => setStrategy(e.target.value)}>
+          <select
+            data-testid="sim-strategy"
+            value={strategy}
+            title={s.workspace?.strategy_about[strategy]}
+            onChange={(e) => setStrategy(e.target.value)}
+          >
             {strategies.map((v) => (
-              <option key={v} value={v}>
+              <option key={v} value={v} title={s.workspace?.strategy_about[v]}>
                 {v}
               </option>
             ))}
@@ -318,11 +324,20 @@ export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
         <button className="primary" type="submit" data-testid="sim-run" disabled={running || !s.doc?.valid}>
           {running ? 'Running…' : '▶ Run simulation'}
         </button>
-        {!s.doc?.valid && <span className="muted">Fix the model's errors to simulate it.</span>}
+        {s.doc && !s.doc.valid && (
+          <span className="muted">
+            The model has {summary(s.doc.diagnostics)}:{' '}
+            <button type="button" className="link" data-testid="sim-fix-errors" onClick={onShowOp}>
+              fix them in the task editor
+            </button>{' '}
+            to simulate it.
+          </span>
+        )}
       </form>
       {s.sim && s.doc && s.simText !== null && s.simText !== s.doc.text && (
         <p className="stale-run" data-testid="sim-stale" role="status">
-          The model has changed since this run: it shows the model as it was. ▶ Run simulation to see the model as it is now.
+          The model has changed since this run: it shows the model as it was.{' '}
+          {s.doc.valid ? '▶ Run simulation to see the model as it is now.' : 'Once its errors are fixed, ▶ Run simulation shows the model as it is now.'}
         </p>
       )}
       {s.sim ? (

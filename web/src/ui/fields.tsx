@@ -96,6 +96,7 @@ export function CountField(props: {
         data-testid={props.testid}
         value={props.value}
         disabled={props.disabled}
+        title={props.max === undefined ? 'a whole number, 0 or more' : `a whole number from 0 to ${props.max}`}
         onChange={(e) => {
           const n = Math.floor(Number(e.target.value));
           props.onChange(Number.isFinite(n) ? Math.min(max, Math.max(0, n)) : 0);

@@ -20,6 +20,10 @@ files: Array<FileEntry>, templates: Array<TemplateInfo>,
  */
 strategies: Array<string>, 
 /**
+ * What each strategy is, in a line, by name.
+ */
+strategy_about: { [key in string]: string }, 
+/**
  * False for the monitor-only server of `flexteam simulate --monitor`: no files.
  */
 has_files: boolean, };
