@@ -3,6 +3,7 @@
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
 import { diagnosticsOf, diagnosticsOfField, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
+import { deletionLeaves } from '../model/uses';
 import { useStudio, type Selection } from '../studio';
 import { CommitInput, ProblemButton, Problems, useIdOptions } from '../ui/fields';
 import { templatesOf } from './Palette';
@@ -21,15 +22,29 @@ function setOp(id: string, params: [string, string][], extra: Partial<Record<'ro
 }
 
 /** Deletes the selected element; the selection goes, since its element does. */
-function DeleteButton({ testid, label, edit }: { testid: string; label: string; edit: Edit }) {
+/**
+ * Deletes at once, or, when `leaves` says what would be left naming the element (the
+ * operations that use a position), asks first: those references break, and the problems
+ * they make are listed far from the button.
+ */
+function DeleteButton({ testid, label, edit, what, leaves }: { testid: string; label: string; edit: Edit; what?: string; leaves?: string | null }) {
   const s = useStudio();
+  const remove = () => {
+    s.select(null);
+    void s.edit([edit]);
+  };
   return (
     <button
       className="danger"
       data-testid={testid}
       onClick={() => {
-        s.select(null);
-        void s.edit([edit]);
+        if (!leaves) return remove();
+        s.ask({
+          title: `${label}?`,
+          body: `${what ? `${what}: ` : ''}${leaves}. Deleted, it leaves them naming something that is not there, each then a problem to mend. Undo (Ctrl+Z) brings it back.`,
+          confirm: label,
+          onConfirm: remove,
+        });
       }}
     >
       {label}
@@ -317,7 +332,13 @@ export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
           ))}
         </p>
       )}
-      <DeleteButton testid="delete-object" label="Delete object" edit={{ kind: 'remove_object', id }} />
+      <DeleteButton
+        testid="delete-object"
+        label="Delete object"
+        edit={{ kind: 'remove_object', id }}
+        what={id}
+        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'object', id)}
+      />
     </div>
   );
 }
@@ -359,7 +380,13 @@ function ObjectTypeForm({ id, model }: { id: string; model: ModelView }) {
         <Problems list={field('size')} />
       </label>
       <Problems list={diagnosticsOf(s.diagnostics, 'object_type', id).filter((d) => !targetOf(d)?.field)} />
-      <DeleteButton testid="delete-object-type" label="Delete type" edit={{ kind: 'remove_object_type', id }} />
+      <DeleteButton
+        testid="delete-object-type"
+        label="Delete type"
+        edit={{ kind: 'remove_object_type', id }}
+        what={id}
+        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'object_type', id)}
+      />
     </div>
   );
 }
@@ -394,7 +421,13 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
       <p className="muted">
         {here.length === 0 ? 'Nothing lies here at the start.' : `At the start: ${here.map((o) => o.id).join(' under ')}.`}
       </p>
-      <DeleteButton testid="delete-position" label="Delete position" edit={{ kind: 'remove_position', id }} />
+      <DeleteButton
+        testid="delete-position"
+        label="Delete position"
+        edit={{ kind: 'remove_position', id }}
+        what={id}
+        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'position', id)}
+      />
     </div>
   );
 }
