@@ -69,10 +69,18 @@ impl Strategy {
     /// simulation form).
     pub fn about(self) -> &'static str {
         match self {
-            Strategy::Paper => "the paper's algorithm, faithfully: one image per condition, nothing remembered; the baseline",
-            Strategy::Memory => "remembers what it saw and forgets as the scene ages, one image for many conditions, verifies before every dispatch; the default",
-            Strategy::Oracle => "reads the true state of the cell without looking: a yardstick for the others, in simulation only",
-            Strategy::VerifiedOracle => "the oracle's choices, with the images that verify each dispatch: what verifying costs, in simulation only",
+            Strategy::Paper => {
+                "the paper's algorithm, faithfully: one image per condition, nothing remembered; the baseline"
+            }
+            Strategy::Memory => {
+                "remembers what it saw and forgets as the scene ages, one image for many conditions, verifies before every dispatch; the default"
+            }
+            Strategy::Oracle => {
+                "reads the true state of the cell without looking: a yardstick for the others, in simulation only"
+            }
+            Strategy::VerifiedOracle => {
+                "the oracle's choices, with the images that verify each dispatch: what verifying costs, in simulation only"
+            }
         }
     }
 

@@ -186,6 +186,8 @@ pub fn failed_dispatches(events: &[flexteam_trace::Event]) -> impl Iterator<Item
 fn faults(ran: &Ran) -> Vec<Fault> {
     let task = &ran.prepared.model.task;
     let mut out = Vec::new();
+    // The positions out of reach that each operation uses: the likely reason for a stall.
+    let mut unreachable: HashMap<String, Vec<String>> = HashMap::new();
     for w in &ran.prepared.model.warnings {
         if w.code != Code::OutOfReach {
             continue;
@@ -208,6 +210,10 @@ fn faults(ran: &Ran) -> Vec<Fault> {
             });
         }
         for op in users {
+            unreachable
+                .entry(op.to_string())
+                .or_default()
+                .push(position.clone());
             out.push(Fault {
                 op: Some(op.to_string()),
                 kind: FaultKind::OutOfReach,
@@ -258,14 +264,40 @@ fn faults(ran: &Ran) -> Vec<Fault> {
     if report.stalled {
         let after = ran.prepared.scenario.stall_after_s;
         let before = out.len();
+        let t = report.makespan_s;
+        let people = ran
+            .prepared
+            .scenario
+            .humans
+            .iter()
+            .filter(|h| h.join_s <= t && h.leave_s.is_none_or(|l| l > t))
+            .count();
         for op in &task.operations {
             if next_after(task, op, &done) {
+                // Said outright: "nobody did it" alone left a domain expert guessing that
+                // the robot could not reach it and that nobody else was there.
+                let why = match unreachable.get(&op.id) {
+                    Some(places) => format!(
+                        ": {} out of the robot's reach{}",
+                        places
+                            .iter()
+                            .map(|p| format!("`{p}` is"))
+                            .collect::<Vec<_>>()
+                            .join(" and "),
+                        if people == 0 {
+                            ", and no person was in the cell to do it"
+                        } else {
+                            ""
+                        }
+                    ),
+                    None => String::new(),
+                };
                 out.push(Fault {
                     op: Some(op.id.clone()),
                     kind: FaultKind::Stall,
-                    t_s: report.makespan_s,
+                    t_s: t,
                     message: format!(
-                        "the run stalled: no operation completed for {after} s, and `{}` was ready but nobody did it",
+                        "the run stalled: no operation completed for {after} s, and `{}` was ready but nobody did it{why}",
                         op.id
                     ),
                 });

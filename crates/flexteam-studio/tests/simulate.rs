@@ -186,6 +186,34 @@ async fn faults_are_attached_to_their_operations() {
     );
 }
 
+/// Regression: a stall on an operation the robot cannot reach, alone in the cell, said only
+/// that it "was ready but nobody did it".
+#[tokio::test]
+async fn a_stall_on_an_operation_out_of_reach_says_so() {
+    let f = Fixture::new();
+    let text = example("palletizing.xml").replace("reach=\"0.85\"", "reach=\"0.45\"");
+    let stalling = "stall_after_s = 5\nmax_time_s = 60\n[[robot]]\nid = \"robot-1\"\n";
+    let (status, run) = f
+        .post("/api/simulate", json!({"text": text, "scenario": stalling}))
+        .await;
+    assert_eq!(status, StatusCode::OK, "{run}");
+    assert_eq!(run["report"]["stalled"], true, "{}", run["report"]);
+    let stall: Vec<&str> = run["faults"]
+        .as_array()
+        .expect("faults")
+        .iter()
+        .filter(|x| x["kind"] == "stall")
+        .filter_map(|x| x["message"].as_str())
+        .collect();
+    assert!(
+        stall
+            .iter()
+            .any(|m| m
+                .contains("is out of the robot's reach, and no person was in the cell to do it")),
+        "{stall:?}"
+    );
+}
+
 /// Regression: a run that stalled with every operation done showed no fault at all, only
 /// "stalled" and a replay ending with every object at its goal (`paper`, a person doing a
 /// bottle and its lid while the robot looked elsewhere).
