@@ -120,10 +120,11 @@ export function App() {
             </button>
             <button
               data-testid="save"
-              className="primary"
+              // Prominent only when there is something to save.
+              className={s.dirty ? 'primary' : undefined}
               disabled={!s.doc || !s.path}
               onClick={() => void s.save()}
-              title="Save (Ctrl+S)"
+              title={s.dirty ? 'Save (Ctrl+S)' : 'Save (Ctrl+S): nothing changed since the last save'}
             >
               Save
             </button>
