@@ -159,6 +159,8 @@ export function reconcileNodes(
       data: { label: role, role },
       deletable: false,
       draggable: false,
+      // Nothing to do with them from the keyboard: Tab stopped on both on its way.
+      focusable: false,
     } as TerminalNode;
   };
   return [terminal(START_ID, 'start', ends.start), ...ops, terminal(GOAL_ID, 'goal', ends.goal)];
