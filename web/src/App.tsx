@@ -172,6 +172,16 @@ export function App() {
             s.ask(null);
             c?.onConfirm();
           }}
+          alternative={
+            s.confirm.alternative && {
+              label: s.confirm.alternative.label,
+              onChoose: () => {
+                const c = s.confirm;
+                s.ask(null);
+                c?.alternative?.onChoose();
+              },
+            }
+          }
         >
           {s.confirm.body}
         </Dialog>

@@ -26,6 +26,8 @@ export interface Confirm {
   body: string;
   confirm: string;
   onConfirm: () => void;
+  /** A third choice beside Cancel and the confirmation (Save, then go on). */
+  alternative?: { label: string; onChoose: () => void };
 }
 
 export interface Studio {
@@ -41,7 +43,8 @@ export interface Studio {
   edit: (edits: Edit[]) => Promise<boolean>;
   undo: () => void;
   redo: () => void;
-  save: () => Promise<void>;
+  /** Whether the file was written (not when it has errors: that is asked first). */
+  save: () => Promise<boolean>;
   open: (path: string) => Promise<void>;
   create: (path: string, from: 'empty' | 'palletizing') => Promise<void>;
   selection: Selection | null;
@@ -218,9 +221,9 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     // After the edits already asked for: a value typed and then saved at once is saved.
     await queue.current;
     const h = latest.current;
-    if (!h || !path) return;
+    if (!h || !path) return false;
     const text = h.present.text;
-    const write = async (allowInvalid: boolean) => {
+    const write = async (allowInvalid: boolean): Promise<boolean> => {
       try {
         const saved = await api.save(path, text, allowInvalid);
         setSavedText(text);
@@ -242,12 +245,14 @@ export function StudioProvider({ children }: { children: ReactNode }) {
             : { kind: 'info', text: `Saved ${saved.path}${kept}.` },
         );
         void refreshWorkspace();
+        return true;
       } catch (e) {
         if (e instanceof ApiError && e.code === 'invalid_model' && !allowInvalid) {
           askInvalid();
-          return;
+          return false;
         }
         setNotice({ kind: 'error', text: `${path} was not saved: ${message(e)}` });
+        return false;
       }
     };
     const errors = h.present.diagnostics.filter((d) => d.severity === 'error');
@@ -265,8 +270,9 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     };
     // Asked before the request when the model is known to have errors: a refused request
     // would first log a 422 in the browser's console. The server still refuses on its own.
-    if (errors.length > 0) askInvalid();
-    else await write(false);
+    if (errors.length === 0) return write(false);
+    askInvalid();
+    return false;
   }, [path, refreshWorkspace]);
 
   useEffect(() => {

@@ -128,5 +128,19 @@ export default async function keyboardAndViews(ctx) {
   assert(/Save a model with errors\?/.test(await page.textContent(byTestId('dialog'))), 'the save asks first');
   await page.click(byTestId('dialog-cancel'));
   assert(readFileSync(path.join(ws, 'stamping.xml'), 'utf8') === kept, 'a cancelled save writes nothing');
+
+  // Opening another file with changes not saved offers to save them first, when the model
+  // can be saved without a second question.
+  await page.click(byTestId('undo'));
+  await waitValid(page, true);
+  await page.click('.react-flow__pane');
+  await page.fill(byTestId('task-name'), 'stamping-kept');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector(byTestId('unsaved-marker'));
+  await page.click(byTestId('tab-files'));
+  await page.click(`${byTestId('file-item')}[data-path="palletizing.xml"] ${byTestId('file-open')}`);
+  await page.click(byTestId('dialog-alternative'));
+  await page.waitForSelector(`${byTestId('op-node')}[data-op="lid-1"]`);
+  assert(readFileSync(path.join(ws, 'stamping.xml'), 'utf8').includes('name="stamping-kept"'), 'Save, then go on saved the changes first');
   assertNoPageErrors(errors);
 }

@@ -21,6 +21,15 @@ export function FilesView({ onOpened }: { onOpened: () => void }) {
       body: `${s.path ?? 'The open model'} has changes that are not saved.`,
       confirm: 'Discard them',
       onConfirm: action,
+      // Offered when saving needs no second question (a model with errors asks one).
+      alternative: s.doc?.valid
+        ? {
+            label: 'Save, then go on',
+            onChoose: () => {
+              void s.save().then((saved) => saved && action());
+            },
+          }
+        : undefined,
     });
   };
 

@@ -7,6 +7,7 @@ export function Dialog(props: {
   confirmLabel: string;
   onConfirm: () => void;
   onCancel: () => void;
+  alternative?: { label: string; onChoose: () => void };
 }) {
   // Cancel has the focus: the dialogs confirm what cannot be taken back (a file saved with
   // errors, changes discarded), so Enter pressed by habit must not do it.
@@ -35,6 +36,11 @@ export function Dialog(props: {
           <button ref={cancel} data-testid="dialog-cancel" onClick={props.onCancel}>
             Cancel
           </button>
+          {props.alternative && (
+            <button data-testid="dialog-alternative" onClick={props.alternative.onChoose}>
+              {props.alternative.label}
+            </button>
+          )}
           <button className="primary" data-testid="dialog-confirm" onClick={props.onConfirm}>
             {props.confirmLabel}
           </button>
