@@ -1,7 +1,7 @@
 //! The inspector: a form for the selected operation, edge, object, object type or position,
 //! the task's name and description, and the list of every diagnostic.
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
-import { diagnosticsOf, diagnosticsOfField, summary, targetOf } from '../model/diagnostics';
+import { diagnosticsOf, diagnosticsOfField, reachWarnings, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
 import { deletionLeaves } from '../model/uses';
 import { useStudio, type Selection } from '../studio';
@@ -88,7 +88,7 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
   const value = (name: string) => op.params.find(([n]) => n === name)?.[1] ?? '';
   const field = (f: string) => diagnosticsOfField(s.diagnostics, 'operation', op.id, f);
   const own = diagnosticsOf(s.diagnostics, 'operation', op.id);
-  const general = own.filter((d) => !targetOf(d)?.field);
+  const general = [...own.filter((d) => !targetOf(d)?.field), ...reachWarnings(s.diagnostics, op)];
   const conditions = s.doc?.conditions[op.id];
   const faults = s.faultsByOp.get(op.id) ?? [];
   const preds = model.edges.filter((e) => e.to === op.id);

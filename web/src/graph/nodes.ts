@@ -2,7 +2,7 @@
 //! node and edge object whose content did not change, so React redraws only what changed.
 import type { Edge, Node } from '@xyflow/react';
 import type { DiagnosticView, Fault, ModelView, OpConditions, OperationView, Severity } from '../api/types';
-import { diagnosticsOf, worst, type DiagnosticIndex } from '../model/diagnostics';
+import { diagnosticsOf, reachWarnings, worst, type DiagnosticIndex } from '../model/diagnostics';
 import { edgeTargetId } from '../model/ids';
 import { cycleOf } from './cycles';
 import { GOAL_ID, START_ID, terminalPositions, type XY } from './layout';
@@ -132,7 +132,7 @@ export function reconcileNodes(
     // A duplicate id (E101) would make two nodes with one key; the first one is drawn.
     if (seen.has(op.id)) continue;
     seen.add(op.id);
-    let own = diagnosticsOf(index, 'operation', op.id);
+    let own = [...diagnosticsOf(index, 'operation', op.id), ...reachWarnings(index, op)];
     if (cyc.problem && cyc.on.has(op.id) && !own.some((d) => d.code === CYCLE)) {
       own = [...own, { ...cyc.problem, message: `on a cycle of the precedence graph: ${cyc.problem.message}` }];
     }

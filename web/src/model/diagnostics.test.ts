@@ -7,6 +7,7 @@ import {
   indexDiagnostics,
   summary,
   targetFromPath,
+  reachWarnings,
   studioHelp,
   targetOf,
   worst,
@@ -124,5 +125,15 @@ describe('studioHelp', () => {
   it("keeps the checker's help otherwise", () => {
     expect(studioHelp(diag({ help: 'pick it at `plate-in-1`' }))).toBe('pick it at `plate-in-1`');
     expect(studioHelp({ ...missing, target: null, path: '' })).toBe('add object="..." to the operation');
+  });
+});
+
+describe('reachWarnings', () => {
+  it("says a position's out-of-reach warning of the operations that use it", () => {
+    const far = diag({ code: 'W301', severity: 'warning', message: 'position `far` is out of reach', target: { kind: 'position', id: 'far', field: null } });
+    const index = indexDiagnostics([far, diag({ target: { kind: 'position', id: 'far', field: null } })]);
+    const op = { params: [['object', 'box'], ['from', 'far'], ['to', 'far']] as [string, string][] };
+    expect(reachWarnings(index, op).map((d) => [d.code, d.message])).toEqual([['W301', 'uses `far`: position `far` is out of reach']]);
+    expect(reachWarnings(index, { params: [['from', 'near']] })).toEqual([]);
   });
 });

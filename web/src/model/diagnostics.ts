@@ -132,3 +132,21 @@ export function studioHelp(d: DiagnosticView, atField = false): string | null {
   if (d.code === 'E107' && field) return atField ? `choose the ${field} above` : `choose its ${field} in the operation's form`;
   return d.help;
 }
+
+/**
+ * The out-of-reach warnings (W301) of the positions an operation uses, said of the
+ * operation: the checker puts them on the position only, and the operation that the robot
+ * cannot do then looked fine in the task editor.
+ */
+export function reachWarnings(index: DiagnosticIndex, op: { params: readonly (readonly [string, string])[] }): DiagnosticView[] {
+  const out: DiagnosticView[] = [];
+  const seen = new Set<string>();
+  for (const [, v] of op.params) {
+    if (seen.has(v)) continue;
+    seen.add(v);
+    for (const d of diagnosticsOf(index, 'position', v)) {
+      if (d.code === 'W301') out.push({ ...d, message: `uses \`${v}\`: ${d.message}` });
+    }
+  }
+  return out;
+}
