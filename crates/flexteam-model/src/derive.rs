@@ -373,12 +373,12 @@ fn sequence(moves: &[Move], edges: &BTreeSet<(usize, usize)>) -> Result<Vec<usiz
             .filter(|m| m.from == m.to)
             .max_by_key(|m| (m.height, std::cmp::Reverse(m.rank)))
         {
+            // What to do first, in the user's words: the list of objects that "wait for
+            // each other" read as jargon, and hid the one to act on.
             return Err(refuse(format!(
-                "the goal cannot be reached by moving each object once: {} wait for each other, because `{}` ends at `{}`, where it already lies, but at another height, so it would have to be lifted off and put back; give `{}` another place in the goal, or leave what lies under it where it is",
-                stuck.join(", "),
-                m.object,
-                m.to,
-                m.object
+                "`{o}` ends at `{p}`, where it already lies, but at another height: it would have to be lifted off and put back, and the proposal moves each object once; give `{o}` another place in the goal, or leave what lies under it where it is",
+                o = m.object,
+                p = m.to,
             )));
         }
         return Err(refuse(format!(

@@ -273,7 +273,7 @@ fn impossible_goals_are_refused() {
         // Turning the stack at p upside down needs a free place in between as well.
         (
             goal(&[("p", &["y", "x"])]),
-            "`x`, `y` wait for each other, because `y` ends at `p`, where it already lies, but at another height",
+            "`y` ends at `p`, where it already lies, but at another height: it would have to be lifted off and put back",
         ),
     ];
     for (g, expected) in cases {
@@ -341,7 +341,7 @@ fn drops_tell_where_an_object_may_go_by_the_proposals_own_rules() {
     let plate = drops(&assembly, &tower, "plate-1", &reg).expect("drops");
     let (_, why) = &plate[plate.len() - 1];
     let why = why.as_deref().unwrap_or_default();
-    assert!(why.contains("because `cap-1` ends at"), "{why}");
+    assert!(why.starts_with("`cap-1` ends at"), "{why}");
     assert!(
         drops(&task, &done, "no-such", &reg)
             .is_err_and(|e| e.to_string().contains("there is no object `no-such`"))
@@ -433,7 +433,12 @@ proptest! {
                 prop_assert_eq!(added, task.objects.len() - staying);
             }
             Err(Error::Edit { message }) => {
-                prop_assert!(message.contains("wait for each other"), "{}", message);
+                // Either refusal of a goal that needs an object moved twice.
+                prop_assert!(
+                    message.contains("wait for each other") || message.contains("the proposal moves each object once"),
+                    "{}",
+                    message
+                );
             }
             Err(e) => prop_assert!(false, "{}", e),
         }
