@@ -403,7 +403,8 @@ export function WorkcellView() {
                 {moves.map((m) => (
                   <li key={m.object} data-testid="goal-move" data-object={m.object}>
                     <b>{m.object}</b>: {m.from.position} → {m.to.position}
-                    {m.to.level > 0 ? ` (level ${m.to.level})` : ''}
+                    {/* What it goes onto, in words: "(level 1)" read as a code. */}
+                    {m.to.level > 0 && goal ? ` (on ${goal.get(m.to.position)?.[m.to.level - 1] ?? 'another object'})` : ''}
                   </li>
                 ))}
               </ul>
