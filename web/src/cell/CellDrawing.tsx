@@ -392,8 +392,42 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           />
         ))}
       </g>
-      {/* Above the objects and rims: a tower stepped up and to the right covered the name of
-          the position beyond it. */}
+      {props.agents?.map((a) => {
+        const p = toSvg(a.at);
+        if (a.kind === 'robot') {
+          const b = a.base ? toSvg(a.base) : null;
+          return (
+            <g key={a.id} className={`gripper${a.active ? ' active' : ''}`} data-testid="agent-robot" data-agent={a.id}>
+              {b && <line x1={b.x} y1={b.y} x2={p.x} y2={p.y} className="arm" />}
+              <circle cx={p.x} cy={p.y} r={22} />
+              <line x1={p.x - 30} y1={p.y} x2={p.x + 30} y2={p.y} />
+              <line x1={p.x} y1={p.y - 30} x2={p.x} y2={p.y + 30} />
+            </g>
+          );
+        }
+        const spot = layout?.hands.get(a.id) ?? { x: p.x + 56, y: p.y + 5, anchor: 'start' as const };
+        return (
+          <g
+            key={a.id}
+            className={`hand${a.active ? ' active' : ''}${a.onBreak ? ' break' : ''}`}
+            data-testid="agent-hand"
+            data-agent={a.id}
+          >
+            <circle cx={p.x} cy={p.y} r={50} />
+            <text x={spot.x} y={spot.y} textAnchor={spot.anchor}>
+              {a.label}
+            </text>
+          </g>
+        );
+      })}
+      <g className="held">
+        {held.map((p) => (
+          <PieceView key={`h-${p.id}`} p={p} />
+        ))}
+      </g>
+      {/* The labels above the objects and rims, and above the gripper and the hands too: a
+          tower stepped up and to the right covered the name of the position beyond it, the
+          gripper's cross-hair the camera's label, and a hand a position's name. */}
       <g className="names">
         {labels &&
           props.positions.map((p) => {
@@ -432,39 +466,6 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           </g>
         );
       })}
-      {props.agents?.map((a) => {
-        const p = toSvg(a.at);
-        if (a.kind === 'robot') {
-          const b = a.base ? toSvg(a.base) : null;
-          return (
-            <g key={a.id} className={`gripper${a.active ? ' active' : ''}`} data-testid="agent-robot" data-agent={a.id}>
-              {b && <line x1={b.x} y1={b.y} x2={p.x} y2={p.y} className="arm" />}
-              <circle cx={p.x} cy={p.y} r={22} />
-              <line x1={p.x - 30} y1={p.y} x2={p.x + 30} y2={p.y} />
-              <line x1={p.x} y1={p.y - 30} x2={p.x} y2={p.y + 30} />
-            </g>
-          );
-        }
-        const spot = layout?.hands.get(a.id) ?? { x: p.x + 56, y: p.y + 5, anchor: 'start' as const };
-        return (
-          <g
-            key={a.id}
-            className={`hand${a.active ? ' active' : ''}${a.onBreak ? ' break' : ''}`}
-            data-testid="agent-hand"
-            data-agent={a.id}
-          >
-            <circle cx={p.x} cy={p.y} r={50} />
-            <text x={spot.x} y={spot.y} textAnchor={spot.anchor}>
-              {a.label}
-            </text>
-          </g>
-        );
-      })}
-      <g className="held">
-        {held.map((p) => (
-          <PieceView key={`h-${p.id}`} p={p} />
-        ))}
-      </g>
       {props.children}
     </svg>
   );

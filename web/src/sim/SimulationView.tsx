@@ -310,11 +310,11 @@ export function SimulationView({ onShowOp }: { onShowOp: () => void }) {
           <select
             data-testid="sim-strategy"
             value={strategy}
-            title={s.workspace?.strategy_about[strategy]}
+            title={s.workspace?.strategy_about?.[strategy]}
             onChange={(e) => setStrategy(e.target.value)}
           >
             {strategies.map((v) => (
-              <option key={v} value={v} title={s.workspace?.strategy_about[v]}>
+              <option key={v} value={v} title={s.workspace?.strategy_about?.[v]}>
                 {v}
               </option>
             ))}
