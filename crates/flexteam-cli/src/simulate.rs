@@ -93,6 +93,10 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             std::io::stderr().is_terminal(),
         ));
     }
+    // So does a colour the camera cannot tell from another: the run then stalls in silence.
+    for w in flexteam_sim::colour_warnings(&model.task) {
+        stderr(&format!("warning: {name}: {w}\n"));
+    }
     let scenario = match &args.scenario {
         Some(path) => {
             let text = crate::files::read_scenario(path)?;

@@ -319,3 +319,21 @@ fn conditions_in_place_keeps_a_byte_order_mark() {
     let twin = std::fs::read(root().join("examples/palletizing.conditions.xml")).expect("twin");
     assert_eq!(&out[3..], &twin[..]);
 }
+
+/// Regression: lids as red as the bottles ran into a stall after 120 s without a word.
+#[test]
+fn colours_the_camera_cannot_tell_apart_are_warned_of_before_the_run() {
+    let dir = tmp();
+    let task = dir.path().join("red-lids.xml");
+    let xml = std::fs::read_to_string(root().join("examples/palletizing.xml")).expect("example");
+    std::fs::write(&task, xml.replace("color=\"#f0f0f0\"", "color=\"#c83232\"")).expect("write");
+    let (_, _, err) = flexteam(&["simulate", &s(&task), "--seed", "1"]);
+    assert!(
+        err.contains("warning: ")
+            && err.contains("the camera may take object type `lid` for object type `bottle`"),
+        "{err}"
+    );
+    let (code, _, err) = flexteam(&["simulate", "examples/palletizing.xml"]);
+    assert_eq!(code, 0);
+    assert!(!err.contains("camera may take"), "{err}");
+}

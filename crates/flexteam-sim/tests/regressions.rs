@@ -137,3 +137,23 @@ fn an_instant_camera_still_lets_time_pass() {
     let report = run_toml("[[robot]]\nid = \"robot-1\"\ncapture_s = 0.0\n[[human]]\nid = \"a\"\n");
     assert!(report.completed, "{report:?}");
 }
+
+/// Regression: lids as red as the bottles (or as grey as the table) passed `check`, and the
+/// run then stalled after 120 s with nothing to say why.
+#[test]
+fn colours_the_camera_cannot_tell_apart_are_named_before_a_run() {
+    let src = common::example("palletizing.xml");
+    let warnings = |xml: &str| flexteam_sim::colour_warnings(&common::model_of(xml).task);
+    assert_eq!(warnings(&src), Vec::<String>::new());
+    let red = warnings(&src.replace("color=\"#f0f0f0\"", "color=\"#c83232\""));
+    assert_eq!(red.len(), 1, "{red:?}");
+    assert!(
+        red[0].starts_with("the camera may take object type `lid` for object type `bottle`"),
+        "{red:?}"
+    );
+    let grey = warnings(&src.replace("color=\"#f0f0f0\"", "color=\"#787a7d\""));
+    assert!(
+        grey.iter().any(|w| w.contains("`lid` for the grey table")),
+        "{grey:?}"
+    );
+}

@@ -593,6 +593,9 @@ pub enum FaultKind {
     OutOfReach,
     /// A dispatch whose preconditions were false in the true world (the trace checker's finding).
     InvalidDispatch,
+    /// An object type's colour the camera may take for another's, the table's, skin or a
+    /// stamp (`flexteam_sim::colour_warnings`): a likely reason for a stall.
+    ColourConfusion,
 }
 
 /// The RUN object (`flexteam_sim::RunReport`), field for field.

@@ -186,6 +186,14 @@ pub fn failed_dispatches(events: &[flexteam_trace::Event]) -> impl Iterator<Item
 fn faults(ran: &Ran) -> Vec<Fault> {
     let task = &ran.prepared.model.task;
     let mut out = Vec::new();
+    for message in flexteam_sim::colour_warnings(task) {
+        out.push(Fault {
+            op: None,
+            kind: FaultKind::ColourConfusion,
+            t_s: 0.0,
+            message,
+        });
+    }
     // The positions out of reach that each operation uses: the likely reason for a stall.
     let mut unreachable: HashMap<String, Vec<String>> = HashMap::new();
     for w in &ran.prepared.model.warnings {

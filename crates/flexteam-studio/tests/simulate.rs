@@ -214,6 +214,45 @@ async fn a_stall_on_an_operation_out_of_reach_says_so() {
     );
 }
 
+/// Regression: lids as red as the bottles stalled the run with no fault that said why.
+#[tokio::test]
+async fn colours_the_camera_may_confuse_are_a_fault() {
+    let f = Fixture::new();
+    let text = example("palletizing.xml").replace("color=\"#f0f0f0\"", "color=\"#c83232\"");
+    let stalling = "stall_after_s = 5\nmax_time_s = 60\n[[robot]]\nid = \"robot-1\"\n";
+    let (status, run) = f
+        .post("/api/simulate", json!({"text": text, "scenario": stalling}))
+        .await;
+    assert_eq!(status, StatusCode::OK, "{run}");
+    let colour: Vec<&serde_json::Value> = run["faults"]
+        .as_array()
+        .expect("faults")
+        .iter()
+        .filter(|x| x["kind"] == "colour_confusion")
+        .collect();
+    assert!(
+        colour.len() == 1
+            && colour[0]["message"]
+                .as_str()
+                .is_some_and(|m| m.contains("`lid` for object type `bottle`")),
+        "{colour:?}"
+    );
+    let (_, fine) = f
+        .post(
+            "/api/simulate",
+            json!({"text": example("palletizing.xml"), "scenario": stalling}),
+        )
+        .await;
+    assert!(
+        fine["faults"]
+            .as_array()
+            .expect("faults")
+            .iter()
+            .all(|x| x["kind"] != "colour_confusion"),
+        "{fine}"
+    );
+}
+
 /// Regression: a run that stalled with every operation done showed no fault at all, only
 /// "stalled" and a replay ending with every object at its goal (`paper`, a person doing a
 /// bottle and its lid while the robot looked elsewhere).
