@@ -51,6 +51,7 @@ enum Command {
     },
     /// Supplement every operation with its generated <pre>/<post> conditions.
     Conditions {
+        /// The task model (.xml); it is only read, unless --in-place.
         file: PathBuf,
         /// Write the result here instead of standard output.
         #[arg(short, long, conflicts_with = "in_place")]
@@ -72,6 +73,7 @@ enum Command {
         /// dot (Graphviz), graphml (yEd, networkx) or mermaid (Markdown).
         #[arg(long = "to", value_enum)]
         to: export::Format,
+        /// The task model (.xml) whose precedence graph to write.
         file: PathBuf,
         /// Write here instead of standard output.
         #[arg(short, long)]

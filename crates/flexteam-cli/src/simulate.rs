@@ -23,7 +23,7 @@ pub struct SimulateArgs {
     /// Without --scenario: this many robots (robot-1, ...; at most 1000).
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=flexteam_sim::MAX_TEAM_ROBOTS as u64))]
     robots: usize,
-    /// How the robot coordinates: `memory` (remembers and forgets, verified dispatches), `paper` (the paper's algorithm) or `oracle` (reads the true state: a lower bound).
+    /// How the robot coordinates: `memory` (remembers and forgets, verified dispatches), `paper` (the paper's algorithm), `oracle` (reads the true state: a yardstick) or `verified-oracle` (the oracle, taking the images that verify each dispatch: what verifying costs).
     #[arg(long, value_enum, default_value_t = StrategyArg::Memory)]
     strategy: StrategyArg,
     /// Seed of the first run (default: the scenario's `seed`, else 1).
