@@ -214,7 +214,13 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
         });
         stdout(&format!("{}\n", serde_json::to_string_pretty(&doc)?))?;
     } else {
-        stdout(&human_summary(&results, &args))?;
+        let ops: Vec<&str> = model
+            .task
+            .operations
+            .iter()
+            .map(|o| o.id.as_str())
+            .collect();
+        stdout(&human_summary(&results, &args, &ops))?;
     }
     Ok(0)
 }
@@ -340,7 +346,8 @@ fn run_all(
         .collect()
 }
 
-fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
+/// `ops`: the task's operation ids, for what a run that did not complete left undone.
+fn human_summary(results: &[RunResult], args: &SimulateArgs, ops: &[&str]) -> String {
     let mut s = String::new();
     let Some(first) = results.first() else {
         return s;
@@ -365,7 +372,19 @@ fn human_summary(results: &[RunResult], args: &SimulateArgs) -> String {
         } else {
             format!("not completed within {:.1} s", r.makespan_s)
         };
-        s.push_str(&format!("seed {}: {outcome}\n\n", r.seed));
+        s.push_str(&format!("seed {}: {outcome}\n", r.seed));
+        if !r.completed {
+            // What was left, by name: "stalled" alone sent the user looking for it.
+            let undone: Vec<&str> = ops
+                .iter()
+                .copied()
+                .filter(|op| !first.done.iter().any(|d| d.op == *op))
+                .collect();
+            if !undone.is_empty() {
+                s.push_str(&format!("not done: {}\n", undone.join(", ")));
+            }
+        }
+        s.push('\n');
         s.push_str("who did what:\n");
         for (agent, n) in &r.done_by.0 {
             let ops: Vec<&str> = first

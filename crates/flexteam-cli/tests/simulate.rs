@@ -337,3 +337,20 @@ fn colours_the_camera_cannot_tell_apart_are_warned_of_before_the_run() {
     assert_eq!(code, 0);
     assert!(!err.contains("camera may take"), "{err}");
 }
+
+/// Regression: a stalled run's summary said "STALLED" and nothing of what was left.
+#[test]
+fn a_run_that_did_not_complete_names_what_was_left_undone() {
+    let dir = tmp();
+    let task = dir.path().join("short-reach.xml");
+    let xml = std::fs::read_to_string(root().join("examples/palletizing.xml")).expect("example");
+    std::fs::write(&task, xml.replace("reach=\"0.85\"", "reach=\"0.6\"")).expect("write");
+    let (_, out, _) = flexteam(&["simulate", &s(&task), "--seed", "1"]);
+    assert!(out.contains("STALLED"), "{out}");
+    assert!(
+        out.contains("\nnot done: bottle-3, bottle-4, lid-3, lid-4\n"),
+        "{out}"
+    );
+    let (_, out, _) = flexteam(&["simulate", "examples/palletizing.xml"]);
+    assert!(!out.contains("not done"), "{out}");
+}
