@@ -38,6 +38,34 @@ pub fn run(args: ReplayArgs, registry: &Registry) -> Result<u8> {
     };
     let report = flexteam_trace::check_with(&model.task, &model.conditions, &trace, &options);
     let s = &report.stats;
+    // Two mix-ups give a flood of findings that all say the same: one line says it instead.
+    // (No event read also means no `end`: that finding follows from the rest.)
+    if s.events == 0
+        && report
+            .violations
+            .iter()
+            .any(|v| v.kind == flexteam_trace::Kind::Parse)
+        && report.violations.iter().all(|v| {
+            matches!(
+                v.kind,
+                flexteam_trace::Kind::Parse | flexteam_trace::Kind::End
+            )
+        })
+    {
+        anyhow::bail!(
+            "{}: not a trace: no line of it is a JSON event; give the task model first and the trace (JSON Lines, from `flexteam simulate --trace` or `flexteam run --trace`) second",
+            args.trace.display()
+        );
+    }
+    if let Some(v) = report.violations.iter().find(|v| {
+        v.kind == flexteam_trace::Kind::Start && v.message.starts_with("the trace is of task")
+    }) {
+        anyhow::bail!(
+            "{}: {}: give the model the trace was recorded with",
+            args.trace.display(),
+            v.message
+        );
+    }
     let mut text = format!(
         "{}: {} events, {} dispatches ({} invalid), {} failed, {} images\n",
         args.trace.display(),

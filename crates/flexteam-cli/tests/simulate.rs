@@ -354,3 +354,34 @@ fn a_run_that_did_not_complete_names_what_was_left_undone() {
     let (_, out, _) = flexteam(&["simulate", "examples/palletizing.xml"]);
     assert!(!out.contains("not done"), "{out}");
 }
+
+/// Regression: the wrong model, or the model given as the trace, gave dozens of findings
+/// that all said the same, with exit status 1.
+#[test]
+fn a_replay_of_the_wrong_files_says_so_in_one_line() {
+    let dir = tmp();
+    let trace = dir.path().join("run.jsonl");
+    let (code, _, _) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--trace",
+        &s(&trace),
+    ]);
+    assert_eq!(code, 0);
+    let (code, out, err) = flexteam(&["replay", "examples/stamping.xml", &s(&trace)]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("the trace is of task `palletizing`, the model is `stamping`: give the model the trace was recorded with"), "{err}");
+    assert!(!out.contains("unknown-ref"), "{out}");
+    let (code, _, err) = flexteam(&[
+        "replay",
+        "examples/palletizing.xml",
+        "examples/palletizing.xml",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("not a trace: no line of it is a JSON event"),
+        "{err}"
+    );
+    let (code, out, _) = flexteam(&["replay", "examples/palletizing.xml", &s(&trace)]);
+    assert_eq!(code, 0, "{out}");
+}
