@@ -52,6 +52,22 @@ function DeleteButton({ testid, label, edit, what, leaves }: { testid: string; l
   );
 }
 
+const DELETES = {
+  position: { testid: 'delete-position', label: 'Delete position' },
+  object: { testid: 'delete-object', label: 'Delete object' },
+  object_type: { testid: 'delete-object-type', label: 'Delete type' },
+} as const;
+
+/** Deletes a position, an object or an object type, asking first while the model names it. */
+function DeleteElement({ what, id, model }: { what: keyof typeof DELETES; id: string; model: ModelView }) {
+  const s = useStudio();
+  const edit: Edit =
+    what === 'position' ? { kind: 'remove_position', id } : what === 'object' ? { kind: 'remove_object', id } : { kind: 'remove_object_type', id };
+  return (
+    <DeleteButton {...DELETES[what]} edit={edit} what={id} leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), what, id)} />
+  );
+}
+
 /**
  * The element's id. Changing it renames the element and every reference the model makes
  * to it (edges, parameters, conditions), so a domain expert can fix a name at any time.
@@ -332,13 +348,7 @@ export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
           ))}
         </p>
       )}
-      <DeleteButton
-        testid="delete-object"
-        label="Delete object"
-        edit={{ kind: 'remove_object', id }}
-        what={id}
-        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'object', id)}
-      />
+      <DeleteElement what="object" id={id} model={model} />
     </div>
   );
 }
@@ -380,13 +390,7 @@ function ObjectTypeForm({ id, model }: { id: string; model: ModelView }) {
         <Problems list={field('size')} />
       </label>
       <Problems list={diagnosticsOf(s.diagnostics, 'object_type', id).filter((d) => !targetOf(d)?.field)} />
-      <DeleteButton
-        testid="delete-object-type"
-        label="Delete type"
-        edit={{ kind: 'remove_object_type', id }}
-        what={id}
-        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'object_type', id)}
-      />
+      <DeleteElement what="object_type" id={id} model={model} />
     </div>
   );
 }
@@ -421,13 +425,7 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
       <p className="muted">
         {here.length === 0 ? 'Nothing lies here at the start.' : `At the start: ${here.map((o) => o.id).join(' under ')}.`}
       </p>
-      <DeleteButton
-        testid="delete-position"
-        label="Delete position"
-        edit={{ kind: 'remove_position', id }}
-        what={id}
-        leaves={deletionLeaves(model, templatesOf(s.workspace?.templates), 'position', id)}
-      />
+      <DeleteElement what="position" id={id} model={model} />
     </div>
   );
 }
