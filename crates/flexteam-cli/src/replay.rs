@@ -57,13 +57,11 @@ pub fn run(args: ReplayArgs, registry: &Registry) -> Result<u8> {
             args.trace.display()
         );
     }
-    if let Some(v) = report.violations.iter().find(|v| {
-        v.kind == flexteam_trace::Kind::Start && v.message.starts_with("the trace is of task")
-    }) {
+    if let Some(task) = s.task.as_ref().filter(|t| **t != model.task.name) {
         anyhow::bail!(
-            "{}: {}: give the model the trace was recorded with",
+            "{}: the trace is of task `{task}`, the model is `{}`: give the model the trace was recorded with",
             args.trace.display(),
-            v.message
+            model.task.name
         );
     }
     let mut text = format!(

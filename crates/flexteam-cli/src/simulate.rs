@@ -93,10 +93,6 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             std::io::stderr().is_terminal(),
         ));
     }
-    // So does a colour the camera cannot tell from another: the run then stalls in silence.
-    for w in flexteam_sim::colour_warnings(&model.task) {
-        stderr(&format!("warning: {name}: {w}\n"));
-    }
     let scenario = match &args.scenario {
         Some(path) => {
             let text = crate::files::read_scenario(path)?;
@@ -148,6 +144,11 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
         prepare_image_dir(dir, args.force)?;
     }
     let cell = Cell::new(&model, registry).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    // Like a model warning, a colour the camera cannot tell from another explains what the
+    // run then shows: a stall, in silence.
+    for w in cell.colour_warnings() {
+        stderr(&format!("warning: {name}: {w}\n"));
+    }
     let strategy: Strategy = args.strategy.into();
     let first = args.seed.unwrap_or(scenario.seed);
     if first.checked_add(args.runs - 1).is_none() {

@@ -16,39 +16,6 @@ pub const NEAR_HUMAN_M: f64 = 0.15;
 /// Grid cell of the position index: about the image's half-width, so a view touches few cells.
 const GRID_M: f64 = 0.1;
 
-/// The object-type colours the simulated camera may take for another colour (a type, the
-/// table, skin or a stamp), worded for the person who chose them. The run would then stall
-/// with nothing to say why: a lid as red as the bottles, or as grey as the table, is never
-/// seen where it is. Empty when every colour is clear of the others.
-pub fn colour_warnings(task: &Task) -> Vec<String> {
-    let Ok(palette) = perception::Palette::new(
-        task.object_types
-            .iter()
-            .map(|t| perception::ObjectType::new(t.id.clone(), t.color.0, t.size)),
-    ) else {
-        return Vec::new();
-    };
-    palette
-        .confusions(&perception::Appearance::default())
-        .into_iter()
-        .map(|c| {
-            let other = match c.a.as_str() {
-                "table" => "the grey table".to_string(),
-                "skin" => "a person's hand".to_string(),
-                "stamp" => "a stamp's ink".to_string(),
-                t => format!("object type `{t}`"),
-            };
-            format!(
-                "the camera may take object type `{}` for {other}: their colours differ by {:.0} (CIELAB ΔE), and perception needs {:.0}; give `{}` a clearly different colour in <object-types>",
-                c.b,
-                c.delta_e,
-                perception::MATCH_THRESHOLD,
-                c.b
-            )
-        })
-        .collect()
-}
-
 /// An owned [`Effect`], so that the cell needs no borrow of the model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OwnedEffect {
@@ -111,6 +78,33 @@ fn cell_of(p: Point) -> (i64, i64) {
 }
 
 impl Cell {
+    /// The object-type colours the simulated camera may take for another colour (a type,
+    /// the table, skin or a stamp), worded for the person who chose them, from the palette
+    /// the runs use. The run would then stall with nothing to say why: a lid as red as the
+    /// bottles, or as grey as the table, is never seen where it is. Empty when every colour
+    /// is clear of the others.
+    pub fn colour_warnings(&self) -> Vec<String> {
+        self.palette
+            .confusions(&perception::Appearance::default())
+            .into_iter()
+            .map(|c| {
+                let other = match c.a.as_str() {
+                    "table" => "the grey table".to_string(),
+                    "skin" => "a person's hand".to_string(),
+                    "stamp" => "a stamp's ink".to_string(),
+                    t => format!("object type `{t}`"),
+                };
+                format!(
+                    "the camera may take object type `{}` for {other}: their colours differ by {:.0} (CIELAB ΔE), and perception needs {:.0}; give `{}` a clearly different colour in <object-types>",
+                    c.b,
+                    c.delta_e,
+                    perception::MATCH_THRESHOLD,
+                    c.b
+                )
+            })
+            .collect()
+    }
+
     pub fn new(model: &ValidModel, registry: &Registry) -> Result<Cell, SimError> {
         let plan = Arc::new(Plan::new(model, registry)?);
         let task = model.task.clone();

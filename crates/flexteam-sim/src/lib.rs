@@ -21,7 +21,7 @@ pub mod scenario;
 pub mod trace;
 pub mod virtual_cell;
 
-pub use cell::{Cell, NEAR_HUMAN_M, colour_warnings};
+pub use cell::{Cell, NEAR_HUMAN_M};
 pub use error::SimError;
 pub use flexteam_engine::Strategy;
 pub use report::{RunReport, summary};

@@ -143,7 +143,11 @@ fn an_instant_camera_still_lets_time_pass() {
 #[test]
 fn colours_the_camera_cannot_tell_apart_are_named_before_a_run() {
     let src = common::example("palletizing.xml");
-    let warnings = |xml: &str| flexteam_sim::colour_warnings(&common::model_of(xml).task);
+    let warnings = |xml: &str| {
+        Cell::new(&common::model_of(xml), &Registry::default())
+            .expect("cell")
+            .colour_warnings()
+    };
     assert_eq!(warnings(&src), Vec::<String>::new());
     let red = warnings(&src.replace("color=\"#f0f0f0\"", "color=\"#c83232\""));
     assert_eq!(red.len(), 1, "{red:?}");

@@ -594,7 +594,7 @@ pub enum FaultKind {
     /// A dispatch whose preconditions were false in the true world (the trace checker's finding).
     InvalidDispatch,
     /// An object type's colour the camera may take for another's, the table's, skin or a
-    /// stamp (`flexteam_sim::colour_warnings`): a likely reason for a stall.
+    /// stamp (`flexteam_sim::Cell::colour_warnings`): a likely reason for a stall.
     ColourConfusion,
 }
 

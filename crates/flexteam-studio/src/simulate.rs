@@ -186,7 +186,7 @@ pub fn failed_dispatches(events: &[flexteam_trace::Event]) -> impl Iterator<Item
 fn faults(ran: &Ran) -> Vec<Fault> {
     let task = &ran.prepared.model.task;
     let mut out = Vec::new();
-    for message in flexteam_sim::colour_warnings(task) {
+    for message in ran.prepared.cell.colour_warnings() {
         out.push(Fault {
             op: None,
             kind: FaultKind::ColourConfusion,

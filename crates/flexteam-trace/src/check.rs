@@ -135,6 +135,8 @@ pub struct Stats {
     pub seen_wrong: u64,
     /// Per agent, the operations whose effects it carried out, in the order finished.
     pub done_by: BTreeMap<String, Vec<String>>,
+    /// The task the first `start` names, when there is one.
+    pub task: Option<String>,
     /// From `end`, when there is one.
     pub completed: Option<bool>,
     pub stalled: Option<bool>,
@@ -436,6 +438,9 @@ impl<'t> Checker<'t> {
                     self.report(line, Kind::Start, "a second `start`");
                 } else if !first {
                     self.report(line, Kind::Start, "`start` is not the first event");
+                }
+                if !self.seen_start {
+                    self.stats.task = Some(task.clone());
                 }
                 self.seen_start = true;
                 if *task != self.task.name {

@@ -18,7 +18,7 @@ import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
+import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, inArea, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
 import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
 import { ModelEdge } from './ModelEdge';
 import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
@@ -190,18 +190,14 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     setEdges((es) => es.map((e) => (!!e.selected === (e.id === edgeKey) ? e : { ...e, selected: e.id === edgeKey })));
     if (clicked.current === sel.id) return;
     const ends = sel.kind === 'edge' ? edgeEnds(sel.id) : nodeId ? [nodeId] : [];
-    const boxes = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
-    const el = wrapper.current;
-    if (boxes.length === 0 || !el) return;
-    const { x, y, zoom } = rf.getViewport();
-    const r = el.getBoundingClientRect();
-    const shown = (p: XY) =>
-      p.x * zoom + x >= 0 && p.y * zoom + y >= 0 && (p.x + OP_WIDTH) * zoom + x <= r.width && (p.y + OP_HEIGHT) * zoom + y <= r.height;
-    if (boxes.every(shown)) return;
-    const cx = boxes.reduce((a, p) => a + p.x, 0) / boxes.length + OP_WIDTH / 2;
-    const cy = boxes.reduce((a, p) => a + p.y, 0) / boxes.length + OP_HEIGHT / 2;
+    const places = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
+    const area = shownArea();
+    if (places.length === 0 || !area) return;
+    if (places.every((p) => inArea(p, area))) return;
+    const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
+    const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
     void rf.setCenter(cx, cy, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
-  }, [sel, rf, positions]);
+  }, [sel, rf, positions, shownArea]);
 
   // The selection through a ref and the (stable) setter: this handler must not change on
   // every render of a large graph.

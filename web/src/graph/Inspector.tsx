@@ -3,7 +3,7 @@
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
 import { diagnosticsOf, diagnosticsOfField, reachWarnings, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
-import { deletionLeaves } from '../model/uses';
+import { deletionLeaves, operationsNaming } from '../model/uses';
 import { useStudio, type Selection } from '../studio';
 import { CommitInput, ProblemButton, Problems, useIdOptions } from '../ui/fields';
 import { templatesOf } from './Palette';
@@ -299,7 +299,7 @@ export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
   const positionOptions = useIdOptions(model.positions.map((p) => p.id));
   if (!o) return null;
   const field = (f: string) => diagnosticsOfField(s.diagnostics, 'object', id, f);
-  const users = model.operations.filter((op) => op.params.some(([n, v]) => n === 'object' && v === id));
+  const users = operationsNaming(model, templatesOf(s.workspace?.templates), 'object', id);
   return (
     <div className="form" data-testid="object-form" data-object={id}>
       <h3>
@@ -339,10 +339,10 @@ export function ObjectForm({ id, model }: { id: string; model: ModelView }) {
         <p className="muted">
           Handled by{' '}
           {users.map((u, i) => (
-            <span key={u.id}>
+            <span key={u}>
               {i > 0 && ', '}
-              <button className="link" onClick={() => s.select({ kind: 'operation', id: u.id })}>
-                {u.id}
+              <button className="link" onClick={() => s.select({ kind: 'operation', id: u })}>
+                {u}
               </button>
             </span>
           ))}

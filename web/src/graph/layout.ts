@@ -110,6 +110,11 @@ export interface Area {
   height: number;
 }
 
+/** Whether a box of `w` by `h` at `p` lies wholly inside `area`. */
+export function inArea(p: XY, area: Area, w = OP_WIDTH, h = OP_HEIGHT): boolean {
+  return p.x >= area.x && p.y >= area.y && p.x + w <= area.x + area.width && p.y + h <= area.y + area.height;
+}
+
 /**
  * A free spot for a new node near `center`: the nearest cell of a grid the node's size
  * that no existing node overlaps, searched ring by ring; with `view`, the nearest that is
@@ -122,8 +127,7 @@ export function placeNear(center: XY, occupied: Iterable<XY>, view?: Area, w = O
   // dots of neighbours touching, as if they were already joined.
   const free = (p: XY) =>
     taken.every((q) => Math.abs(q.x - p.x) >= w + PLACE_GAP_X || Math.abs(q.y - p.y) >= h + PLACE_GAP_Y);
-  const shown = (p: XY) =>
-    !view || (p.x >= view.x && p.y >= view.y && p.x + w <= view.x + view.width && p.y + h <= view.y + view.height);
+  const shown = (p: XY) => !view || inArea(p, view, w, h);
   const origin = { x: Math.round(center.x - w / 2), y: Math.round(center.y - h / 2) };
   if (free(origin)) return origin;
   const stepX = w + PLACE_GAP_X;
