@@ -10,7 +10,7 @@
 use crate::agent::{CellArg, load_task, session_id};
 use crate::{stderr, stdout, studio};
 use anyhow::{Context, Result, bail};
-use flexteam_journal::{Journal, NewRun, OpState, RunStatus};
+use flexteam_journal::{Journal, NewRun, OpState, RunId, RunStatus};
 use flexteam_protocol::{EventKind, Message, RunEvent, keys::Keys};
 use flexteam_zenoh::bus::{Bus, Inbound};
 use flexteam_zenoh::coordinator::{self, CoordinatorSpec, Ending};
@@ -74,7 +74,7 @@ pub fn print_event(e: &RunEvent, json: bool) {
         EventKind::Failed { op, reason } if op.is_empty() => reason.clone(),
         EventKind::Failed { op, reason } => format!("{op} failed: {reason}"),
         EventKind::Completed { op, how } => format!("{op} completed ({how})"),
-        EventKind::Deferred { op } => format!("{op} in progress by someone else"),
+        EventKind::Deferred { op } => format!("{op} seems in progress by someone else: waiting"),
         EventKind::Retried { op } => format!("{op} back to the candidates"),
         EventKind::GaveUp {
             op,
@@ -201,7 +201,8 @@ pub fn run(args: RunArgs) -> Result<u8> {
     hub.subscribe(&keys.control(), "control")?;
     let jpath = journal_path(&args, &cell)?;
     let mut journal = Journal::open(&jpath)?;
-    let run_id = if args.resume {
+    // `rejoin`: agents of an earlier run of the cell may still be reconnecting to this hub.
+    let (run_id, rejoin) = if args.resume {
         let Some(prev) = journal.latest_unfinished(&cell.name)? else {
             bail!(
                 "the journal {} has no unfinished run of cell `{}` to resume; start one without --resume",
@@ -217,6 +218,16 @@ pub fn run(args: RunArgs) -> Result<u8> {
                 args.task.display()
             );
         }
+        // A virtual cell's table (what the robots and people did) lives in the virtual cell:
+        // a fresh one would start again from the model's table and redo all of it.
+        if spawns && !wait_alive(&hub, &keys.alive("cell", "virtual"), REJOIN_PATIENCE)? {
+            bail!(
+                "run {} of cell `{}` cannot be resumed: its virtual cell is no longer running, and the table it simulated (what the robots and the people had done) went with it; a resumed run would start again from the model's table and do everything again. Start a new run without --resume (it marks run {} abandoned)",
+                prev.id,
+                cell.name,
+                prev.id
+            );
+        }
         journal.resumed(prev.id, unix_ms())?;
         stderr(&format!(
             "flexteam run: resuming run {} of cell `{}` (journal {})\n",
@@ -224,17 +235,22 @@ pub fn run(args: RunArgs) -> Result<u8> {
             cell.name,
             jpath.display()
         ));
-        prev.id
+        (prev.id, true)
     } else {
-        if let Some(prev) = journal.latest_unfinished(&cell.name)? {
-            stderr(&format!(
-                "flexteam run: note: run {} of this cell never finished; `flexteam run --resume` would have continued it\n",
-                prev.id
-            ));
+        let earlier: Vec<RunId> = journal
+            .runs()?
+            .into_iter()
+            .filter(|r| r.cell == cell.name && r.status == RunStatus::Running)
+            .map(|r| r.id)
+            .collect();
+        // A run that never finished may have left the agents it started running, its
+        // virtual cell holding that run's table: a new run begins with the model's table.
+        if spawns && !earlier.is_empty() {
+            stop_left_agents(&hub, &keys)?;
         }
         let id = journal.begin(
             &NewRun {
-                task_name: task.name.clone(),
+                task_name: task.cell.task.name.clone(),
                 task_xml: task.xml.clone(),
                 cell: cell.name.clone(),
                 robots: robots.clone(),
@@ -243,15 +259,21 @@ pub fn run(args: RunArgs) -> Result<u8> {
             },
             &task.op_ids(),
         )?;
+        for prev in &earlier {
+            journal.abandon(*prev, id, unix_ms())?;
+            stderr(&format!(
+                "flexteam run: note: run {prev} of this cell never finished and is now abandoned (`flexteam run --resume` would have continued it)\n"
+            ));
+        }
         stderr(&format!(
             "flexteam run: run {id} of cell `{}` (journal {})\n",
             cell.name,
             jpath.display()
         ));
-        id
+        (id, !earlier.is_empty())
     };
 
-    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
+    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots, rejoin)?;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
     let mut threads = Vec::new();
@@ -326,7 +348,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
                             flexteam_protocol::Control::decode(&payload).map(|c| c.command)
                             && let Ok(t) = flexteam_zenoh::LoadedTask::from_xml(&name, &xml)
                         {
-                            journal.reload(run_id, &name, &xml, &t.op_ids())?;
+                            journal.reload(run_id, &t.cell.task.name, &xml, &t.op_ids())?;
                         }
                     }
                     "event" => {
@@ -403,6 +425,7 @@ fn spawn_agents(
     hub: &Bus,
     keys: &Keys,
     robots: &[String],
+    rejoin: bool,
 ) -> Result<Vec<(String, Child)>> {
     let Some(v) = &cell.virtual_cell else {
         return Ok(Vec::new());
@@ -415,21 +438,12 @@ fn spawn_agents(
     if let Some(p) = &args.cell.cell {
         cell_arg = vec!["--cell".to_string(), p.display().to_string()];
     }
-    // A resumed run's agents may still be alive, reconnecting to this new hub within a
-    // second or so (`bus::config`'s retry); a new run looks only briefly.
-    let patience = Duration::from_millis(if args.resume { 3000 } else { 500 });
-    let alive = |key: &str| -> Result<bool> {
-        let until = Instant::now() + patience;
-        loop {
-            if !hub.alive(key, Duration::from_millis(300))?.is_empty() {
-                return Ok(true);
-            }
-            if Instant::now() >= until {
-                return Ok(false);
-            }
-            std::thread::sleep(Duration::from_millis(100));
-        }
+    let patience = if rejoin {
+        REJOIN_PATIENCE
+    } else {
+        Duration::from_millis(500)
     };
+    let alive = |key: &str| wait_alive(hub, key, patience);
     let task = args.task.display().to_string();
     let mut children = Vec::new();
     let mut spawn = |what: &str, argv: Vec<String>| -> Result<()> {
@@ -472,6 +486,50 @@ fn spawn_agents(
         }
     }
     Ok(children)
+}
+
+/// How long agents left running by an earlier run of the cell may take to reconnect to a new
+/// hub: a second or so (`bus::config`'s retry), and Zenoh's own back-off after a long outage.
+const REJOIN_PATIENCE: Duration = Duration::from_millis(3000);
+
+/// Whether an agent holds `key`'s liveliness token, waiting up to `patience` for one.
+fn wait_alive(hub: &Bus, key: &str, patience: Duration) -> Result<bool> {
+    let until = Instant::now() + patience;
+    loop {
+        if !hub.alive(key, Duration::from_millis(300))?.is_empty() {
+            return Ok(true);
+        }
+        if Instant::now() >= until {
+            return Ok(false);
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Stops the agents of the cell that an earlier, unfinished run left running, and waits
+/// until they are gone. The virtual cell is the one that matters, as it holds that run's
+/// table; the others go with it so that the new run starts a consistent set.
+fn stop_left_agents(hub: &Bus, keys: &Keys) -> Result<()> {
+    if !wait_alive(hub, &keys.alive("cell", "virtual"), REJOIN_PATIENCE)? {
+        return Ok(());
+    }
+    stderr("flexteam run: stopping the agents the unfinished run left running\n");
+    let until = Instant::now() + Duration::from_secs(10);
+    loop {
+        // Again and again: an agent that reconnected after a Stop has not heard it.
+        publish_stop(hub, keys);
+        let left = hub.alive(&keys.alive_of("*"), Duration::from_millis(300))?;
+        if left.is_empty() {
+            return Ok(());
+        }
+        if Instant::now() >= until {
+            bail!(
+                "the agents an unfinished run of this cell left running did not stop within 10 s ({}); end them (they are `flexteam agent` processes), then start the run again",
+                left.join(", ")
+            );
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
 }
 
 /// The first agent this run started that has ended with an error, said as a reason.

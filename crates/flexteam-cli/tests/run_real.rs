@@ -216,6 +216,37 @@ impl Cell {
         Proc::start("run", &args, true)
     }
 
+    /// A run killed with `kill -9` once its robot has dispatched an operation.
+    fn killed_run(&self, extra: &[&str]) {
+        let mut run = self.run(extra);
+        run.wait_for("dispatched");
+        run.kill9();
+    }
+
+    /// `flexteam run` to its end: its exit status and what it said on stderr.
+    fn run_to_end(&self, extra: &[&str]) -> (Option<i32>, String) {
+        let out = Command::new(BIN)
+            .args(["run", &self.task(), "--cell", &self.file("cell.toml")])
+            .args(["--journal", &self.file("runs.sqlite")])
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    }
+
+    /// Makes `flexteam run` start the cell's agents itself, as the bundled cell does.
+    fn spawning(&self) {
+        let text = std::fs::read_to_string(self.file("cell.toml")).unwrap();
+        std::fs::write(
+            self.file("cell.toml"),
+            text.replace("agents = \"external\"", "agents = \"spawn\""),
+        )
+        .unwrap();
+    }
+
     /// Every agent of the cell but the coordinators.
     fn agents(&self) -> Vec<Proc> {
         let mut v = vec![self.virtual_cell(), self.perception()];
@@ -444,16 +475,9 @@ fn stop_ends_the_run_and_the_journal_records_it() {
 #[test]
 fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
     let cell = Cell::new(17617, &["r1"], 1, 10.0);
-    let text = std::fs::read_to_string(cell.file("cell.toml")).unwrap();
-    std::fs::write(
-        cell.file("cell.toml"),
-        text.replace("agents = \"external\"", "agents = \"spawn\""),
-    )
-    .unwrap();
+    cell.spawning();
     let trace = cell.file("trace.jsonl");
-    let mut run = cell.run(&["--trace", &trace]);
-    run.wait_for("dispatched");
-    run.kill9();
+    cell.killed_run(&["--trace", &trace]);
     // Long enough for the agents' reconnection attempts to back off (Zenoh's own reach 4 s).
     std::thread::sleep(Duration::from_secs(5));
     let mut resumed = cell.run(&["--resume"]);
@@ -470,18 +494,102 @@ fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
     assert_eq!(starts, 1, "{}", journaled.join("\n"));
     // The run's end stops the agents; the first virtual cell then ends its trace, which
     // holds the whole run, each operation done once.
+    assert_done_once(&ended_trace(&trace));
+}
+
+/// Waits until the trace file's last line is the simulation's `end`; the whole trace.
+fn ended_trace(path: &str) -> String {
     let until = Instant::now() + DEADLINE;
-    let text = loop {
-        let text = std::fs::read_to_string(&trace).unwrap_or_default();
+    loop {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
         if text
             .lines()
             .last()
             .is_some_and(|l| l.contains("\"kind\":\"end\""))
         {
-            break text;
+            return text;
         }
         assert!(Instant::now() < until, "the trace never ended:\n{text}");
         std::thread::sleep(Duration::from_millis(100));
-    };
-    assert_done_once(&text);
+    }
+}
+
+/// Regression: after a `kill -9`, a new run (without `--resume`) took over the virtual cell
+/// the killed run had left running, with that run's table half done, and left the killed run
+/// `running`; a later `--resume` of it then started a fresh virtual cell and did everything
+/// again. Now the new run stops the left agents, starts from the model's table, and marks
+/// the killed run abandoned.
+#[test]
+fn a_new_run_after_a_killed_one_starts_afresh_and_abandons_it() {
+    let cell = Cell::new(17618, &["r1"], 0, 10.0);
+    cell.spawning();
+    let first_trace = cell.file("first.jsonl");
+    cell.killed_run(&["--trace", &first_trace]);
+    std::thread::sleep(Duration::from_secs(2));
+    let mut second = cell.run(&[]);
+    second.wait_for("finished: every operation is done");
+    assert_eq!(second.exit(), 0);
+    // The left virtual cell was stopped (its trace ended) before it did the task.
+    let first = ended_trace(&first_trace);
+    assert!(
+        first
+            .lines()
+            .last()
+            .unwrap()
+            .contains("\"completed\":false"),
+        "{first}"
+    );
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    let (new, old) = (&runs[0], &runs[1]);
+    // Regression: the journal named the task by the file's path, not the model's name.
+    assert_eq!(new.task_name, "palletizing", "{runs:?}");
+    assert_eq!(old.status, flexteam_journal::RunStatus::Failed, "{runs:?}");
+    let events = j.events(old.id, 0).unwrap();
+    assert_eq!(events.last().unwrap().kind, "abandoned", "{events:?}");
+    assert_eq!(
+        new.status,
+        flexteam_journal::RunStatus::Completed,
+        "{runs:?}"
+    );
+    // The new run's virtual cell began with the model's table and did every operation once.
+    let journaled = j.trace(new.id).unwrap().join("\n");
+    let starts = journaled.matches("\"kind\":\"start\"").count();
+    assert_eq!(starts, 1, "{journaled}");
+    assert_done_once(&journaled);
+    // Nothing is left to resume.
+    let (status, said) = cell.run_to_end(&["--resume"]);
+    assert_eq!(status, Some(2), "{said}");
+    assert!(said.contains("no unfinished run"), "{said}");
+}
+
+/// A virtual cell's table lives in the virtual cell: with it gone, `--resume` would redo
+/// what was done, so it is refused, and the journal is left as it was.
+#[test]
+fn a_resume_whose_virtual_cell_is_gone_is_refused() {
+    let cell = Cell::new(17619, &["r1"], 0, 10.0);
+    cell.spawning();
+    cell.killed_run(&[]);
+    // The agents it started, found by the cell file they were given.
+    let ok = Command::new("pkill")
+        .args(["-9", "-f", &format!("agent .*{}", cell.file("cell.toml"))])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "the killed run's agents were not found");
+    let (status, said) = cell.run_to_end(&["--resume"]);
+    assert_eq!(status, Some(2), "{said}");
+    assert!(
+        said.contains("cannot be resumed: its virtual cell is no longer running"),
+        "{said}"
+    );
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert_eq!(
+        (runs[0].status, runs[0].resumes),
+        (flexteam_journal::RunStatus::Running, 0),
+        "{runs:?}"
+    );
 }

@@ -154,6 +154,31 @@ impl Journal {
         })
     }
 
+    /// Ends a `Running` run that nobody will continue, because run `by` of its cell began
+    /// afresh instead of resuming it: it becomes `Failed` at the given wall time, with an
+    /// `abandoned` event (at the time of its last event) whose JSON is
+    /// `{"at_unix_ms": .., "by_run": ..}`. It can no longer be resumed.
+    pub fn abandon(&mut self, run: RunId, by: RunId, at_unix_ms: i64) -> Result<(), JournalError> {
+        self.write("abandon a run", |tx| {
+            ensure_running(tx, run)?;
+            let body = json!({"at_unix_ms": at_unix_ms, "by_run": by.0});
+            append_event(
+                tx,
+                run,
+                last_t(tx, run)?,
+                None,
+                "abandoned",
+                &body.to_string(),
+            )?;
+            tx.execute(
+                "UPDATE runs SET status = ?2, ended_unix_ms = ?3 WHERE id = ?1",
+                params![run.0, RunStatus::Failed.as_str(), at_unix_ms],
+            )
+            .sql()?;
+            Ok(())
+        })
+    }
+
     /// The task model's XML that the run was begun with, or last reloaded with.
     pub fn task_xml(&self, run: RunId) -> Result<String, JournalError> {
         self.read("read a run's task", |conn| {

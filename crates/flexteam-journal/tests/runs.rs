@@ -402,3 +402,38 @@ fn hostile_text_is_stored_verbatim() {
     assert_eq!(stored[1].0, "' OR 1=1 --");
     assert_eq!(journal.trace(run).expect("trace"), vec![evil]);
 }
+
+#[test]
+fn an_abandoned_run_fails_with_an_event_naming_the_run_that_began_instead() {
+    let (mut journal, old) = journal_with_run();
+    journal
+        .record(old, 2.5, None, "tick", "{}")
+        .expect("record");
+    let new = journal
+        .begin(&new_run("cell-1", 60_000), &ops(&["a"]))
+        .expect("begin");
+    journal.abandon(old, new, 70_000).expect("abandon");
+
+    let summary = journal.run(old).expect("summary");
+    assert_eq!(summary.status, RunStatus::Failed);
+    assert_eq!(summary.ended_unix_ms, Some(70_000));
+    let events = journal.events(old, 0).expect("events");
+    let last = events.last().expect("an event");
+    assert_eq!((last.kind.as_str(), last.t), ("abandoned", 2.5));
+    assert_eq!(
+        last.json,
+        format!(r#"{{"at_unix_ms":70000,"by_run":{}}}"#, new.0)
+    );
+    // Only the new run is left to resume, and the abandoned one cannot be continued.
+    assert_eq!(
+        journal
+            .latest_unfinished("cell-1")
+            .expect("find")
+            .map(|r| r.id),
+        Some(new)
+    );
+    assert!(matches!(
+        journal.resumed(old, 71_000),
+        Err(JournalError::RunEnded { .. })
+    ));
+}

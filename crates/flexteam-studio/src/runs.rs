@@ -221,7 +221,8 @@ fn event_view(e: &StoredEvent, decoded: Option<&RunEvent>) -> RunEventView {
     }
 }
 
-/// The journal's own events: a coordinator resumed the run, or a new model was put in force.
+/// The journal's own events: a coordinator resumed the run, a new model was put in force, or
+/// a new run of the cell began instead of resuming this one.
 fn journal_event_text(kind: &str, json: &str) -> String {
     let v: serde_json::Value = serde_json::from_str(json).unwrap_or_default();
     let count = |k: &str| v[k].as_array().map_or(0, Vec::len);
@@ -236,6 +237,14 @@ fn journal_event_text(kind: &str, json: &str) -> String {
             count("added"),
             count("removed")
         ),
+        "abandoned" => match v["by_run"].as_i64() {
+            Some(n) => {
+                format!("abandoned: run {n} of the cell began afresh instead of resuming this one")
+            }
+            None => {
+                "abandoned: a new run of the cell began instead of resuming this one".to_string()
+            }
+        },
         _ => format!("{kind}: {json}"),
     }
 }
@@ -312,5 +321,29 @@ pub fn describe(e: &EventKind) -> (&'static str, Option<&str>, String) {
             "finished: every operation is done".to_string(),
         ),
         EventKind::Stopped => ("stopped", None, "stopped by the operator".to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::journal_event_text;
+
+    #[test]
+    fn the_journals_own_events_are_told_in_words() {
+        for (kind, json, text) in [
+            (
+                "resumed",
+                r#"{"at_unix_ms":1,"resumes":2}"#,
+                "a coordinator resumed the run (resume 2)",
+            ),
+            (
+                "abandoned",
+                r#"{"at_unix_ms":1,"by_run":7}"#,
+                "abandoned: run 7 of the cell began afresh instead of resuming this one",
+            ),
+            ("unheard-of", "{}", "unheard-of: {}"),
+        ] {
+            assert_eq!(journal_event_text(kind, json), text);
+        }
     }
 }
