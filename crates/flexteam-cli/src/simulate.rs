@@ -149,6 +149,13 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     for w in cell.colour_warnings() {
         stderr(&format!("warning: {name}: {w}\n"));
     }
+    // Said of the file before any run: each run would refuse it, under its seed's name.
+    if let Some(path) = &args.scenario
+        && let Err(e) = cell.check_scenario(&scenario)
+    {
+        stderr(&format!("error: {}: {e}\n", path.display()));
+        return Ok(UNREADABLE);
+    }
     let strategy: Strategy = args.strategy.into();
     let first = args.seed.unwrap_or(scenario.seed);
     if first.checked_add(args.runs - 1).is_none() {

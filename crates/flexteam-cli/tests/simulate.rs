@@ -250,6 +250,31 @@ fn bad_inputs_exit_non_zero_with_a_message() {
         "{err}"
     );
 
+    // Regression: a preference for what the task lacks was told under the seed of the run
+    // that refused it, not the file, and without what to give instead.
+    let prefers = dir.path().join("prefers.toml");
+    std::fs::write(
+        &prefers,
+        "seed = 3\n[[human]]\nid = \"ann\"\nprefers = [\"lidz\"]\n",
+    )
+    .expect("write");
+    let (code, _, err) = flexteam(&[
+        "simulate",
+        "examples/palletizing.xml",
+        "--scenario",
+        &s(&prefers),
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains(&format!(
+            "{}: bad scenario: [[human]] `ann` prefers `lidz`",
+            s(&prefers)
+        )) && err
+            .contains("give an object type (`bottle`, `lid`) or a template (`pick-and-place`)")
+            && !err.contains("seed 3"),
+        "{err}"
+    );
+
     let (code, _, err) = flexteam(&["simulate", "no-such-file.xml"]);
     assert_eq!(code, 2);
     assert!(err.contains("no-such-file.xml"), "{err}");

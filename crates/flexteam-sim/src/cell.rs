@@ -1,6 +1,6 @@
 //! The simulated cell prepared once per task and shared by every run: the plan, the effects, the palette and spatial indices.
 
-use crate::SimError;
+use crate::{Scenario, SimError};
 use flexteam_engine::{Plan, Point};
 use flexteam_model::template::{Effect, Mark};
 use flexteam_model::{Registry, Task, ValidModel};
@@ -103,6 +103,41 @@ impl Cell {
                 )
             })
             .collect()
+    }
+
+    /// What a run of this cell refuses in a scenario before it starts: the scenario's own
+    /// rules, and a person who prefers what the task does not have.
+    pub fn check_scenario(&self, scenario: &Scenario) -> Result<(), SimError> {
+        scenario.validate()?;
+        for h in &scenario.humans {
+            for p in &h.prefers {
+                let types = self.task.object_types.iter().map(|t| t.id.as_str());
+                let mut templates: Vec<&str> =
+                    self.plan.ops.iter().map(|o| o.template.as_str()).collect();
+                templates.sort_unstable();
+                templates.dedup();
+                if !types
+                    .clone()
+                    .chain(templates.iter().copied())
+                    .any(|k| k == p)
+                {
+                    let quoted = |v: Vec<&str>| {
+                        v.iter()
+                            .map(|k| format!("`{k}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    };
+                    return Err(SimError::Scenario(format!(
+                        "[[human]] `{}` prefers `{p}`, which is neither an object type nor a template of task `{}`; give an object type ({}) or a template ({})",
+                        h.id,
+                        self.task.name,
+                        quoted(types.collect()),
+                        quoted(templates)
+                    )));
+                }
+            }
+        }
+        Ok(())
     }
 
     pub fn new(model: &ValidModel, registry: &Registry) -> Result<Cell, SimError> {

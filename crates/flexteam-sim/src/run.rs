@@ -181,28 +181,11 @@ fn run_with(
 
 /// What a run refuses before it starts, whoever drives its robots.
 fn check(cell: &Cell, scenario: &Scenario, options: &RunOptions) -> Result<(), SimError> {
-    scenario.validate()?;
-    check_prefers(cell, scenario)?;
+    cell.check_scenario(scenario)?;
     options
         .render
         .validate()
         .map_err(|e| SimError::Perception(e.to_string()))
-}
-
-fn check_prefers(cell: &Cell, scenario: &Scenario) -> Result<(), SimError> {
-    for h in &scenario.humans {
-        for p in &h.prefers {
-            let known = cell.task.object_types.iter().any(|t| &t.id == p)
-                || cell.plan.ops.iter().any(|o| &o.template == p);
-            if !known {
-                return Err(SimError::Scenario(format!(
-                    "human `{}` prefers `{p}`, which is neither an object type nor a template of task `{}`",
-                    h.id, cell.task.name
-                )));
-            }
-        }
-    }
-    Ok(())
 }
 
 pub(crate) fn ms(seconds: f64) -> u64 {
