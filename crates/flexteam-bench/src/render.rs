@@ -54,6 +54,52 @@ impl Grid {
         out
     }
 
+    /// Rows turned into columns, for a terminal: a strategy per column instead of some twenty
+    /// figures per row. A ratio's row (`×paper`) is indented under the figure it is of.
+    pub fn transposed(&self) -> Grid {
+        let cols = self.header.len();
+        let header = std::iter::once(self.header.first().cloned().unwrap_or_default())
+            .chain(
+                self.rows
+                    .iter()
+                    .map(|r| r.first().cloned().unwrap_or_default()),
+            )
+            .collect();
+        let rows = (1..cols)
+            .map(|i| {
+                let label = &self.header[i];
+                let label = if label.starts_with('×') {
+                    format!("  {label}")
+                } else {
+                    label.clone()
+                };
+                std::iter::once(label)
+                    .chain(
+                        self.rows
+                            .iter()
+                            .map(|r| r.get(i).cloned().unwrap_or_default()),
+                    )
+                    .collect()
+            })
+            .collect();
+        Grid {
+            header,
+            rows,
+            left: 1,
+        }
+    }
+
+    /// The given columns, in this order; the first `left` of them are text. A column that
+    /// is not there is left out.
+    pub fn columns(&self, picked: &[usize], left: usize) -> Grid {
+        let pick = |row: &Vec<String>| picked.iter().filter_map(|&i| row.get(i).cloned()).collect();
+        Grid {
+            header: pick(&self.header),
+            rows: self.rows.iter().map(pick).collect(),
+            left,
+        }
+    }
+
     /// A GitHub-flavoured Markdown table, numbers right aligned.
     pub fn markdown(&self) -> String {
         let mut out = String::new();
@@ -200,6 +246,10 @@ pub fn grid(t: &Table) -> Grid {
     }
 }
 
+/// How many of [`imported_grid`]'s columns, before the strategies' four each, describe the
+/// graph and its yardsticks.
+const IMPORTED_YARDSTICKS: usize = 9;
+
 /// The imported graphs' cells: one row per graph and team size.
 pub fn imported_grid(imp: &Imported) -> Grid {
     let mut header: Vec<String> = [
@@ -288,7 +338,7 @@ pub fn text(b: &Bench) -> String {
     let mut out = String::new();
     for t in &b.tables {
         w!(out, "{}\n", title(t));
-        out.push_str(&grid(t).text());
+        out.push_str(&grid(t).transposed().text());
         out.push('\n');
     }
     if let Some(imp) = &b.imported {
@@ -298,7 +348,23 @@ pub fn text(b: &Bench) -> String {
             humans_list(&imp.humans),
             seeds(&(1..=imp.seeds).collect::<Vec<_>>())
         );
-        out.push_str(&imported_grid(imp).text());
+        // One table of some twenty-five columns would be too wide for a terminal: the
+        // yardsticks, then a table per strategy.
+        let grid = imported_grid(imp);
+        out.push_str(
+            &grid
+                .columns(&(0..IMPORTED_YARDSTICKS).collect::<Vec<_>>(), 1)
+                .text(),
+        );
+        for k in 0..imp.strategies.len() {
+            let first = IMPORTED_YARDSTICKS + 4 * k;
+            out.push('\n');
+            out.push_str(
+                &grid
+                    .columns(&[0, 3, first, first + 1, first + 2, first + 3], 1)
+                    .text(),
+            );
+        }
         for n in imported_notes(imp) {
             w!(out, "  {}\n", n.replace('`', ""));
         }

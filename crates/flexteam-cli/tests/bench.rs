@@ -154,8 +154,22 @@ fn without_tasks_every_example_once_and_the_text_tables() {
         out.starts_with("stamping: 1 robot, 1 human, seeds 1..2\n"),
         "{out}"
     );
-    assert!(out.contains("strategy") && out.contains("×oracle"), "{out}");
-    assert!(out.lines().any(|l| l.starts_with("oracle ")), "{out}");
+    // A strategy per column, a figure per row, a ratio under its figure.
+    let header = out.lines().nth(1).unwrap_or_default();
+    assert!(
+        header.starts_with("strategy ") && header.ends_with("oracle"),
+        "{out}"
+    );
+    assert!(out.contains("\nmakespan s "), "{out}");
+    assert!(out.contains("\n  ×oracle "), "{out}");
+    // Regression: the table was some 280 characters wide. Only the explanations below it,
+    // prose that a terminal wraps, are wider than a terminal.
+    for line in out.lines().filter(|l| l.contains("  ")) {
+        assert!(
+            line.chars().count() <= 100,
+            "too wide for a terminal: {line}"
+        );
+    }
 }
 
 #[test]
