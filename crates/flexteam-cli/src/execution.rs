@@ -189,12 +189,20 @@ pub fn run(args: RunArgs) -> Result<u8> {
     // configuration first, so that only a failure to open the session gets the guess below.
     let config = flexteam_zenoh::bus::config(&cell.network, true)?;
     let (hub_tx, hub_rx) = mpsc::channel();
-    let mut hub = Bus::open_with(config, true, keys.clone(), hub_tx).with_context(|| {
-        format!(
-            "cannot open the cell's hub on {}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file",
-            cell.network.listen.join(", "),
-            cell.name
-        )
+    let mut hub = Bus::open_with(config, true, keys.clone(), hub_tx).map_err(|e| {
+        let why = e.to_string();
+        let listen = cell.network.listen.join(", ");
+        // Only a port in use points at another run; anything else is the address itself.
+        if why.contains("in use") {
+            anyhow::anyhow!(
+                "cannot open the cell's hub on {listen}: is another `flexteam run` using cell `{}`? Stop it, or change [network] listen in the cell file ({why})",
+                cell.name
+            )
+        } else {
+            anyhow::anyhow!(
+                "cannot open the cell's hub on {listen} ({why}): give [network] listen in the cell file endpoints this machine can listen on, such as \"tcp/127.0.0.1:7447\""
+            )
+        }
     })?;
     hub.subscribe(&keys.all_events(), "event")?;
     hub.subscribe(&keys.virtual_trace(), "trace")?;

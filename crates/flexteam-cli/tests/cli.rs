@@ -681,7 +681,25 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
     std::fs::write(p.join("keep.jsonl"), "mine").expect("write");
     std::fs::write(p.join("bad.toml"), "[virtual]\nscenario = \"gone.toml\"\n").expect("write");
     std::fs::write(p.join("magic.toml"), "strategy = \"magic\"\n").expect("write");
+    // Regression: an address that cannot be listened on was taken for a cell in use by
+    // another run, and told with a path into Zenoh's source.
+    std::fs::write(
+        p.join("udp.toml"),
+        "name = \"udp\"\n[network]\nlisten = [\"udp/127.0.0.1:17698\"]\n[virtual]\n",
+    )
+    .expect("write");
     for (args, says) in [
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "udp.toml",
+            ],
+            "cannot open the cell's hub on udp/127.0.0.1:17698 (zenoh: opening the Zenoh session: Unicast not supported for udp protocol): give [network] listen in the cell file endpoints this machine can listen on",
+        ),
         (
             vec![
                 "run",
@@ -738,6 +756,7 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
         let (code, _, err) = run_in(p, &args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains(".rs:"), "{args:?}: {err}");
     }
     assert!(!p.join("j.sqlite").exists(), "no run was journaled");
     assert_eq!(

@@ -43,7 +43,66 @@ impl From<flexteam_protocol::ProtocolError> for ZenohError {
     }
 }
 
-/// Zenoh's errors are boxed trait objects; their text is what a user can act on.
+/// Zenoh's errors are boxed trait objects; their text is what a user can act on, once the
+/// place in Zenoh's source that each of them names is taken out.
 pub(crate) fn zerr(context: &str) -> impl Fn(zenoh::Error) -> ZenohError + '_ {
-    move |e| ZenohError::Zenoh(format!("{context}: {e}"))
+    move |e| {
+        ZenohError::Zenoh(format!(
+            "{context}: {}",
+            without_source_places(&e.to_string())
+        ))
+    }
+}
+
+/// `text` without the ` at /…/zenoh-link-1.10.2/src/lib.rs:183` that Zenoh's errors end
+/// with: a path on the machine that built the program, which tells a user nothing.
+fn without_source_places(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(" at ") {
+        let after = &rest[i + 4..];
+        let word_end = after.find(char::is_whitespace).unwrap_or(after.len());
+        // The place, without what closes the sentence or a bracket around it.
+        let place = after[..word_end].trim_end_matches(['.', ',', ';', ')', ']']);
+        let is_place = place
+            .rsplit_once(".rs:")
+            .is_some_and(|(_, line)| !line.is_empty() && line.bytes().all(|b| b.is_ascii_digit()));
+        if is_place {
+            out.push_str(&rest[..i]);
+            let closing = &after[place.len()..];
+            rest = closing.strip_prefix('.').unwrap_or(closing);
+        } else {
+            out.push_str(&rest[..i + 4]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_source_places;
+
+    #[test]
+    fn zenohs_source_places_are_taken_out_of_its_messages() {
+        for (given, said) in [
+            (
+                "Unicast not supported for udp protocol at /root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/zenoh-link-1.10.2/src/lib.rs:183.",
+                "Unicast not supported for udp protocol",
+            ),
+            (
+                "a at src/a.rs:1. - Caused by b at src/b.rs:22",
+                "a - Caused by b",
+            ),
+            (
+                "[127.0.0.1:17699: Address already in use (os error 98) at /r/zenoh-link-commons-1.10.2/src/tcp.rs:61.])",
+                "[127.0.0.1:17699: Address already in use (os error 98)])",
+            ),
+            ("looked at the table at noon", "looked at the table at noon"),
+            ("at x.rs:", "at x.rs:"),
+        ] {
+            assert_eq!(without_source_places(given), said);
+        }
+    }
 }
