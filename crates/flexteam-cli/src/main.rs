@@ -321,6 +321,11 @@ fn check(files: &[PathBuf], format: OutputFormat, registry: &Registry) -> Result
             Ok(s) => s,
             Err(e) => {
                 stderr(&format!("error: {e:#}\n"));
+                if format == OutputFormat::Json {
+                    json.push(serde_json::to_value(render::JsonUnreadable::new(
+                        &name, &e,
+                    ))?);
+                }
                 status = UNREADABLE;
                 continue;
             }

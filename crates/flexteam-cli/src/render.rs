@@ -95,6 +95,34 @@ pub struct JsonDiagnostic<'a> {
     pub diagnostic: &'a Diagnostic,
 }
 
+/// A file `check --format json` could not read, as a diagnostic of its own (code `E000`),
+/// so that a script sees every file it gave: nothing in it could be checked, so its place
+/// is the file's start.
+#[derive(Debug, Serialize)]
+pub struct JsonUnreadable<'a> {
+    pub file: &'a str,
+    pub severity: &'static str,
+    pub code: &'static str,
+    pub message: String,
+    pub line: u32,
+    pub column: u32,
+    pub path: &'static str,
+}
+
+impl<'a> JsonUnreadable<'a> {
+    pub fn new(file: &'a str, why: &anyhow::Error) -> Self {
+        JsonUnreadable {
+            file,
+            severity: "error",
+            code: "E000",
+            message: format!("{why:#}"),
+            line: 1,
+            column: 1,
+            path: "/",
+        }
+    }
+}
+
 /// A one-line count, e.g. `examples/x.xml: 2 errors, 1 warning`.
 pub fn summary(file: &str, diagnostics: &[Diagnostic]) -> String {
     let errors = diagnostics.iter().filter(|d| d.is_error()).count();

@@ -423,6 +423,53 @@ fn huge_lines_are_not_quoted() {
     assert!(stdout.contains("too long to show"));
 }
 
+/// Regression: `--format json` left a file it could not read out of the array, so that a
+/// script saw fewer files than it gave, and the reason only on stderr.
+#[test]
+fn an_unreadable_file_is_in_the_json_with_code_e000() {
+    let (code, stdout, _) = flexteam(&[
+        "check",
+        "--format",
+        "json",
+        "no-such-model.xml",
+        "examples/palletizing.xml",
+        "tests/bad-models/cycle.xml",
+    ]);
+    assert_eq!(code, 2, "the worst status: a file could not be read");
+    let items: Vec<serde_json::Value> = serde_json::from_str(&stdout).expect("json");
+    let first = &items[0];
+    assert_eq!(
+        (
+            first["file"].as_str(),
+            first["severity"].as_str(),
+            first["code"].as_str(),
+            first["line"].as_u64(),
+            first["column"].as_u64(),
+            first["path"].as_str()
+        ),
+        (
+            Some("no-such-model.xml"),
+            Some("error"),
+            Some("E000"),
+            Some(1),
+            Some(1),
+            Some("/")
+        )
+    );
+    assert!(
+        first["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("cannot read no-such-model.xml")),
+        "{first}"
+    );
+    assert!(
+        items
+            .iter()
+            .any(|d| d["file"] == "tests/bad-models/cycle.xml" && d["code"] == "E201"),
+        "the other files are still checked: {stdout}"
+    );
+}
+
 #[test]
 fn byte_order_mark_does_not_shift_columns() {
     let (_, stdout, _) = flexteam(&["check", "--format", "json", "tests/bad-models/utf8-bom.xml"]);
