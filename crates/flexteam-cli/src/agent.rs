@@ -198,6 +198,7 @@ pub fn run(args: AgentArgs) -> Result<u8> {
                 seed: v.seed,
                 speed: v.speed,
                 hub,
+                coordinators: Some(cell_strategy(&cell)?),
             };
             let result = virtual_cell::run(
                 &cell.network,

@@ -557,6 +557,8 @@ fn a_new_run_after_a_killed_one_starts_afresh_and_abandons_it() {
     let journaled = j.trace(new.id).unwrap().join("\n");
     let starts = journaled.matches("\"kind\":\"start\"").count();
     assert_eq!(starts, 1, "{journaled}");
+    // Regression: the trace named its strategy `external`, not the coordinators' one.
+    assert!(journaled.contains("\"strategy\":\"memory\""), "{journaled}");
     assert_done_once(&journaled);
     // Nothing is left to resume.
     let (status, said) = cell.run_to_end(&["--resume"]);

@@ -1266,14 +1266,20 @@ impl<'c> Sim<'c> {
 
     /// A run whose robots all wait for commands from outside, begun: `start` is written
     /// and the humans' comings and goings are queued.
+    /// `coordinators`: the strategy of the coordinators that drive the robots, if known, for
+    /// the trace's `start` line (else `external`).
     pub(crate) fn external(
         cell: &'c Cell,
         scenario: &'c Scenario,
+        coordinators: Option<Strategy>,
         seed: u64,
         options: &RunOptions,
     ) -> Result<Sim<'c>, SimError> {
         check(cell, scenario, options)?;
         let mut sim = Sim::new(cell, scenario, None, seed, options);
+        if let Some(s) = coordinators {
+            sim.strategy_name = s.name();
+        }
         sim.begin();
         sim.drop_stale();
         Ok(sim)

@@ -7,7 +7,7 @@
 //! with an [`Answer`], which is what a coordinator would have been fed.
 //!
 //! ```text
-//! let mut vc = VirtualCell::new(&cell, &scenario, seed, &RunOptions::default())?;
+//! let mut vc = VirtualCell::new(&cell, &scenario, None, seed, &RunOptions::default())?;
 //! vc.advance_to(0.0)?;                         // the humans that join at 0 s start
 //! vc.command(0, RobotAction::Wait { max_s: 5.0 })?;
 //! for answer in vc.advance_to(wall_clock_s)? { /* send it to the robot's controller */ }
@@ -17,7 +17,7 @@
 use crate::run::{RunOptions, RunResult, Sim, ms};
 use crate::trace::seconds;
 use crate::{Cell, Scenario, SimError};
-use flexteam_engine::{Command, Feedback, Observation, Outcome, Point, SensorOp};
+use flexteam_engine::{Command, Feedback, Observation, Outcome, Point, SensorOp, Strategy};
 use flexteam_render::RgbImage;
 use std::fmt;
 
@@ -136,18 +136,20 @@ impl fmt::Debug for VirtualCell<'_> {
 }
 
 impl<'c> VirtualCell<'c> {
-    /// Sets up the run with the checks of [`crate::simulate`] and writes its `start` line
-    /// (strategy `external`). Nothing has happened yet: the humans that join at 0 s do so
-    /// on the first [`VirtualCell::advance_to`] or [`VirtualCell::step`], so a command given
-    /// before that comes before them.
+    /// Sets up the run with the checks of [`crate::simulate`] and writes its `start` line,
+    /// which names `coordinators`, the strategy of the coordinators that will drive the
+    /// robots (`external` when it is not known). Nothing has happened yet: the humans that
+    /// join at 0 s do so on the first [`VirtualCell::advance_to`] or [`VirtualCell::step`],
+    /// so a command given before that comes before them.
     pub fn new(
         cell: &'c Cell,
         scenario: &'c Scenario,
+        coordinators: Option<Strategy>,
         seed: u64,
         options: &RunOptions,
     ) -> Result<Self, SimError> {
         Ok(VirtualCell {
-            sim: Sim::external(cell, scenario, seed, options)?,
+            sim: Sim::external(cell, scenario, coordinators, seed, options)?,
             cell,
             scenario,
             traced: 0,

@@ -60,7 +60,7 @@ fn drive(
     until_s: f64,
     clock: Clock,
 ) -> (RunResult, Vec<Answer>, bool) {
-    let mut vc = VirtualCell::new(cell, scenario, seed, options).expect("virtual cell");
+    let mut vc = VirtualCell::new(cell, scenario, None, seed, options).expect("virtual cell");
     let mut agents = coordinators(cell, &vc, strategy);
     let mut finished = vec![false; agents.len()];
     let mut seen = Vec::new();
@@ -297,7 +297,8 @@ fn command_error(vc: &mut VirtualCell<'_>, robot: usize, action: RobotAction) ->
 
 /// A virtual cell whose humans that join at 0 s have started.
 fn started<'c>(cell: &'c Cell, scenario: &'c Scenario, seed: u64) -> VirtualCell<'c> {
-    let mut vc = VirtualCell::new(cell, scenario, seed, &RunOptions::default()).expect("cell");
+    let mut vc =
+        VirtualCell::new(cell, scenario, None, seed, &RunOptions::default()).expect("cell");
     assert!(vc.advance_to(0.0).expect("the start").is_empty());
     vc
 }
@@ -367,7 +368,7 @@ fn a_virtual_cell_refuses_what_simulate_refuses() {
     scenario.humans[0].prefers = vec!["no-such-type".to_string()];
     let options = RunOptions::default();
     let sim = simulate(&cell, &scenario, Strategy::Memory, 1, &options).expect_err("refused");
-    let virt = VirtualCell::new(&cell, &scenario, 1, &options).expect_err("refused");
+    let virt = VirtualCell::new(&cell, &scenario, None, 1, &options).expect_err("refused");
     assert_eq!(virt, sim);
 }
 
@@ -406,7 +407,7 @@ fn a_wait_ends_when_a_human_changes_the_table_or_at_its_deadline() {
 
     // Alone, nothing changes the table: the wait runs to its deadline.
     let alone = Scenario::team(0, 1);
-    let mut vc = VirtualCell::new(&cell, &alone, 3, &RunOptions::default()).expect("cell");
+    let mut vc = VirtualCell::new(&cell, &alone, None, 3, &RunOptions::default()).expect("cell");
     vc.advance_to(1.5).expect("advance");
     vc.command(0, RobotAction::Wait { max_s: 2.0 })
         .expect("wait");
@@ -428,7 +429,7 @@ fn humans_alone_finish_the_task_while_the_robot_only_waits() {
         pace: 0.7,
         ..HumanConfig::new("human-2")
     };
-    let mut vc = VirtualCell::new(&cell, &scenario, 5, &RunOptions::default()).expect("cell");
+    let mut vc = VirtualCell::new(&cell, &scenario, None, 5, &RunOptions::default()).expect("cell");
     let total = cell.plan.len();
     assert_eq!(vc.progress(), (0, total));
     assert!(!vc.is_complete());
@@ -489,7 +490,7 @@ fn a_coordinator_answering_a_tick_late_still_completes_a_valid_run() {
     for (humans, seed) in [(0, 1), (1, 2), (2, 3)] {
         let scenario = Scenario::team(humans, 1);
         let mut vc =
-            VirtualCell::new(&cell, &scenario, seed, &RunOptions::default()).expect("cell");
+            VirtualCell::new(&cell, &scenario, None, seed, &RunOptions::default()).expect("cell");
         let mut agents = coordinators(&cell, &vc, Strategy::Memory);
         let mut finished = vec![false];
         let mut inbox: Vec<Answer> = Vec::new();

@@ -30,6 +30,8 @@ pub struct VirtualOptions {
     pub speed: f64,
     /// Listen on the cell's hub endpoints.
     pub hub: bool,
+    /// The strategy of the cell's coordinators, named in the trace's `start` line.
+    pub coordinators: Option<flexteam_engine::Strategy>,
 }
 
 #[derive(Debug)]
@@ -56,7 +58,7 @@ pub fn run(
         trace: true,
         ..RunOptions::default()
     };
-    let mut vc = VirtualCell::new(&task.cell, scenario, opts.seed, &options)
+    let mut vc = VirtualCell::new(&task.cell, scenario, opts.coordinators, opts.seed, &options)
         .map_err(|e| ZenohError::Engine(e.to_string()))?;
     let (tx, rx) = mpsc::channel();
     let mut bus = Bus::open(network, opts.hub, keys.clone(), tx)?;
