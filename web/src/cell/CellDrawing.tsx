@@ -4,6 +4,7 @@ import { forwardRef, useEffect, useState, type PointerEvent as ReactPointerEvent
 import type { PositionView, RobotView, Severity } from '../api/types';
 import { pieceBox, PLACE_HALF, robotBases, toSvg, UNITS_PER_M, type Pt, type ViewBox } from './geometry';
 import { layoutLabels, tagSize } from './labels';
+import { drawOrder, overlapping } from './picking';
 import { problemRims } from './rims';
 
 /** One object as drawn: where, at which level of its stack, in which colour. */
@@ -263,6 +264,16 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
     const b = pieceBox(p);
     badges.push({ key: `o-${p.id}`, x: b.x + b.side, y: b.y, severity, of: `object:${p.id}` });
   }
+  const piles = overlapping(props.positions, PLACE_HALF / UNITS_PER_M);
+  const positionTitle = (id: string): string => {
+    const lines = [id];
+    const under = piles.get(id);
+    // The square drawn above hides the others: the tooltip says they are there, and how to reach them.
+    if (under) lines.push(`Overlaps ${under.join(', ')}${props.onPositionPointerDown ? ': click again to select the next one here' : ''}`);
+    const problems = props.problemTitles?.get(`position:${id}`);
+    if (problems) lines.push(problems);
+    return lines.join('\n');
+  };
   // The table and its grid reach past the view box, which the element's shape may widen.
   const big = { x: vb.x - vb.width, y: vb.y - vb.height, width: vb.width * 3, height: vb.height * 3 };
   return (
@@ -334,7 +345,8 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           <path d="M 0 0 L 10 5 L 0 10 z" className="arrowhead" />
         </marker>
       </defs>
-      {props.positions.map((p) => {
+      {/* The selected square last, on top: of a pile of positions, the one selected is the one a press grabs. */}
+      {drawOrder(props.positions, props.selectedPosition).map((p) => {
         const c = toSvg(p);
         const sev = props.positionSeverity?.get(p.id);
         const cls = [
@@ -360,7 +372,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             <line x1={-8} y1={0} x2={8} y2={0} className="cross" />
             <line x1={0} y1={-8} x2={0} y2={8} className="cross" />
             {/* The name on hover too: a name left out of a crowded grid is found here. */}
-            <title>{props.problemTitles?.has(`position:${p.id}`) ? `${p.id}\n${props.problemTitles.get(`position:${p.id}`)}` : p.id}</title>
+            <title>{positionTitle(p.id)}</title>
           </g>
         );
       })}

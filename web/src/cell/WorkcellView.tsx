@@ -12,7 +12,8 @@ import { CommitInput, ProblemButton, Problems } from '../ui/fields';
 import { CellDrawing, stackPieces, type Piece } from './CellDrawing';
 import { describeEdit, droppedWith, keptEdits } from './proposal';
 import { cellProblems, type CellProblems } from './problems';
-import { contains, distance, fromSvg, nearestPosition, snap, viewBoxFor, type Pt, type ViewBox } from './geometry';
+import { contains, distance, fromSvg, nearestPosition, PLACE_HALF, snap, UNITS_PER_M, viewBoxFor, type Pt, type ViewBox } from './geometry';
+import { clickSelects, grabbed, overlapping, positionsUnder } from './picking';
 
 type Mode = 'select' | 'add' | 'goal';
 
@@ -23,7 +24,8 @@ interface DropCheck {
 }
 
 type Drag =
-  | { kind: 'position'; id: string; pointer: number; origin: Pt; at: Pt }
+  /** `click`: what a press let go without moving selects, which on a pile of positions is the next one down. */
+  | { kind: 'position'; id: string; click: string; pointer: number; origin: Pt; at: Pt }
   | { kind: 'piece'; piece: Piece; pointer: number; origin: Pt; at: Pt };
 
 /** How far (m) a drop may land from a position and still be on it. */
@@ -190,14 +192,20 @@ export function WorkcellView() {
   };
 
   /** Starts a drag: the SVG keeps the pointer, so the drag goes on outside the element. */
-  const startDrag = (e: ReactPointerEvent<SVGGElement>, what: { kind: 'position'; id: string } | { kind: 'piece'; piece: Piece }) => {
+  const startDrag = (e: ReactPointerEvent<SVGGElement>, what: { kind: 'position'; id: string; click: string } | { kind: 'piece'; piece: Piece }) => {
     e.stopPropagation();
     svg.current?.setPointerCapture(e.pointerId);
     const at = tableAt(e);
     setDrag({ ...what, pointer: e.pointerId, origin: at, at });
   };
-  const startPositionDrag = (id: string, e: ReactPointerEvent<SVGGElement>) => {
-    if (mode !== 'goal') startDrag(e, { kind: 'position', id });
+  // Of positions lying on each other only the top square gets the press: which one is meant
+  // is worked out from all the squares under the pointer, so that the lower ones can be
+  // selected, and then dragged, too.
+  const startPositionDrag = (hit: string, e: ReactPointerEvent<SVGGElement>) => {
+    if (mode === 'goal') return;
+    const under = positionsUnder(model.positions, tableAt(e), PLACE_HALF / UNITS_PER_M);
+    const selected = s.selection?.kind === 'position' ? s.selection.id : null;
+    startDrag(e, { kind: 'position', id: grabbed(under, selected, hit), click: clickSelects(under, selected, hit) });
   };
   const startPieceDrag = (piece: Piece, e: ReactPointerEvent<SVGGElement>) => {
     if (mode === 'add') return;
@@ -256,8 +264,11 @@ export function WorkcellView() {
     const end = tableAt(e);
     const clicked = distance(end, d.origin) < CLICK_SLOP;
     if (d.kind === 'position') {
+      if (clicked) {
+        s.select({ kind: 'position', id: d.click });
+        return;
+      }
       s.select({ kind: 'position', id: d.id });
-      if (clicked) return;
       const at = snap(d.at);
       void s.edit([{ kind: 'move_position', id: d.id, x: at.x, y: at.y }]);
       return;
@@ -321,6 +332,8 @@ export function WorkcellView() {
 
   const sel = s.selection;
   const selectedPosition = sel?.kind === 'position' ? sel.id : null;
+  const piles = overlapping(model.positions, PLACE_HALF / UNITS_PER_M);
+  const selectedPile = selectedPosition ? piles.get(selectedPosition) : undefined;
 
   return (
     <div className="workcell" data-testid="workcell">
@@ -457,6 +470,27 @@ export function WorkcellView() {
         ) : sel?.kind === 'position' ? (
           <>
             <PositionForm id={sel.id} model={model} />
+            {/* The squares under this one are hard to make out on the drawing: named here, one press away (from the keyboard too). */}
+            {selectedPile && (
+              <div className="form" data-testid="position-overlaps">
+                <h4>Overlapping positions</h4>
+                <p className="muted">Their squares lie on this one's. Click again on the same spot to select the next one there, or choose it here.</p>
+                <ul className="chips wrap">
+                  {selectedPile.map((id) => (
+                    <li key={id}>
+                      <button
+                        className={`chip ${problems?.positionSeverity.get(id) ?? ''}`}
+                        data-testid="position-overlap"
+                        data-position={id}
+                        onClick={() => s.select({ kind: 'position', id })}
+                      >
+                        {id}
+                      </button>
+                    </li>
+                  ))}
+                </ul>
+              </div>
+            )}
             <div className="form">
               <h4>Put an object here</h4>
               {model.object_types.length === 0 && <p className="muted">Add an object type in the task editor first.</p>}
@@ -490,6 +524,27 @@ export function WorkcellView() {
               </p>
               <p>{model.positions.length} positions, {model.objects.length} objects.</p>
             </div>
+            {/* Every position reached without the drawing: from the keyboard, and one drawn under another. */}
+            {model.positions.length > 0 && (
+              <div className="form" data-testid="cell-position-list">
+                <h4>Positions</h4>
+                <ul className="chips wrap">
+                  {model.positions.map((p) => (
+                    <li key={p.id}>
+                      <button
+                        className={`chip ${problems?.positionSeverity.get(p.id) ?? ''}`}
+                        data-testid="cell-position-item"
+                        data-position={p.id}
+                        title={piles.has(p.id) ? `Overlaps ${piles.get(p.id)!.join(', ')}` : undefined}
+                        onClick={() => s.select({ kind: 'position', id: p.id })}
+                      >
+                        {p.id}
+                      </button>
+                    </li>
+                  ))}
+                </ul>
+              </div>
+            )}
           </>
         )}
         {problems && (problems.list.length > 0 || problems.others > 0) && <CellProblemList ref={problemList} problems={problems} />}
