@@ -244,7 +244,7 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
           nameBaseline: NAME_BASELINE,
           robots: props.robots.map((r) => ({ id: r.id, at: toSvg(r) })),
           seen: (props.seen ?? []).map((s) => ({ position: s.position, at: toSvg(s.at), label: s.label })),
-          hands: hands.map((a) => ({ id: a.id, at: toSvg(a.at), label: a.label })),
+          hands: hands.map((a) => ({ id: a.id, at: toSvg(a.at), label: a.label, active: a.active })),
           handRadius: 50,
           font,
           view,
@@ -417,18 +417,23 @@ export const CellDrawing = forwardRef<SVGSVGElement, CellDrawingProps>(function 
             </g>
           );
         }
-        const spot = layout?.hands.get(a.id) ?? { x: p.x + 56, y: p.y + 5, anchor: 'start' as const };
+        const spot = layout?.hands.get(a.id);
         return (
           <g
             key={a.id}
             className={`hand${a.active ? ' active' : ''}${a.onBreak ? ' break' : ''}`}
             data-testid="agent-hand"
             data-agent={a.id}
+            data-label={spot ? 'shown' : 'hidden'}
           >
             <circle cx={p.x} cy={p.y} r={50} />
-            <text x={spot.x} y={spot.y} textAnchor={spot.anchor}>
-              {a.label}
-            </text>
+            {spot && (
+              <text x={spot.x} y={spot.y} textAnchor={spot.anchor} data-testid="hand-label">
+                {a.label}
+              </text>
+            )}
+            {/* The label on hover too: one left out of a crowd is found here. */}
+            <title>{a.label}</title>
           </g>
         );
       })}

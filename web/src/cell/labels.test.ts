@@ -1,6 +1,6 @@
 //! Tests of where the replay's labels go.
 import { describe, expect, it } from 'vitest';
-import { layoutLabels, nameSpots, overlapArea, placeLabels, textBox, textWidth, HIDDEN_NAME_SHARE, NAME_EM, HAND_EM, type Box, type LabelScene } from './labels';
+import { layoutLabels, nameSpots, overlapArea, placeLabels, placeOrLeaveOut, textBox, textWidth, HIDDEN_NAME_SHARE, NAME_EM, HAND_EM, type Box, type LabelScene } from './labels';
 
 const view = { x: -1000, y: -1000, width: 2000, height: 2000 };
 
@@ -168,5 +168,84 @@ describe('crowded names', () => {
   });
   it('draw every name where there is room', () => {
     expect(layoutLabels(scene(6)).names.size).toBe(12);
+  });
+});
+
+describe("a crowd's hands", () => {
+  const font = 25;
+  // Twenty people, their hands 30 units apart round a 2 x 2 pallet: as in a replay of a big team.
+  const pallet = [
+    { id: 'pallet-1', at: { x: 50, y: -550 } },
+    { id: 'pallet-2', at: { x: -50, y: -550 } },
+    { id: 'pallet-3', at: { x: 50, y: -650 } },
+    { id: 'pallet-4', at: { x: -50, y: -650 } },
+  ];
+  const crowd = Array.from({ length: 20 }, (_, i) => ({
+    id: `human-${i + 1}`,
+    at: { x: -150 + (i % 5) * 30, y: -700 + Math.floor(i / 5) * 30 },
+    label: `human-${i + 1}: bottle-${i + 1}`,
+    active: i % 3 === 0,
+  }));
+  const scene: LabelScene = {
+    positions: pallet,
+    names: true,
+    placeHalf: 36,
+    nameBaseline: 54,
+    robots: [],
+    seen: [{ position: 'pallet-1', at: pallet[0].at, label: 'empty' }],
+    hands: crowd,
+    handRadius: 50,
+    font,
+    view,
+  };
+  const size = font * HAND_EM;
+  const handBox = (layout: ReturnType<typeof layoutLabels>, id: string): Box => {
+    const h = crowd.find((c) => c.id === id)!;
+    const spot = layout.hands.get(id)!;
+    return textBox(spot.x, spot.y, textWidth(h.label.length, size), size, spot.anchor);
+  };
+
+  it('leaves out the labels that have no room, and the ones drawn run into no other text', () => {
+    const layout = layoutLabels(scene);
+    const shown = [...layout.hands.keys()];
+    expect(shown.length).toBeGreaterThan(0);
+    expect(shown.length).toBeLessThan(20);
+    const boxes = shown.map((id) => handBox(layout, id));
+    const names = [...layout.names].map(([id, spot]) => textBox(spot.x, spot.y, textWidth(id.length, font * NAME_EM), font * NAME_EM, spot.anchor));
+    boxes.forEach((a, i) => {
+      const limit = HIDDEN_NAME_SHARE * a.width * a.height;
+      boxes.forEach((b, j) => {
+        if (i !== j) expect(overlapArea(a, b)).toBeLessThanOrEqual(limit);
+      });
+      for (const n of names) expect(overlapArea(a, n)).toBeLessThanOrEqual(limit);
+    });
+  });
+
+  it('shows the same labels for the same frame, those at work first', () => {
+    const a = layoutLabels(scene);
+    const b = layoutLabels({ ...scene, hands: [...crowd] });
+    expect([...b.hands]).toEqual([...a.hands]);
+    // The first person at work keeps a label even though idle people come before them in the list.
+    const idleFirst = [...crowd.filter((c) => !c.active), ...crowd.filter((c) => c.active)];
+    expect(layoutLabels({ ...scene, hands: idleFirst }).hands.has('human-1')).toBe(true);
+  });
+
+  it('keeps every label of a few people apart from each other', () => {
+    const few = { ...scene, hands: crowd.filter((_, i) => i % 7 === 0) };
+    expect(layoutLabels(few).hands.size).toBe(few.hands.length);
+  });
+});
+
+describe('placing or leaving out', () => {
+  const a = { x: 0, y: 0, width: 10, height: 10 };
+  const b = { x: 50, y: 0, width: 10, height: 10 };
+  it('leaves out a label that runs into text wherever it goes, and lets the next one have its room', () => {
+    expect(placeOrLeaveOut([[a], [a, b]], [], [], view)).toEqual([0, 1]);
+    expect(placeOrLeaveOut([[a], [a]], [], [], view)).toEqual([0, null]);
+    expect(placeOrLeaveOut([[a], [a, b]], [], [{ box: a, weight: 1 }], view)).toEqual([null, 1]);
+    // Taken in another order, the second label gets the place first.
+    expect(placeOrLeaveOut([[a], [a]], [], [], view, [1, 0])).toEqual([null, 0]);
+    // Covering a square is no reason to leave a label out.
+    expect(placeOrLeaveOut([[a]], [{ box: a, weight: 0.25 }], [], view)).toEqual([0]);
   });
 });

@@ -1,5 +1,6 @@
 //! Placing the drawing's floating labels (a person's "human-1: lid-2", what a camera saw)
-//! where they cover no position name, no other label and as little of the table as can be.
+//! where they cover no position name, no other label and as little of the table as can be;
+//! a name or a hand's label that has no such place is left out (its tooltip still gives it).
 
 /** An axis-aligned box in SVG units. */
 export interface Box {
@@ -42,20 +43,56 @@ export function placeLabels(
 ): number[] {
   const placed: Obstacle[] = [];
   return labels.map((candidates, l) => {
-    let best = 0;
-    let bestCost = Infinity;
-    candidates.forEach((c, i) => {
-      let cost = (c.width * c.height - overlapArea(c, view)) * OUTSIDE + (extra?.[l]?.[i] ?? 0);
-      for (const o of obstacles) cost += overlapArea(c, o.box) * o.weight;
-      for (const o of placed) cost += overlapArea(c, o.box) * o.weight;
-      if (cost < bestCost - 1e-9) {
-        best = i;
-        bestCost = cost;
-      }
-    });
+    const best = cheapest(candidates, [obstacles, placed], view, extra?.[l]);
     if (candidates.length > 0) placed.push({ box: candidates[best], weight: COVER_TEXT });
     return best;
   });
+}
+
+/** The index of the candidate that covers the least, weighted; ties go to the earlier one. */
+function cheapest(candidates: readonly Box[], obstacles: readonly (readonly Obstacle[])[], view: Box, extra?: readonly number[]): number {
+  let best = 0;
+  let bestCost = Infinity;
+  candidates.forEach((c, i) => {
+    let cost = (c.width * c.height - overlapArea(c, view)) * OUTSIDE + (extra?.[i] ?? 0);
+    for (const list of obstacles) for (const o of list) cost += overlapArea(c, o.box) * o.weight;
+    if (cost < bestCost - 1e-9) {
+      best = i;
+      bestCost = cost;
+    }
+  });
+  return best;
+}
+
+/** Whether `box` covers more than HIDDEN_NAME_SHARE of itself with one of `text`: then neither could be read. */
+function runsInto(box: Box, text: readonly Obstacle[]): boolean {
+  return text.some((o) => overlapArea(box, o.box) > HIDDEN_NAME_SHARE * box.width * box.height);
+}
+
+/**
+ * As `placeLabels`, taking the labels in the order of `order` (indices into `labels`), but a
+ * label whose best candidate still runs into text (`text`, or a label kept before it) is left
+ * out: null. A label left out is in nobody's way, so the next ones may take its room.
+ */
+export function placeOrLeaveOut(
+  labels: readonly (readonly Box[])[],
+  obstacles: readonly Obstacle[],
+  text: readonly Obstacle[],
+  view: Box,
+  order: readonly number[] = labels.map((_, i) => i),
+): (number | null)[] {
+  const kept: Obstacle[] = [];
+  const out: (number | null)[] = labels.map(() => null);
+  for (const l of order) {
+    const candidates = labels[l];
+    if (candidates.length === 0) continue;
+    const best = cheapest(candidates, [obstacles, text, kept], view);
+    const box = candidates[best];
+    if (runsInto(box, text) || runsInto(box, kept)) continue;
+    out[l] = best;
+    kept.push({ box, weight: COVER_TEXT });
+  }
+  return out;
 }
 
 /** Width of a text of `chars` characters at `fontSize` in the drawing's sans-serif font: an estimate on the safe side. */
@@ -104,8 +141,8 @@ export interface LabelScene {
   robots: readonly { id: string; at: { x: number; y: number } }[];
   /** What a camera saw at a position: a small tag at its square. */
   seen: readonly { position: string; at: { x: number; y: number }; label: string }[];
-  /** People's hands: a disc with a label beside it. */
-  hands: readonly { id: string; at: { x: number; y: number }; label: string }[];
+  /** People's hands: a disc with a label beside it; the labels of those at work (`active`) are placed first. */
+  hands: readonly { id: string; at: { x: number; y: number }; label: string; active?: boolean }[];
   handRadius: number;
   /** The drawing's 1em (what 12 screen pixels are in SVG units). */
   font: number;
@@ -121,7 +158,10 @@ export interface LabelLayout {
   names: Map<string, Spot>;
   /** Top-left corner of each seen tag, by position; its size is `tagSize`. */
   seen: Map<string, { x: number; y: number }>;
-  /** Where each hand's label goes, by agent. */
+  /**
+   * Where each hand's label goes, by agent: none for a label that would cover another label
+   * or a name wherever it went (a crowd of people at one pallet); the disc's tooltip gives it.
+   */
   hands: Map<string, Spot>;
 }
 
@@ -153,7 +193,10 @@ export function nameSpots(at: { x: number; y: number }, half: number, baseline: 
  * left corner, else another corner, else above it) and avoid the position names; the
  * hands' labels then go round their disc to the side where they cover no name, no tag and
  * the fewest squares: beside the pallet, "human-1: bottle-3" used to sit on the next
- * position's name.
+ * position's name. A hand's label with no such side is left out, as a name is: with twenty
+ * people at the table their labels lay in a heap that none could be read in. Those of the
+ * people at work go first (what they are doing is what a replay is watched for), then in
+ * the order given, so the same frame always shows the same labels.
  */
 export function layoutLabels(scene: LabelScene): LabelLayout {
   const { font, placeHalf: half } = scene;
@@ -214,8 +257,14 @@ export function layoutLabels(scene: LabelScene): LabelLayout {
   }));
   const spots = scene.hands.map((h) => spotsAround(h.at.x, h.at.y, scene.handRadius, size));
   const handCandidates = scene.hands.map((h, i) => spots[i].map((s) => textBox(s.x, s.y, textWidth(h.label.length, size), size, s.anchor)));
-  const handChoice = placeLabels(handCandidates, [...text, ...tags, ...places, ...discs], scene.view);
+  const handOrder = scene.hands.map((_, i) => i);
+  // Array.prototype.sort is stable: within each group, the order given.
+  handOrder.sort((a, b) => Number(!scene.hands[a].active) - Number(!scene.hands[b].active));
+  const handChoice = placeOrLeaveOut(handCandidates, [...places, ...discs], [...text, ...tags], scene.view, handOrder);
   const hands = new Map<string, Spot>();
-  scene.hands.forEach((h, i) => hands.set(h.id, spots[i][handChoice[i]]));
+  scene.hands.forEach((h, i) => {
+    const c = handChoice[i];
+    if (c !== null) hands.set(h.id, spots[i][c]);
+  });
   return { names, seen, hands };
 }
