@@ -256,7 +256,15 @@ export function layoutLabels(scene: LabelScene): LabelLayout {
     weight: COVER_PLACE,
   }));
   const spots = scene.hands.map((h) => spotsAround(h.at.x, h.at.y, scene.handRadius, size));
-  const handCandidates = scene.hands.map((h, i) => spots[i].map((s) => textBox(s.x, s.y, textWidth(h.label.length, size), size, s.anchor)));
+  // With a space's width of room at each end: labels side by side in a row of people, end
+  // to end but not overlapping, read as one ("human-13human-16").
+  const room = size * 0.3;
+  const handCandidates = scene.hands.map((h, i) =>
+    spots[i].map((s) => {
+      const box = textBox(s.x, s.y, textWidth(h.label.length, size), size, s.anchor);
+      return { ...box, x: box.x - room, width: box.width + 2 * room };
+    }),
+  );
   const handOrder = scene.hands.map((_, i) => i);
   // Array.prototype.sort is stable: within each group, the order given.
   handOrder.sort((a, b) => Number(!scene.hands[a].active) - Number(!scene.hands[b].active));
