@@ -1,7 +1,7 @@
 //! The e2e tests' harness: the real studio server on a temporary workspace, Debian's
 //! chromium through playwright-core, screenshots, and small DOM helpers.
 import { spawn, spawnSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, mkdirSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -11,6 +11,11 @@ export const WEB_DIR = path.resolve(path.dirname(fileURLToPath(import.meta.url))
 export const REPO_DIR = path.resolve(WEB_DIR, '..');
 export const BIN = path.resolve(WEB_DIR, process.env.FLEXTEAM_BIN ?? '../target/debug/flexteam');
 export const SHOTS = path.resolve(REPO_DIR, 'target/e2e-screenshots');
+/**
+ * A built web app (`vite build --outDir DIR`) to serve instead of the one the binary embeds:
+ * the web app's changes tried against a binary built before them, without building it again.
+ */
+export const WEB_DIST = process.env.FLEXTEAM_WEB_DIST ? path.resolve(WEB_DIR, process.env.FLEXTEAM_WEB_DIST) : null;
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 
 export class Failure extends Error {}
@@ -195,6 +200,22 @@ export async function apiGet(base, apiPath) {
   return r.json();
 }
 
+const MIME = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml', '.png': 'image/png', '.json': 'application/json', '.woff2': 'font/woff2' };
+
+/** Serves the studio's pages from `WEB_DIST`, its API from the server itself (SPA fallback to index.html, as the server has). */
+async function serveWebDist(context, base) {
+  const origin = new URL(base).origin;
+  await context.route(
+    (url) => url.origin === origin && !url.pathname.startsWith('/api'),
+    (route) => {
+      const rel = decodeURIComponent(new URL(route.request().url()).pathname).replace(/^\/+/, '');
+      let file = path.join(WEB_DIST, rel);
+      if (!file.startsWith(WEB_DIST) || !existsSync(file) || !statSync(file).isFile()) file = path.join(WEB_DIST, 'index.html');
+      return route.fulfill({ status: 200, body: readFileSync(file), contentType: MIME[path.extname(file)] ?? 'application/octet-stream' });
+    },
+  );
+}
+
 /** A studio on `workspace` (with more `args`) and a browser on its page, both cleaned up after the test. */
 export async function session(ctx, workspace, { file, view, width, height, init, args = [] } = {}) {
   const studio = await startStudio(workspace, args);
@@ -202,6 +223,7 @@ export async function session(ctx, workspace, { file, view, width, height, init,
   const browser = await openBrowser({ width, height });
   ctx.cleanups.push(browser.close);
   ctx.page = browser.page;
+  if (WEB_DIST) await serveWebDist(browser.context, studio.url);
   if (init) await browser.page.addInitScript(init);
   await browser.page.goto(pageUrl(studio.url, { file, view }));
   return { studio, page: browser.page, errors: browser.errors };

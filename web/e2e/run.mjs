@@ -1,13 +1,14 @@
 //! Runs the studio's end-to-end tests in order (or those named on the command line) and
 //! prints "N passed, N failed"; exits 1 when any failed.
 import { existsSync } from 'node:fs';
-import { BIN, screenshot, SHOTS } from './lib.mjs';
+import { BIN, screenshot, SHOTS, WEB_DIST } from './lib.mjs';
 import buildModel from './tests/build-model.mjs';
 import simulatePalletizing from './tests/simulate-palletizing.mjs';
 import goalState from './tests/goal-state.mjs';
 import editSpeed from './tests/edit-speed.mjs';
 import runsPage from './tests/runs-page.mjs';
 import keyboardAndViews from './tests/keyboard-and-views.mjs';
+import overlappingPositions from './tests/overlapping-positions.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -16,6 +17,7 @@ const TESTS = [
   ['edit-speed', editSpeed],
   ['runs-page', runsPage],
   ['keyboard-and-views', keyboardAndViews],
+  ['overlapping-positions', overlappingPositions],
 ];
 const TIMEOUT_MS = 180_000;
 
@@ -23,6 +25,11 @@ if (!existsSync(BIN)) {
   console.error(`error: ${BIN} does not exist: build it (cargo build --bin flexteam) or set FLEXTEAM_BIN`);
   process.exit(2);
 }
+if (WEB_DIST && !existsSync(`${WEB_DIST}/index.html`)) {
+  console.error(`error: FLEXTEAM_WEB_DIST: ${WEB_DIST} has no index.html: build it (npx vite build --outDir ${WEB_DIST})`);
+  process.exit(2);
+}
+if (WEB_DIST) console.log(`the web app from ${WEB_DIST}, not the one ${BIN} embeds`);
 
 const wanted = process.argv.slice(2);
 const chosen = TESTS.filter(([name]) => wanted.length === 0 || wanted.includes(name));
