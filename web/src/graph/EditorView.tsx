@@ -3,6 +3,7 @@ import {
   applyEdgeChanges,
   applyNodeChanges,
   Background,
+  ControlButton,
   Controls,
   MarkerType,
   MiniMap,
@@ -17,8 +18,9 @@ import { useCallback, useEffect, useMemo, useRef, useState, type KeyboardEvent }
 import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
+import { boundsOf, readableFit } from './fit';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, inArea, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
+import { END_SIZE, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, inArea, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
 import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
 import { ModelEdge } from './ModelEdge';
 import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
@@ -29,8 +31,13 @@ import { drawingOf } from './positions';
 const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
 const edgeTypes = { model: ModelEdge };
 const defaultEdgeOptions = { markerEnd: { type: MarkerType.ArrowClosed, width: 18, height: 18 } };
-/** Fitting never zooms in past 1: a two-node graph stays at its natural size. */
-const FIT = { padding: 0.08, maxZoom: 1, duration: 0 };
+/**
+ * Fitting never zooms in past 1: a two-node graph stays at its natural size. Nor out past
+ * READABLE_ZOOM, where a box's name is drawn 9 pixels high and its smallest text 7.7
+ * (measured at 1280×720; at 0.6 they were 7.8 and 6.6): a longer graph is shown from its start.
+ */
+const READABLE_ZOOM = 0.7;
+const FIT = { padding: 0.08, maxZoom: 1, readableZoom: READABLE_ZOOM };
 /** A minimap helps once the graph no longer fits the view, and costs too much on huge ones. */
 const MINIMAP_FROM = 30;
 const MINIMAP_UP_TO = 300;
@@ -82,6 +89,25 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     return { x: a.x, y: a.y, width: b.x - a.x, height: b.y - a.y };
   }, [rf]);
 
+  // Worked out here rather than by React Flow's fitView: given a least zoom, that shows the
+  // middle of a long chain, where the user has nowhere to start reading.
+  const fit = useCallback(() => {
+    const el = wrapper.current;
+    if (!el) return;
+    const r = el.getBoundingClientRect();
+    // Not yet measured (just laid out, or never drawn on a large graph): the nominal size.
+    const nodes = rf.getNodes();
+    const boxOf = (n: GraphNode) => {
+      const m = rf.getInternalNode(n.id)?.measured;
+      const op = n.type === 'op';
+      return { ...n.position, width: m?.width || (op ? OP_WIDTH : END_SIZE), height: m?.height || (op ? OP_HEIGHT : END_SIZE) };
+    };
+    const bounds = boundsOf(nodes.map(boxOf));
+    if (!bounds || r.width === 0 || r.height === 0) return;
+    const first = nodes.find((n) => n.type === 'op');
+    void rf.setViewport(readableFit(bounds, r.width, r.height, FIT, first && boxOf(first)));
+  }, [rf]);
+
   // Where the operations' boxes stand: elk's layout also gives start and goal places, but
   // those nodes are drawn beside the boxes wherever they are, and counted as boxes they
   // kept new ones off the middle of an empty model's view.
@@ -122,13 +148,13 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   useEffect(() => {
     if (!fitPending.current) return;
     fitPending.current = false;
-    const frame = window.requestAnimationFrame(() => void rf.fitView(FIT));
-    const late = window.setTimeout(() => void rf.fitView(FIT), 300);
+    const frame = window.requestAnimationFrame(fit);
+    const late = window.setTimeout(fit, 300);
     return () => {
       window.cancelAnimationFrame(frame);
       window.clearTimeout(late);
     };
-  }, [layoutTick, rf]);
+  }, [layoutTick, fit]);
 
   // On a newly opened document: elk's layout when it is ready (the quick one is there at
   // once). Coming back from another tab shows the drawing and the view as they were.
@@ -140,7 +166,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       return;
     }
     drawing.laidOut = true;
-    window.requestAnimationFrame(() => void rf.fitView(FIT));
+    window.requestAnimationFrame(fit);
     void runLayout(true);
     // Deliberately not on `model` or `runLayout`: an edit of the model is never laid out.
   }, [drawing, hasModel]);
@@ -303,7 +329,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
         <button data-testid="auto-layout" onClick={() => void runLayout(true)} disabled={layingOut}>
           {layingOut ? 'Laying out…' : '⇄ Auto layout'}
         </button>
-        <button data-testid="fit-view" onClick={() => void rf.fitView(FIT)}>
+        <button data-testid="fit-view" onClick={fit}>
           ⤢ Fit
         </button>
         <button data-testid="delete-selection" onClick={deleteSelected} disabled={!anySelected}>
@@ -342,11 +368,25 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
           zoomOnDoubleClick={false}
         >
           <Background gap={24} />
-          <Controls showInteractive={false} />
+          {/* Its own fit button would fit a long chain down to unreadable boxes. */}
+          <Controls showInteractive={false} showFitView={false}>
+            <ControlButton onClick={fit} className="react-flow__controls-fitview" title="Fit view" aria-label="Fit view">
+              <FitIcon />
+            </ControlButton>
+          </Controls>
           {ops > MINIMAP_FROM && ops <= MINIMAP_UP_TO && <MiniMap pannable zoomable className="minimap" />}
         </ReactFlow>
       </div>
     </div>
+  );
+}
+
+/** Four corners of a frame, like React Flow's own fit button. */
+function FitIcon() {
+  return (
+    <svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 32 30">
+      <path d="M0 0h10v4H4v6H0zM22 0h10v10h-4V4h-6zM28 20h4v10H22v-4h6zM0 20h4v6h6v4H0z" />
+    </svg>
   );
 }
 
