@@ -1,10 +1,20 @@
-//! E2E 6: what a keyboard user and a returning user rely on, each a regression: an operation
-//! opened from the keyboard, Ctrl+Z after a drop-down, renaming it, Ctrl+S from a field, the Back button,
-//! the workcell holding still while positions are added, a replay marked stale by an edit, and
-//! saving a model with errors.
+//! E2E 6: what a keyboard user and a returning user rely on, each a regression: Tab through
+//! the graph's boxes before its edges, an operation opened from the keyboard, Ctrl+Z after a
+//! drop-down, renaming it, Ctrl+S from a field, the Back button, the workcell holding still while
+//! positions are added, a replay marked stale by an edit, and saving a model with errors.
 import { copyFileSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { assert, assertNoPageErrors, byTestId, REPO_DIR, screenshot, session, tempDir, waitValid } from '../lib.mjs';
+
+/** Where the focus is: a box or an edge of the graph by its id, else the element's tag and label. */
+const focused = (page) =>
+  page.evaluate(() => {
+    const a = document.activeElement;
+    if (a?.classList.contains('react-flow__node')) return `node:${a.dataset.id}`;
+    if (a?.classList.contains('react-flow__edge')) return `edge:${a.dataset.id}`;
+    if (a?.closest('.react-flow__attribution')) return 'attribution';
+    return `${a?.tagName}:${a?.dataset.testid ?? a?.getAttribute('aria-label') ?? ''}`;
+  });
 
 export default async function keyboardAndViews(ctx) {
   const ws = tempDir('keys', ctx);
@@ -12,6 +22,35 @@ export default async function keyboardAndViews(ctx) {
   const { page, errors } = await session(ctx, ws, { file: 'palletizing.xml', view: 'editor' });
   await page.waitForSelector(byTestId('op-node'));
   await waitValid(page, true);
+
+  // Tab from the toolbar visits the boxes in the model's order, then the edges in the file's
+  // order (React Flow's document has the edges first), then the zoom buttons, and never stops
+  // on React Flow's attribution, which stays in view.
+  const xml = readFileSync(path.join(ws, 'palletizing.xml'), 'utf8');
+  const ops = [...xml.matchAll(/<operation id="([^"]+)"/g)].map((m) => `node:${m[1]}`);
+  const arrows = [...xml.matchAll(/<edge from="([^"]+)" to="([^"]+)"/g)].map((m) => `edge:edge:${m[1]}->${m[2]}`);
+  await page.focus(byTestId('toggle-conditions'));
+  const stops = [];
+  for (let i = 0; i < 40 && (await page.evaluate(() => !!document.activeElement?.closest('[data-testid="graph"]'))); i++) {
+    await page.keyboard.press('Tab');
+    stops.push(await focused(page));
+  }
+  const want = [...ops, ...arrows, 'BUTTON:Zoom In'];
+  assert(
+    want.every((w, i) => stops[i] === w),
+    `Tab went through the boxes, then the edges:\n  wanted ${want.join(' ')}\n  got    ${stops.join(' ')}`,
+  );
+  assert(!stops.includes('attribution'), `Tab never stops on the attribution: ${stops.join(' ')}`);
+  assert(await page.isVisible('.react-flow__attribution a'), 'the attribution is still shown');
+  // Shift+Tab from the first edge goes back to the last box.
+  await page.locator(`.react-flow__edge[data-id="${arrows[0].slice('edge:'.length)}"]`).focus();
+  await page.keyboard.press('Shift+Tab');
+  assert((await focused(page)) === ops.at(-1), `Shift+Tab from the first edge: ${await focused(page)}`);
+  // After a click on the graph's background, Tab goes to the first box.
+  const bg = await page.locator('.react-flow__pane').boundingBox();
+  await page.mouse.click(bg.x + bg.width - 30, bg.y + bg.height - 30);
+  await page.keyboard.press('Tab');
+  assert((await focused(page)) === ops[0], `Tab after a click on the background: ${await focused(page)}`);
 
   // Tab to an operation's box and press Enter: its form opens, as on a click.
   await page.locator('.react-flow__node[data-id="bottle-2"]').focus();

@@ -27,6 +27,7 @@ import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge,
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
 import { drawingOf } from './positions';
+import { tabSequence, tabTarget, type StopKind } from './tabOrder';
 
 const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
 const edgeTypes = { model: ModelEdge };
@@ -48,6 +49,17 @@ function inField(target: EventTarget | null): boolean {
   const el = target as HTMLElement | null;
   return !!el && ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
 }
+
+type Stop = HTMLElement | SVGElement;
+const TABBABLE = 'a[href], button, input, select, textarea, [tabindex]';
+/** What the browser's Tab would stop on inside `root`, in the document's order. */
+function tabStops(root: HTMLElement): Stop[] {
+  return [...root.querySelectorAll<Stop>(TABBABLE)].filter(
+    (el) => el.tabIndex >= 0 && !el.matches(':disabled') && el.getClientRects().length > 0,
+  );
+}
+const stopKind = (el: Stop): StopKind =>
+  el.classList.contains('react-flow__node') ? 'node' : el.classList.contains('react-flow__edge') ? 'edge' : 'other';
 
 export interface GraphApi {
   /** Where a new node should go: near the centre of what the user is looking at. */
@@ -208,6 +220,19 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   // into view only when it is not in view already: the view jumped on every rename.
   const sel = s.selection;
   const clicked = useRef<string | null>(null);
+  /** Centres the view on these operations at `zoom`, unless all of them are in view. */
+  const bringIntoView = useCallback(
+    (ids: readonly string[], zoom: number) => {
+      const places = ids.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
+      const area = shownArea();
+      if (places.length === 0 || !area) return;
+      if (places.every((p) => inArea(p, area))) return;
+      const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
+      const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
+      void rf.setCenter(cx, cy, { zoom, duration: 200 });
+    },
+    [rf, positions, shownArea],
+  );
   useEffect(() => {
     if (!sel) return;
     const nodeId = sel.kind === 'operation' ? sel.id : null;
@@ -216,14 +241,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     setEdges((es) => es.map((e) => (!!e.selected === (e.id === edgeKey) ? e : { ...e, selected: e.id === edgeKey })));
     if (clicked.current === sel.id) return;
     const ends = sel.kind === 'edge' ? edgeEnds(sel.id) : nodeId ? [nodeId] : [];
-    const places = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
-    const area = shownArea();
-    if (places.length === 0 || !area) return;
-    if (places.every((p) => inArea(p, area))) return;
-    const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
-    const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
-    void rf.setCenter(cx, cy, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
-  }, [sel, rf, positions, shownArea]);
+    bringIntoView(ends, Math.max(rf.getZoom(), 0.8));
+  }, [sel, rf, bringIntoView]);
 
   // The selection through a ref and the (stable) setter: this handler must not change on
   // every render of a large graph.
@@ -294,12 +313,33 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     void edit(edits);
   }, [nodes, edges, edit, s]);
 
-  const onKeyDown = (e: KeyboardEvent) => {
+  const onKeyDown = (e: KeyboardEvent<HTMLDivElement>) => {
     if ((e.key === 'Delete' || e.key === 'Backspace') && !inField(e.target)) {
       e.preventDefault();
       deleteSelected();
     }
+    if (e.key === 'Tab' && !e.altKey && !e.ctrlKey && !e.metaKey) onTab(e);
   };
+  // Tab takes the boxes, in the model's order, before the edges (see tabSequence); leaving
+  // the graph, before its first stop or after its last, is left to the browser.
+  const onTab = (e: KeyboardEvent<HTMLDivElement>) => {
+    const stops = tabStops(e.currentTarget);
+    const active = document.activeElement as Stop | null;
+    const current = active && stops.includes(active) ? active : null;
+    const to = tabTarget(tabSequence(stops, stopKind), current, stopKind, e.shiftKey);
+    if (!to) return;
+    e.preventDefault();
+    // React Flow pans to a box that gets the focus out of view, but not to an edge.
+    to.focus({ preventScroll: true });
+    const edge = stopKind(to) === 'edge' ? edges.find((g) => g.id === to.dataset.id) : undefined;
+    if (edge) bringIntoView([edge.source, edge.target], rf.getZoom());
+  };
+
+  // React Flow's attribution stays in view, but as a link in the graph it was a Tab stop
+  // between the graph and the inspector, where a keyboard user has nothing to do.
+  useEffect(() => {
+    wrapper.current?.querySelector('.react-flow__attribution a')?.setAttribute('tabindex', '-1');
+  }, []);
 
   const select = s.select;
   const current = s.selection;
