@@ -72,9 +72,25 @@ export default async function editSpeed(ctx) {
   await page.waitForFunction(() => !document.querySelector('[data-testid="auto-layout"]')?.disabled, null, { timeout: 60_000 });
   const total = await page.$eval(byTestId('validity'), (e) => e.getAttribute('title'));
 
-  // Everything is in view after the layout: all 500 nodes are drawn, the hardest case.
-  // The node edited is one drawn wholly inside the graph, where a user can click it.
   // The view is fitted to the layout once the nodes stand at their places: wait for it.
+  // Fitting keeps the boxes readable, so it shows only the start of this graph: zoom out
+  // until all 500 nodes are drawn, the hardest case. The node edited is one drawn wholly
+  // inside the graph, where a user can click it.
+  const viewport = () => page.$eval('.react-flow__viewport', (e) => e.style.transform);
+  for (let still = 0, was = await viewport(); still < 4; ) {
+    await page.waitForTimeout(150);
+    const now = await viewport();
+    still = now === was ? still + 1 : 0;
+    was = now;
+  }
+  const graph = await page.locator(byTestId('graph')).boundingBox();
+  await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height / 2);
+  const drawn = () => page.locator(byTestId('op-node')).count();
+  for (let i = 0; i < 40 && (await drawn()) < 500; i++) {
+    await page.mouse.wheel(0, 250);
+    await page.waitForTimeout(50);
+  }
+  assert((await drawn()) === 500, `zooming out draws all 500 nodes: ${await drawn()}`);
   const found = await page.waitForFunction(() => {
     const area = document.querySelector('[data-testid="graph"]').getBoundingClientRect();
     const inside = (r) => r.left > area.left + 10 && r.right < area.right - 10 && r.top > area.top + 60 && r.bottom < area.bottom - 10;

@@ -1,10 +1,11 @@
 //! E2E 6: what a keyboard user and a returning user rely on, each a regression: Tab through
 //! the graph's boxes before its edges, an operation opened from the keyboard, Ctrl+Z after a
 //! drop-down, renaming it, Ctrl+S from a field, the Back button, the workcell holding still while
-//! positions are added, a replay marked stale by an edit, and saving a model with errors.
-import { copyFileSync, readFileSync } from 'node:fs';
+//! positions are added, a replay marked stale by an edit, saving a model with errors, and Fit
+//! on a long chain keeping its boxes readable.
+import { copyFileSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { assert, assertNoPageErrors, byTestId, REPO_DIR, screenshot, session, tempDir, waitValid } from '../lib.mjs';
+import { assert, assertNoPageErrors, byTestId, flexteam, pageUrl, REPO_DIR, screenshot, session, tempDir, waitValid } from '../lib.mjs';
 
 /** Where the focus is: a box or an edge of the graph by its id, else the element's tag and label. */
 const focused = (page) =>
@@ -19,7 +20,7 @@ const focused = (page) =>
 export default async function keyboardAndViews(ctx) {
   const ws = tempDir('keys', ctx);
   for (const f of ['palletizing.xml', 'stamping.xml']) copyFileSync(path.join(REPO_DIR, 'examples', f), path.join(ws, f));
-  const { page, errors } = await session(ctx, ws, { file: 'palletizing.xml', view: 'editor' });
+  const { studio, page, errors } = await session(ctx, ws, { file: 'palletizing.xml', view: 'editor' });
   await page.waitForSelector(byTestId('op-node'));
   await waitValid(page, true);
 
@@ -181,5 +182,29 @@ export default async function keyboardAndViews(ctx) {
   await page.click(byTestId('dialog-alternative'));
   await page.waitForSelector(`${byTestId('op-node')}[data-op="lid-1"]`);
   assert(readFileSync(path.join(ws, 'stamping.xml'), 'utf8').includes('name="stamping-kept"'), 'Save, then go on saved the changes first');
+
+  // Fit on a chain of 40 operations at 1280×720 keeps the boxes readable (fitted whole it
+  // was zoom 0.056) and shows the chain's start; the rest is a pan away.
+  const in2 = path.join(ws, 'chain.IN2');
+  const chain = Array.from({ length: 39 }, (_, i) => `${i + 1},${i + 2}`);
+  writeFileSync(in2, ['40', ...Array(40).fill('5'), ...chain, '-1,-1', ''].join('\n'));
+  const imported = flexteam(['import', 'salbp', in2, '-o', path.join(ws, 'chain.xml')]);
+  assert(imported.status === 0, `the chain was imported: ${imported.stderr}`);
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.goto(pageUrl(studio.url, { file: 'chain.xml', view: 'editor' }));
+  await page.waitForSelector(`${byTestId('auto-layout')}:not([disabled])`);
+  await page.click(byTestId('fit-view'));
+  const zoom = () =>
+    page.$eval('.react-flow__viewport', (e) => Number(/scale\(([^)]+)\)/.exec(e.style.transform)?.[1] ?? NaN));
+  await page.waitForFunction(() => /scale\(0\.7\)/.test(document.querySelector('.react-flow__viewport')?.style.transform ?? ''));
+  assert((await zoom()) >= 0.7, `Fit kept a readable zoom: ${await zoom()}`);
+  const inView = (id) =>
+    page.$eval(`.react-flow__node[data-id="${id}"]`, (n) => {
+      const c = document.querySelector('.graph-canvas').getBoundingClientRect();
+      const b = n.getBoundingClientRect();
+      return b.left >= c.left && b.right <= c.right && b.top >= c.top && b.bottom <= c.bottom;
+    });
+  assert((await inView('task-1')) && !(await inView('task-40')), 'Fit shows the start of the chain, not its end');
+  await screenshot(page, 'keyboard-and-views-chain-fit');
   assertNoPageErrors(errors);
 }
