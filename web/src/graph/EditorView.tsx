@@ -3,6 +3,7 @@ import {
   applyEdgeChanges,
   applyNodeChanges,
   Background,
+  ControlButton,
   Controls,
   MarkerType,
   MiniMap,
@@ -17,20 +18,27 @@ import { useCallback, useEffect, useMemo, useRef, useState, type KeyboardEvent }
 import type { Edit } from '../api/types';
 import { useStudio } from '../studio';
 import { pageElk } from './elk';
+import { boundsOf, readableFit } from './fit';
 import { Inspector } from './Inspector';
-import { GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, inArea, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
+import { END_SIZE, GOAL_ID, layoutGraph, OP_HEIGHT, OP_WIDTH, inArea, placeNear, quickLayout, START_ID, type Area, type XY } from './layout';
 import { edgeEnds, edgeTargetId, renamed } from '../model/ids';
 import { ModelEdge } from './ModelEdge';
 import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode } from './nodes';
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
 import { drawingOf } from './positions';
+import { tabSequence, tabTarget, type StopKind } from './tabOrder';
 
 const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
 const edgeTypes = { model: ModelEdge };
 const defaultEdgeOptions = { markerEnd: { type: MarkerType.ArrowClosed, width: 18, height: 18 } };
-/** Fitting never zooms in past 1: a two-node graph stays at its natural size. */
-const FIT = { padding: 0.08, maxZoom: 1, duration: 0 };
+/**
+ * Fitting never zooms in past 1: a two-node graph stays at its natural size. Nor out past
+ * READABLE_ZOOM, where a box's name is drawn 9 pixels high and its smallest text 7.7
+ * (measured at 1280×720; at 0.6 they were 7.8 and 6.6): a longer graph is shown from its start.
+ */
+const READABLE_ZOOM = 0.7;
+const FIT = { padding: 0.08, maxZoom: 1, readableZoom: READABLE_ZOOM };
 /** A minimap helps once the graph no longer fits the view, and costs too much on huge ones. */
 const MINIMAP_FROM = 30;
 const MINIMAP_UP_TO = 300;
@@ -41,6 +49,17 @@ function inField(target: EventTarget | null): boolean {
   const el = target as HTMLElement | null;
   return !!el && ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
 }
+
+type Stop = HTMLElement | SVGElement;
+const TABBABLE = 'a[href], button, input, select, textarea, [tabindex]';
+/** What the browser's Tab would stop on inside `root`, in the document's order. */
+function tabStops(root: HTMLElement): Stop[] {
+  return [...root.querySelectorAll<Stop>(TABBABLE)].filter(
+    (el) => el.tabIndex >= 0 && !el.matches(':disabled') && el.getClientRects().length > 0,
+  );
+}
+const stopKind = (el: Stop): StopKind =>
+  el.classList.contains('react-flow__node') ? 'node' : el.classList.contains('react-flow__edge') ? 'edge' : 'other';
 
 export interface GraphApi {
   /** Where a new node should go: near the centre of what the user is looking at. */
@@ -80,6 +99,25 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     const a = rf.screenToFlowPosition({ x: r.left, y: r.top });
     const b = rf.screenToFlowPosition({ x: r.right, y: r.bottom });
     return { x: a.x, y: a.y, width: b.x - a.x, height: b.y - a.y };
+  }, [rf]);
+
+  // Worked out here rather than by React Flow's fitView: given a least zoom, that shows the
+  // middle of a long chain, where the user has nowhere to start reading.
+  const fit = useCallback(() => {
+    const el = wrapper.current;
+    if (!el) return;
+    const r = el.getBoundingClientRect();
+    // Not yet measured (just laid out, or never drawn on a large graph): the nominal size.
+    const nodes = rf.getNodes();
+    const boxOf = (n: GraphNode) => {
+      const m = rf.getInternalNode(n.id)?.measured;
+      const op = n.type === 'op';
+      return { ...n.position, width: m?.width || (op ? OP_WIDTH : END_SIZE), height: m?.height || (op ? OP_HEIGHT : END_SIZE) };
+    };
+    const bounds = boundsOf(nodes.map(boxOf));
+    if (!bounds || r.width === 0 || r.height === 0) return;
+    const first = nodes.find((n) => n.type === 'op');
+    void rf.setViewport(readableFit(bounds, r.width, r.height, FIT, first && boxOf(first)));
   }, [rf]);
 
   // Where the operations' boxes stand: elk's layout also gives start and goal places, but
@@ -122,13 +160,13 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   useEffect(() => {
     if (!fitPending.current) return;
     fitPending.current = false;
-    const frame = window.requestAnimationFrame(() => void rf.fitView(FIT));
-    const late = window.setTimeout(() => void rf.fitView(FIT), 300);
+    const frame = window.requestAnimationFrame(fit);
+    const late = window.setTimeout(fit, 300);
     return () => {
       window.cancelAnimationFrame(frame);
       window.clearTimeout(late);
     };
-  }, [layoutTick, rf]);
+  }, [layoutTick, fit]);
 
   // On a newly opened document: elk's layout when it is ready (the quick one is there at
   // once). Coming back from another tab shows the drawing and the view as they were.
@@ -140,7 +178,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       return;
     }
     drawing.laidOut = true;
-    window.requestAnimationFrame(() => void rf.fitView(FIT));
+    window.requestAnimationFrame(fit);
     void runLayout(true);
     // Deliberately not on `model` or `runLayout`: an edit of the model is never laid out.
   }, [drawing, hasModel]);
@@ -182,6 +220,19 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   // into view only when it is not in view already: the view jumped on every rename.
   const sel = s.selection;
   const clicked = useRef<string | null>(null);
+  /** Centres the view on these operations at `zoom`, unless all of them are in view. */
+  const bringIntoView = useCallback(
+    (ids: readonly string[], zoom: number) => {
+      const places = ids.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
+      const area = shownArea();
+      if (places.length === 0 || !area) return;
+      if (places.every((p) => inArea(p, area))) return;
+      const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
+      const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
+      void rf.setCenter(cx, cy, { zoom, duration: 200 });
+    },
+    [rf, positions, shownArea],
+  );
   useEffect(() => {
     if (!sel) return;
     const nodeId = sel.kind === 'operation' ? sel.id : null;
@@ -190,14 +241,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     setEdges((es) => es.map((e) => (!!e.selected === (e.id === edgeKey) ? e : { ...e, selected: e.id === edgeKey })));
     if (clicked.current === sel.id) return;
     const ends = sel.kind === 'edge' ? edgeEnds(sel.id) : nodeId ? [nodeId] : [];
-    const places = ends.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
-    const area = shownArea();
-    if (places.length === 0 || !area) return;
-    if (places.every((p) => inArea(p, area))) return;
-    const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
-    const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
-    void rf.setCenter(cx, cy, { zoom: Math.max(rf.getZoom(), 0.8), duration: 200 });
-  }, [sel, rf, positions, shownArea]);
+    bringIntoView(ends, Math.max(rf.getZoom(), 0.8));
+  }, [sel, rf, bringIntoView]);
 
   // The selection through a ref and the (stable) setter: this handler must not change on
   // every render of a large graph.
@@ -268,12 +313,33 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     void edit(edits);
   }, [nodes, edges, edit, s]);
 
-  const onKeyDown = (e: KeyboardEvent) => {
+  const onKeyDown = (e: KeyboardEvent<HTMLDivElement>) => {
     if ((e.key === 'Delete' || e.key === 'Backspace') && !inField(e.target)) {
       e.preventDefault();
       deleteSelected();
     }
+    if (e.key === 'Tab' && !e.altKey && !e.ctrlKey && !e.metaKey) onTab(e);
   };
+  // Tab takes the boxes, in the model's order, before the edges (see tabSequence); leaving
+  // the graph, before its first stop or after its last, is left to the browser.
+  const onTab = (e: KeyboardEvent<HTMLDivElement>) => {
+    const stops = tabStops(e.currentTarget);
+    const active = document.activeElement as Stop | null;
+    const current = active && stops.includes(active) ? active : null;
+    const to = tabTarget(tabSequence(stops, stopKind), current, stopKind, e.shiftKey);
+    if (!to) return;
+    e.preventDefault();
+    // React Flow pans to a box that gets the focus out of view, but not to an edge.
+    to.focus({ preventScroll: true });
+    const edge = stopKind(to) === 'edge' ? edges.find((g) => g.id === to.dataset.id) : undefined;
+    if (edge) bringIntoView([edge.source, edge.target], rf.getZoom());
+  };
+
+  // React Flow's attribution stays in view, but as a link in the graph it was a Tab stop
+  // between the graph and the inspector, where a keyboard user has nothing to do.
+  useEffect(() => {
+    wrapper.current?.querySelector('.react-flow__attribution a')?.setAttribute('tabindex', '-1');
+  }, []);
 
   const select = s.select;
   const current = s.selection;
@@ -303,7 +369,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
         <button data-testid="auto-layout" onClick={() => void runLayout(true)} disabled={layingOut}>
           {layingOut ? 'Laying out…' : '⇄ Auto layout'}
         </button>
-        <button data-testid="fit-view" onClick={() => void rf.fitView(FIT)}>
+        <button data-testid="fit-view" onClick={fit}>
           ⤢ Fit
         </button>
         <button data-testid="delete-selection" onClick={deleteSelected} disabled={!anySelected}>
@@ -342,11 +408,25 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
           zoomOnDoubleClick={false}
         >
           <Background gap={24} />
-          <Controls showInteractive={false} />
+          {/* Its own fit button would fit a long chain down to unreadable boxes. */}
+          <Controls showInteractive={false} showFitView={false}>
+            <ControlButton onClick={fit} className="react-flow__controls-fitview" title="Fit view" aria-label="Fit view">
+              <FitIcon />
+            </ControlButton>
+          </Controls>
           {ops > MINIMAP_FROM && ops <= MINIMAP_UP_TO && <MiniMap pannable zoomable className="minimap" />}
         </ReactFlow>
       </div>
     </div>
+  );
+}
+
+/** Four corners of a frame, like React Flow's own fit button. */
+function FitIcon() {
+  return (
+    <svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 32 30">
+      <path d="M0 0h10v4H4v6H0zM22 0h10v10h-4V4h-6zM28 20h4v10H22v-4h6zM0 20h4v6h6v4H0z" />
+    </svg>
   );
 }
 
