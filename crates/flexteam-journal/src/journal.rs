@@ -36,7 +36,9 @@ SELECT r.id, r.task_name, r.task_digest, r.cell, r.strategy, r.status,
        r.started_unix_ms, r.ended_unix_ms, r.resumes,
        (SELECT count(*) FROM events e WHERE e.run = r.id),
        (SELECT count(*) FROM ops o WHERE o.run = r.id AND o.state = 'done'),
-       (SELECT count(*) FROM ops o WHERE o.run = r.id)
+       (SELECT count(*) FROM ops o WHERE o.run = r.id),
+       (SELECT json_extract(e.json, '$.by_run') FROM events e
+            WHERE e.run = r.id AND e.kind = 'abandoned' LIMIT 1)
 FROM runs r";
 
 impl Journal {
@@ -636,6 +638,7 @@ fn summary_from_row(r: &Row<'_>) -> rusqlite::Result<Result<RunSummary, JournalE
         ops_done: count(r.get(10)?),
         ops_total: count(r.get(11)?),
         resumes: u32::try_from(resumes).unwrap_or(u32::MAX),
+        abandoned_by: r.get::<_, Option<i64>>(12)?.map(RunId),
     };
     Ok(stored(status).map(|status| RunSummary { status, ..fields }))
 }

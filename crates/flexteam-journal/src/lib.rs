@@ -151,6 +151,9 @@ pub struct RunSummary {
     pub ops_total: u64,
     /// How many times a coordinator resumed the run.
     pub resumes: u32,
+    /// The run of its cell that began afresh instead of resuming this one, which
+    /// [`Journal::abandon`] then ended.
+    pub abandoned_by: Option<RunId>,
 }
 
 /// One recorded event of a run.

@@ -417,6 +417,8 @@ fn an_abandoned_run_fails_with_an_event_naming_the_run_that_began_instead() {
     let summary = journal.run(old).expect("summary");
     assert_eq!(summary.status, RunStatus::Failed);
     assert_eq!(summary.ended_unix_ms, Some(70_000));
+    assert_eq!(summary.abandoned_by, Some(new));
+    assert_eq!(journal.run(new).expect("summary").abandoned_by, None);
     let events = journal.events(old, 0).expect("events");
     let last = events.last().expect("an event");
     assert_eq!((last.kind.as_str(), last.t), ("abandoned", 2.5));

@@ -910,6 +910,9 @@ pub struct RunInfo {
     pub ops_total: u64,
     /// How many times a coordinator continued it (`flexteam run --resume`).
     pub resumes: u32,
+    /// For a run that never finished and was then given up (status `failed`): the id of the
+    /// run of its cell that began afresh instead of resuming it.
+    pub abandoned_by: Option<i64>,
 }
 
 /// Where a run stands (`flexteam_journal::RunStatus`); a `running` run whose coordinator

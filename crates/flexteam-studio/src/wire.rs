@@ -252,6 +252,7 @@ impl From<&RunSummary> for RunInfo {
             ops_done,
             ops_total,
             resumes,
+            abandoned_by,
         } = s;
         RunInfo {
             id: id.0,
@@ -267,6 +268,7 @@ impl From<&RunSummary> for RunInfo {
             ops_done: *ops_done,
             ops_total: *ops_total,
             resumes: *resumes,
+            abandoned_by: abandoned_by.map(|r| r.0),
         }
     }
 }

@@ -4,7 +4,7 @@ import { useCallback, useEffect, useMemo, useReducer, useRef, useState } from 'r
 import { api, ApiError } from '../api/client';
 import type { RunDetail } from '../api/types';
 import { Player } from '../sim/SimulationView';
-import { emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow } from './state';
+import { emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow, statusText } from './state';
 
 function message(e: unknown): string {
   return e instanceof ApiError ? e.message : String(e);
@@ -24,7 +24,7 @@ function Detail({ d }: { d: RunDetail }) {
   return (
     <div className="run-detail" data-testid="run-detail" data-run={d.run.id} data-replay={String(replay !== null)}>
       <h3>
-        Run {d.run.id} · {d.run.task} · {d.run.status}{' '}
+        Run {d.run.id} · {d.run.task} · {statusText(d.run)}{' '}
         <span className="muted">
           {d.run.strategy} · task version {d.run.task_digest.slice(0, 8)}
         </span>
@@ -199,7 +199,7 @@ export function RunsView() {
                     <td>{row.task}</td>
                     <td>{row.cell}</td>
                     <td>{row.robots}</td>
-                    <td className="status">{row.status}</td>
+                    <td className="status">{row.statusText}</td>
                     <td>{row.start}</td>
                     <td>{row.duration}</td>
                     <td>{row.ops}</td>

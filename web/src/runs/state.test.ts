@@ -18,6 +18,7 @@ const info = (id: number, over: Partial<RunInfo> = {}): RunInfo => ({
   ops_done: 8,
   ops_total: 8,
   resumes: 0,
+  abandoned_by: null,
   ...over,
 });
 
@@ -43,7 +44,9 @@ const detail = (id: number, over: Partial<RunDetail> = {}): RunDetail => ({
 describe('runs state', () => {
   it('shows each run as a row: robots, duration, operations done, resumes', () => {
     const row = runRow(info(3, { resumes: 2, ops_done: 5 }), 0);
-    expect(row).toMatchObject({ id: 3, task: 'palletizing', cell: 'bench', robots: 'robot-1, robot-2', status: 'completed', duration: '3 min 05 s', ops: '5/8', resumes: 2 });
+    expect(row).toMatchObject({ id: 3, task: 'palletizing', cell: 'bench', robots: 'robot-1, robot-2', status: 'completed', statusText: 'completed', duration: '3 min 05 s', ops: '5/8', resumes: 2 });
+    // A run given up when another began afresh is not just "failed".
+    expect(runRow(info(4, { status: 'failed', abandoned_by: 9 }), 0)).toMatchObject({ status: 'failed', statusText: 'abandoned (run 9 began afresh)' });
     expect(row.start).toBe(new Date(1_000_000).toLocaleString());
     // A run still going is timed up to now; one that crashed without an end has no duration.
     expect(runRow(info(4, { status: 'running', ended_unix_ms: null }), 1_000_000 + 12_000).duration).toBe('12 s so far');

@@ -10,6 +10,8 @@ export interface RunRow {
   cell: string;
   robots: string;
   status: RunInfo['status'];
+  /** The status in words: an abandoned run says so, and which run began instead. */
+  statusText: string;
   start: string;
   duration: string;
   ops: string;
@@ -105,6 +107,11 @@ export function formatDuration(ms: number): string {
   return `${sec} s`;
 }
 
+/** How a run stands, in words: `failed` for an abandoned run said as what happened to it. */
+export function statusText(r: RunInfo): string {
+  return r.abandoned_by !== null ? `abandoned (run ${r.abandoned_by} began afresh)` : r.status;
+}
+
 /** A run as its table row; `now` (ms since the epoch) times a run that has not ended. */
 export function runRow(r: RunInfo, now: number): RunRow {
   const duration =
@@ -119,6 +126,7 @@ export function runRow(r: RunInfo, now: number): RunRow {
     cell: r.cell,
     robots: r.robots.join(', '),
     status: r.status,
+    statusText: statusText(r),
     start: new Date(r.started_unix_ms).toLocaleString(),
     duration,
     ops: `${r.ops_done}/${r.ops_total}`,

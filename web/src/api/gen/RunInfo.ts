@@ -33,4 +33,9 @@ events: number, ops_done: number, ops_total: number,
 /**
  * How many times a coordinator continued it (`flexteam run --resume`).
  */
-resumes: number, };
+resumes: number, 
+/**
+ * For a run that never finished and was then given up (status `failed`): the id of the
+ * run of its cell that began afresh instead of resuming it.
+ */
+abandoned_by: number | null, };
