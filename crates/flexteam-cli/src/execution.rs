@@ -8,15 +8,18 @@
 //! already (a resumed run finds them alive).
 
 use crate::agent::{CellArg, load_task, session_id};
+use crate::trace_feed::{Take, TraceFeed, line_number};
 use crate::{stderr, stdout, studio};
 use anyhow::{Context, Result, bail};
 use flexteam_journal::{Journal, NewRun, OpState, RunId, RunStatus};
 use flexteam_protocol::{EventKind, Message, RunEvent, keys::Keys};
 use flexteam_zenoh::bus::{Bus, Inbound};
 use flexteam_zenoh::coordinator::{self, CoordinatorSpec, Ending};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
@@ -177,13 +180,6 @@ pub fn run(args: RunArgs) -> Result<u8> {
         crate::files::distinct_outputs(&inputs, &[("--trace", t)])?;
         crate::files::check_new(t, args.force)?;
     }
-    let monitor = crate::run_monitor::Monitor::start(
-        args.monitor.as_deref(),
-        args.token.as_deref(),
-        &task,
-        &args.task,
-        &cell.robots,
-    )?;
     // The cell's network before the journal: a run that cannot open the hub (another run
     // of the cell holds its port) must not be journaled as one that never finished. The
     // configuration first, so that only a failure to open the session gets the guess below.
@@ -204,13 +200,21 @@ pub fn run(args: RunArgs) -> Result<u8> {
             )
         }
     })?;
+    // After the hub: a run that cannot open it printed a monitor address that led nowhere.
+    let monitor = crate::run_monitor::Monitor::start(
+        args.monitor.as_deref(),
+        args.token.as_deref(),
+        &task,
+        &args.task,
+        &cell.robots,
+    )?;
     hub.subscribe(&keys.all_events(), "event")?;
     hub.subscribe(&keys.virtual_trace(), "trace")?;
     hub.subscribe(&keys.control(), "control")?;
     let jpath = journal_path(&args, &cell)?;
     let mut journal = Journal::open(&jpath)?;
-    // `rejoin`: agents of an earlier run of the cell may still be reconnecting to this hub.
-    let (run_id, rejoin) = if args.resume {
+    let mut feed = TraceFeed::new(0);
+    let run_id = if args.resume {
         let Some(prev) = journal.latest_unfinished(&cell.name)? else {
             bail!(
                 "the journal {} has no unfinished run of cell `{}` to resume; start one without --resume",
@@ -237,13 +241,20 @@ pub fn run(args: RunArgs) -> Result<u8> {
             );
         }
         journal.resumed(prev.id, unix_ms())?;
+        // What the virtual cell wrote while no hub recorded it comes first.
+        feed = TraceFeed::new(journal.trace(prev.id)?.len() as u64);
+        let _ = hub.publish_raw_with(
+            &keys.virtual_trace_resend(),
+            feed.next().to_string().into_bytes(),
+            Vec::new(),
+        );
         stderr(&format!(
             "flexteam run: resuming run {} of cell `{}` (journal {})\n",
             prev.id,
             cell.name,
             jpath.display()
         ));
-        (prev.id, true)
+        prev.id
     } else {
         let earlier: Vec<RunId> = journal
             .runs()?
@@ -255,6 +266,9 @@ pub fn run(args: RunArgs) -> Result<u8> {
         // virtual cell holding that run's table: a new run begins with the model's table.
         if spawns && !earlier.is_empty() {
             stop_left_agents(&hub, &keys)?;
+            // The left virtual cell's last lines: not this run's.
+            std::thread::sleep(Duration::from_millis(200));
+            while hub_rx.try_recv().is_ok() {}
         }
         let id = journal.begin(
             &NewRun {
@@ -278,10 +292,12 @@ pub fn run(args: RunArgs) -> Result<u8> {
             cell.name,
             jpath.display()
         ));
-        (id, !earlier.is_empty())
+        id
     };
 
-    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots, rejoin)?;
+    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
+    let interrupted = interrupts();
+    let mut stopping = false;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
     let mut threads = Vec::new();
@@ -334,6 +350,11 @@ pub fn run(args: RunArgs) -> Result<u8> {
             publish_stop(&hub, &keys);
             agent_failed = Some(why);
         }
+        if !stopping && interrupted.load(Ordering::SeqCst) {
+            stopping = true;
+            stderr("flexteam run: Ctrl-C: stopping the run (Ctrl-C again quits at once)\n");
+            publish_stop(&hub, &keys);
+        }
         // The monitor's buttons, published as `flexteam control` publishes them.
         while let Some(command) = monitor.command() {
             if let Err(e) = hub.publish(&keys.control(), &flexteam_protocol::Control::new(command))
@@ -345,10 +366,24 @@ pub fn run(args: RunArgs) -> Result<u8> {
             }
         }
         while let Ok(msg) = hub_rx.try_recv() {
-            if let Inbound::Sample { tag, payload, .. } = msg {
+            if let Inbound::Sample {
+                tag,
+                payload,
+                attachment,
+                ..
+            } = msg
+            {
                 match tag {
                     "trace" => {
-                        journal.append_trace(run_id, &String::from_utf8_lossy(&payload))?;
+                        feed_trace(
+                            &mut feed,
+                            &mut journal,
+                            run_id,
+                            &hub,
+                            &keys,
+                            &payload,
+                            attachment.as_deref(),
+                        )?;
                     }
                     "control" => {
                         // A new model mid-run: the journal keeps what the run continues with.
@@ -394,16 +429,32 @@ pub fn run(args: RunArgs) -> Result<u8> {
     } else {
         RunStatus::Completed
     };
-    // Give the virtual cell's last trace lines a moment to arrive.
-    let until = Instant::now() + Duration::from_millis(300);
-    while Instant::now() < until {
+    // A virtual cell writes its trace's end when it hears the stop: the journal waits for
+    // it (a while), so that it holds the whole trace.
+    publish_stop(&hub, &keys);
+    let wait = if cell.virtual_cell.is_some() {
+        5000
+    } else {
+        300
+    };
+    let until = Instant::now() + Duration::from_millis(wait);
+    while Instant::now() < until && !feed.ended() {
         if let Ok(Inbound::Sample {
             tag: "trace",
             payload,
+            attachment,
             ..
         }) = hub_rx.recv_timeout(Duration::from_millis(50))
         {
-            journal.append_trace(run_id, &String::from_utf8_lossy(&payload))?;
+            feed_trace(
+                &mut feed,
+                &mut journal,
+                run_id,
+                &hub,
+                &keys,
+                &payload,
+                attachment.as_deref(),
+            )?;
         }
     }
     journal.finish(run_id, status, unix_ms())?;
@@ -433,7 +484,6 @@ fn spawn_agents(
     hub: &Bus,
     keys: &Keys,
     robots: &[String],
-    rejoin: bool,
 ) -> Result<Vec<(String, Child)>> {
     let Some(v) = &cell.virtual_cell else {
         return Ok(Vec::new());
@@ -446,7 +496,9 @@ fn spawn_agents(
     if let Some(p) = &args.cell.cell {
         cell_arg = vec!["--cell".to_string(), p.display().to_string()];
     }
-    let patience = if rejoin {
+    // A resumed run's agents may still be reconnecting; a new run's were stopped or are
+    // new, and it looks only briefly.
+    let patience = if args.resume {
         REJOIN_PATIENCE
     } else {
         Duration::from_millis(500)
@@ -455,8 +507,11 @@ fn spawn_agents(
     let task = args.task.display().to_string();
     let mut children = Vec::new();
     let mut spawn = |what: &str, argv: Vec<String>| -> Result<()> {
+        // A group of their own: a Ctrl-C at the terminal reaches this run, which stops
+        // them in order, and not them, which died at once and lost the run's end.
         let child = Command::new(&exe)
             .args(&argv)
+            .process_group(0)
             .spawn()
             .with_context(|| format!("cannot start the {what}"))?;
         children.push((what.to_string(), child));
@@ -496,6 +551,60 @@ fn spawn_agents(
     Ok(children)
 }
 
+/// A trace line from the virtual cell into the journal, in order and once (`TraceFeed`).
+fn feed_trace(
+    feed: &mut TraceFeed,
+    journal: &mut Journal,
+    run: RunId,
+    hub: &Bus,
+    keys: &Keys,
+    payload: &[u8],
+    attachment: Option<&[u8]>,
+) -> Result<()> {
+    let line = String::from_utf8_lossy(payload);
+    match feed.take(line_number(attachment), &line, Instant::now()) {
+        Take::Append => journal.append_trace(run, &line)?,
+        Take::Skip => {}
+        Take::Ask(from) => {
+            let _ = hub.publish_raw_with(
+                &keys.virtual_trace_resend(),
+                from.to_string().into_bytes(),
+                Vec::new(),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Whether Ctrl-C (SIGINT) was pressed. The first press stops the run as `flexteam control
+/// stop` does; the second ends this program at once, and the run stays unfinished, for
+/// `--resume`.
+fn interrupts() -> Arc<AtomicBool> {
+    let pressed = Arc::new(AtomicBool::new(false));
+    let flag = pressed.clone();
+    std::thread::spawn(move || {
+        let Ok(rt) = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+        else {
+            return;
+        };
+        rt.block_on(async {
+            if tokio::signal::ctrl_c().await.is_err() {
+                return;
+            }
+            flag.store(true, Ordering::SeqCst);
+            if tokio::signal::ctrl_c().await.is_ok() {
+                stderr(
+                    "flexteam run: quit at once; the run stays unfinished: `flexteam run --resume` continues it\n",
+                );
+                std::process::exit(130);
+            }
+        });
+    });
+    pressed
+}
+
 /// How long agents left running by an earlier run of the cell may take to reconnect to a new
 /// hub: a second or so (`bus::config`'s retry), and Zenoh's own back-off after a long outage.
 const REJOIN_PATIENCE: Duration = Duration::from_millis(3000);
@@ -518,6 +627,7 @@ fn wait_alive(hub: &Bus, key: &str, patience: Duration) -> Result<bool> {
 /// until they are gone. The virtual cell is the one that matters, as it holds that run's
 /// table; the others go with it so that the new run starts a consistent set.
 fn stop_left_agents(hub: &Bus, keys: &Keys) -> Result<()> {
+    stderr("flexteam run: looking for agents an unfinished run of this cell left running\n");
     if !wait_alive(hub, &keys.alive("cell", "virtual"), REJOIN_PATIENCE)? {
         return Ok(());
     }

@@ -18,6 +18,7 @@ mod scale;
 mod schedule;
 mod simulate;
 mod studio;
+mod trace_feed;
 mod zenoh_bench;
 
 use anyhow::{Result, bail};

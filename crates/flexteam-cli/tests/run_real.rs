@@ -494,7 +494,43 @@ fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
     assert_eq!(starts, 1, "{}", journaled.join("\n"));
     // The run's end stops the agents; the first virtual cell then ends its trace, which
     // holds the whole run, each operation done once.
-    assert_done_once(&ended_trace(&trace));
+    let written = ended_trace(&trace);
+    assert_done_once(&written);
+    // Regression: the journal lacked what the virtual cell wrote while no hub recorded it
+    // (between the kill and the resume) and the trace's end, so that the studio replayed
+    // the run physically wrong. Now it holds the virtual cell's whole trace.
+    assert_eq!(
+        journaled.join("\n"),
+        written.trim_end(),
+        "the journal's trace is the virtual cell's"
+    );
+}
+
+/// Regression: Ctrl-C killed `flexteam run` and, in its process group, the agents it had
+/// started, and the run stayed `running` with nothing left to resume it with. Now it stops
+/// the run as `flexteam control stop` does.
+#[test]
+fn ctrl_c_stops_the_run_and_its_agents_in_order() {
+    let cell = Cell::new(17620, &["r1"], 1, 10.0);
+    cell.spawning();
+    let trace = cell.file("trace.jsonl");
+    let mut run = cell.run(&["--trace", &trace]);
+    run.wait_for("dispatched");
+    run.signal("-INT");
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert_eq!(
+        runs[0].status,
+        flexteam_journal::RunStatus::Stopped,
+        "{runs:?}"
+    );
+    // The virtual cell heard the stop and ended its trace, and the journal has all of it.
+    let written = ended_trace(&trace);
+    let journaled = j.trace(runs[0].id).unwrap();
+    assert_eq!(journaled.join("\n"), written.trim_end());
 }
 
 /// Waits until the trace file's last line is the simulation's `end`; the whole trace.

@@ -217,9 +217,16 @@ impl Keys {
         format!("{}/virtual/robot/{robot}/image", self.base())
     }
 
-    /// The virtual cell's trace, one JSON line per sample, in the simulator's trace format.
+    /// The virtual cell's trace, one JSON line per sample, in the simulator's trace format;
+    /// each sample's attachment is its line's number (decimal, from 0).
     pub fn virtual_trace(&self) -> String {
         format!("{}/virtual/trace", self.base())
+    }
+
+    /// `flexteam run` → the virtual cell: publish the trace again from the line numbered
+    /// by the payload (decimal, from 0): the lines a hub that was down never recorded.
+    pub fn virtual_trace_resend(&self) -> String {
+        format!("{}/virtual/trace/resend", self.base())
     }
 }
 

@@ -219,10 +219,16 @@ impl Bus {
             .map_err(zerr("publishing"))
     }
 
-    /// Publishes raw bytes (a trace line).
-    pub fn publish_raw(&self, key: &str, payload: Vec<u8>) -> Result<(), ZenohError> {
+    /// Publishes raw bytes with raw bytes as the attachment (a trace line and its number).
+    pub fn publish_raw_with(
+        &self,
+        key: &str,
+        payload: Vec<u8>,
+        attachment: Vec<u8>,
+    ) -> Result<(), ZenohError> {
         self.session
             .put(key.to_string(), payload)
+            .attachment(attachment)
             .wait()
             .map_err(zerr("publishing"))
     }

@@ -64,7 +64,18 @@ pub fn run(
     let mut bus = Bus::open(network, opts.hub, keys.clone(), tx)?;
     bus.subscribe(&keys.virtual_do_any(), "do")?;
     bus.subscribe(&keys.control(), "control")?;
+    bus.subscribe(&keys.virtual_trace_resend(), "resend")?;
     let _alive = bus.token(&keys.alive("cell", "virtual"))?;
+    // Every line published so far, to publish again to a journal that missed some.
+    let mut published: Vec<String> = Vec::new();
+    let publish_line = |bus: &Bus, n: usize, line: &str| {
+        // The journal's copy; the cell's own trace file does not depend on it.
+        let _ = bus.publish_raw_with(
+            &keys.virtual_trace(),
+            line.as_bytes().to_vec(),
+            n.to_string().into_bytes(),
+        );
+    };
     let robots: Vec<String> = vc.robots().iter().map(|s| s.to_string()).collect();
     let mut current: Vec<Option<Current>> = robots.iter().map(|_| None).collect();
     let mut queued: Vec<Option<HardwareCommand>> = robots.iter().map(|_| None).collect();
@@ -96,8 +107,8 @@ pub fn run(
         for line in vc.take_trace() {
             emitted += 1;
             on_trace(&line);
-            // The journal's copy; the cell's own trace file does not depend on it.
-            let _ = bus.publish_raw(&keys.virtual_trace(), line.into_bytes());
+            publish_line(&bus, published.len(), &line);
+            published.push(line);
         }
         let wait = match vc.next_event_s() {
             Some(next) => ((next - clock(opts.speed)) / opts.speed).clamp(0.0, 0.05),
@@ -112,6 +123,18 @@ pub fn run(
                 "control" => {
                     if let Ok(ControlCommand::Stop) = Control::decode(&payload).map(|c| c.command) {
                         break;
+                    }
+                }
+                "resend" => {
+                    let from = std::str::from_utf8(&payload)
+                        .ok()
+                        .and_then(|s| s.trim().parse::<usize>().ok());
+                    for (n, line) in published
+                        .iter()
+                        .enumerate()
+                        .skip(from.unwrap_or(usize::MAX))
+                    {
+                        publish_line(&bus, n, line);
                     }
                 }
                 "do" => {
@@ -173,7 +196,8 @@ pub fn run(
     // What came after the last lines handed out: the rest of the trace and its `end`.
     for line in result.trace.iter().skip(emitted) {
         on_trace(line);
-        let _ = bus.publish_raw(&keys.virtual_trace(), line.clone().into_bytes());
+        publish_line(&bus, published.len(), line);
+        published.push(line.clone());
     }
     bus.close();
     Ok(result)
