@@ -44,10 +44,15 @@ impl Monitor {
         };
         let addr = studio::parse_bind("--monitor", text)?;
         let token = token.filter(|t| !t.is_empty()).map(str::to_string);
-        studio::check_bind(addr, token.as_deref())?;
+        studio::check_bind(
+            addr,
+            token.as_deref(),
+            "--monitor",
+            "watch the run, and pause, stop or reload its robots",
+        )?;
         let runtime = studio::runtime()?;
         let state = flexteam_studio::AppState::new(None, token.clone());
-        let server = runtime.block_on(studio::Server::bind(addr, state.clone()))?;
+        let server = runtime.block_on(studio::Server::bind(addr, state.clone(), "--monitor"))?;
         let (sender, commands) = mpsc::channel();
         let controls = Controls {
             sender,

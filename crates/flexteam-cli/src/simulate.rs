@@ -241,7 +241,12 @@ fn realtime(ran: &flexteam_studio::simulate::Ran, args: &SimulateArgs) -> Result
     let monitor = match &args.monitor {
         Some(text) => {
             let addr = studio::parse_bind("--monitor", text)?;
-            studio::check_bind(addr, args.token.as_deref())?;
+            studio::check_bind(
+                addr,
+                args.token.as_deref(),
+                "--monitor",
+                "watch the simulation",
+            )?;
             Some(addr)
         }
         None => None,
@@ -250,7 +255,7 @@ fn realtime(ran: &flexteam_studio::simulate::Ran, args: &SimulateArgs) -> Result
     studio::runtime()?.block_on(async {
         let state = flexteam_studio::AppState::new(None, token.clone());
         let server = match monitor {
-            Some(addr) => Some(studio::Server::bind(addr, state.clone()).await?),
+            Some(addr) => Some(studio::Server::bind(addr, state.clone(), "--monitor").await?),
             None => None,
         };
         let run = state.live().start(ran, speed);

@@ -63,7 +63,12 @@ const DEFAULT_FILE: &str = "palletizing.xml";
 pub fn run(args: StudioArgs) -> Result<u8> {
     let addr = parse_bind("--bind", &args.bind)?;
     let token = args.token.filter(|t| !t.is_empty());
-    check_bind(addr, token.as_deref())?;
+    check_bind(
+        addr,
+        token.as_deref(),
+        "--bind",
+        "read and change your files",
+    )?;
     let (dir, file) = match &args.path {
         None => {
             let dir = default_workspace()?;
@@ -115,12 +120,21 @@ pub fn run(args: StudioArgs) -> Result<u8> {
         None => flexteam_studio::AppState::new(Some(workspace), token.clone()),
     };
     runtime()?.block_on(async move {
-        let server = Server::bind(addr, state).await?;
+        let server = Server::bind(addr, state, "--bind").await?;
         let url = page_url(server.addr, token.as_deref(), file.as_deref(), None);
         stdout(&format!("flexteam studio: {url}\n"))?;
+        // A journal that is not there yet lists no runs: say so, as a mistyped path looks
+        // the same.
         let runs = journal
             .as_ref()
-            .map(|j| format!(" and the runs of {}", j.display()))
+            .map(|j| {
+                let missing = if j.exists() {
+                    ""
+                } else {
+                    " (no such file yet: the Runs page stays empty until `flexteam run` writes it)"
+                };
+                format!(" and the runs of {}{missing}", j.display())
+            })
             .unwrap_or_default();
         stderr(&format!(
             "serving the workspace {}{runs}; press Ctrl-C to stop\n",
@@ -153,8 +167,9 @@ pub fn parse_bind(flag: &str, text: &str) -> Result<SocketAddr> {
 /// The shortest token accepted when the studio is served beyond loopback.
 const MIN_TOKEN_CHARS: usize = 16;
 
-/// Loopback is the default; serving other machines is allowed only with a token.
-pub fn check_bind(addr: SocketAddr, token: Option<&str>) -> Result<()> {
+/// Loopback is the default; serving other machines is allowed only with a token. `flag` is
+/// the option that gave `addr`; `exposes` what others could do there without a token.
+pub fn check_bind(addr: SocketAddr, token: Option<&str>, flag: &str, exposes: &str) -> Result<()> {
     if addr.ip().is_loopback() {
         return Ok(());
     }
@@ -168,8 +183,8 @@ pub fn check_bind(addr: SocketAddr, token: Option<&str>) -> Result<()> {
         return Ok(());
     }
     bail!(
-        "refusing to serve on {addr} without --token: other machines could read and change your files. \
-         Give --token SECRET (every request must then carry it), or bind to 127.0.0.1"
+        "refusing to serve on {addr} without --token: other machines could {exposes}. \
+         Give --token SECRET (every request must then carry it), or give {flag} 127.0.0.1:PORT"
     )
 }
 
@@ -226,9 +241,14 @@ pub struct Server {
 }
 
 impl Server {
-    pub async fn bind(addr: SocketAddr, state: flexteam_studio::AppState) -> Result<Server> {
+    /// Serves on `addr`, which the option `flag` gave (named in the message of a port in use).
+    pub async fn bind(
+        addr: SocketAddr,
+        state: flexteam_studio::AppState,
+        flag: &str,
+    ) -> Result<Server> {
         let listener = tokio::net::TcpListener::bind(addr).await.with_context(|| {
-            format!("cannot listen on {addr} (is another studio running there? --bind 127.0.0.1:0 picks a free port)")
+            format!("cannot listen on {addr} (is another studio or monitor running there? {flag} 127.0.0.1:0 picks a free port)")
         })?;
         let addr = listener.local_addr()?;
         let app = flexteam_studio::app(state);
@@ -345,7 +365,7 @@ mod tests {
     #[test]
     fn only_loopback_may_be_served_without_a_token() {
         let ok = |a: &str, t: Option<&str>| {
-            check_bind(parse_bind("--bind", a).expect("addr"), t).is_ok()
+            check_bind(parse_bind("--bind", a).expect("addr"), t, "--bind", "read").is_ok()
         };
         assert!(ok("127.0.0.1:7878", None));
         assert!(ok("[::1]:0", None));

@@ -24,8 +24,39 @@ pub async fn check(State(state): State<AppState>, request: Request, next: Next) 
             }
             response
         }
+        Err(e) if opens_a_page(&request) => refused_page(&e.message),
         Err(e) => e.into_response(),
     }
+}
+
+/// Whether a browser is opening a page (not the web app calling the API): it is told why
+/// in a page, where the JSON error was shown raw.
+fn opens_a_page(request: &Request) -> bool {
+    !request.uri().path().starts_with("/api/")
+        && request
+            .headers()
+            .get(header::ACCEPT)
+            .and_then(|v| v.to_str().ok())
+            .is_some_and(|v| v.contains("text/html"))
+}
+
+/// The refusal as a small page, with the status the API gives it.
+fn refused_page(message: &str) -> Response {
+    let text = message
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    let html = format!(
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>flexteam: not allowed</title></head>\
+         <body style=\"font-family: sans-serif; max-width: 40em; margin: 3em auto\"><h1>Not allowed</h1><p>{text}.</p>\
+         <p>Open the address that <code>flexteam studio</code> or <code>flexteam run --monitor</code> printed when it started: it carries the token.</p></body></html>"
+    );
+    (
+        axum::http::StatusCode::UNAUTHORIZED,
+        [(header::CONTENT_TYPE, "text/html; charset=utf-8")],
+        html,
+    )
+        .into_response()
 }
 
 /// `Ok(Some(cookie))` when the request authenticated with `?token=` and should get the cookie.

@@ -45,6 +45,38 @@ async fn with_a_token_every_request_needs_it() {
     assert_error(&wrong_query, StatusCode::UNAUTHORIZED, "unauthorized");
 }
 
+/// Regression: a browser opening the studio with a wrong token was shown the JSON error raw.
+#[tokio::test]
+async fn a_browser_refused_for_its_token_gets_a_page_saying_why() {
+    let f = Fixture::with_token(Some("s3cret-token"));
+    let got = send_raw(
+        &f.app,
+        get("/?token=nope")
+            .header(header::ACCEPT, "text/html,application/xhtml+xml,*/*;q=0.8")
+            .body(Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_eq!(got.0, StatusCode::UNAUTHORIZED);
+    let page = String::from_utf8_lossy(&got.1);
+    assert!(
+        page.starts_with("<!doctype html>")
+            && page.contains("the token does not match this studio's token")
+            && page.contains("it carries the token"),
+        "{page}"
+    );
+    // The web app's API calls keep the JSON error.
+    let api = send(
+        &f.app,
+        get("/api/workspace?token=nope")
+            .header(header::ACCEPT, "text/html")
+            .body(Body::empty())
+            .expect("request"),
+    )
+    .await;
+    assert_error(&api, StatusCode::UNAUTHORIZED, "unauthorized");
+}
+
 #[tokio::test]
 async fn the_token_is_accepted_as_bearer_query_or_the_cookie_the_query_sets() {
     let f = Fixture::with_token(Some("s3cret-token"));
