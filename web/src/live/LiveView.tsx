@@ -4,7 +4,8 @@ import { useCallback, useEffect, useRef, useState } from 'react';
 import { api, ApiError } from '../api/client';
 import type { LiveCommand, LiveRunInfo, OpStateKind } from '../api/types';
 import { applyLive, emptyLive, STATE_LABEL, teamCounts, teamText, whoText, type LiveState } from './state';
-import { controlButtons, phaseText, type ControlInput } from './controls';
+import { controlButtons, phaseText, type Connection, type ControlInput } from './controls';
+import { linkOf, runOptionText, type ServerState, type SocketState } from './link';
 import { useStudio } from '../studio';
 import { CountField } from '../ui/fields';
 
@@ -13,7 +14,14 @@ export function LiveView() {
   const [runs, setRuns] = useState<LiveRunInfo[]>([]);
   const [following, setFollowing] = useState<string | null>(() => new URLSearchParams(window.location.hash.split('?')[1] ?? '').get('run'));
   const [live, setLive] = useState<LiveState>(emptyLive);
-  const [status, setStatus] = useState<string>('');
+  // The socket and the list's poll are told apart: once `flexteam run` is gone, a failed poll
+  // means the run's end (or its crash), which only both together can tell.
+  const [socket, setSocket] = useState<SocketState>({ kind: 'idle' });
+  const [server, setServer] = useState<ServerState>({ kind: 'unknown' });
+  // Counts the polls answered or failed, so that a reconnect is tried at most once per poll.
+  const [polls, setPolls] = useState(0);
+  const reconnectedAt = useRef(-1);
+  const [attempt, setAttempt] = useState(0);
   const [humans, setHumans] = useState(1);
   const [strategy, setStrategy] = useState('memory');
   const [speed, setSpeed] = useState(2);
@@ -21,43 +29,61 @@ export function LiveView() {
   const [pending, setPending] = useState<LiveCommand | null>(null);
   const [reloadFile, setReloadFile] = useState<string>('');
 
+  // The address names the run followed, so that reloading the page follows it again.
+  const follow = (id: string | null) => {
+    window.history.replaceState(null, '', id ? `#/live?run=${encodeURIComponent(id)}` : '#/live');
+    setFollowing(id);
+  };
+
   const refresh = useCallback(async () => {
     try {
       const list = await api.liveRuns();
       setRuns(list);
-      return list;
+      setServer({ kind: 'up' });
     } catch (e) {
-      setStatus(`The live runs cannot be listed: ${e instanceof ApiError ? e.message : String(e)}`);
-      return [];
+      // The last list is kept: it still says what the followed run was.
+      setServer({ kind: 'down', error: e instanceof ApiError ? e.message : String(e) });
+    } finally {
+      setPolls((n) => n + 1);
     }
   }, []);
 
   useEffect(() => {
-    void refresh().then((list) => {
-      // A monitor-only server has one run: follow it straight away.
-      if (!following && s.workspace && !s.workspace.has_files) {
-        const r = list.find((x) => x.state === 'running') ?? list[0];
-        if (r) setFollowing(r.id);
-      }
-    });
-    const id = window.setInterval(() => void refresh(), 3000);
-    return () => window.clearInterval(id);
-  }, [refresh, following, s.workspace]);
+    void refresh();
+  }, [refresh]);
 
   useEffect(() => {
-    if (!following) return;
+    // A monitor-only server has one run: follow it straight away.
+    if (!following && s.workspace && !s.workspace.has_files) {
+      const r = runs.find((x) => x.state === 'running') ?? runs[0];
+      if (r) setFollowing(r.id);
+    }
+  }, [runs, following, s.workspace]);
+
+  useEffect(() => {
     setLive(emptyLive());
-    setStatus('connecting…');
-    const close = api.follow(
+  }, [following]);
+
+  useEffect(() => {
+    if (!following) {
+      setSocket({ kind: 'idle' });
+      return;
+    }
+    setSocket({ kind: 'connecting' });
+    // A reconnect keeps what was shown until the server's `hello` starts it over.
+    return api.follow(
       following,
       (m) => {
-        setStatus(m.type === 'end' || m.type === 'run_end' ? 'finished' : 'live');
+        setSocket({ kind: 'open' });
         setLive((cur) => applyLive(cur, m));
       },
-      (reason) => setStatus(reason ? `disconnected: ${reason}` : 'finished'),
+      (reason) => {
+        setSocket({ kind: 'closed', reason });
+        // Whether the server is still there says whether this was the run's process ending.
+        void refresh();
+      },
     );
-    return close;
-  }, [following]);
+  }, [following, attempt, refresh]);
 
   useEffect(() => {
     const el = logRef.current;
@@ -76,12 +102,37 @@ export function LiveView() {
   };
 
   const info = runs.find((r) => r.id === following);
+  const end = live.runEnd ? (live.runEnd.status ?? 'ended') : live.report ? 'finished' : null;
+  const link = linkOf({
+    following,
+    socket,
+    server,
+    runs,
+    end,
+    seen: live.task !== '',
+    real: info?.real ?? true,
+  });
+
+  useEffect(() => {
+    if (!link.poll) return;
+    const id = window.setInterval(() => void refresh(), 3000);
+    return () => window.clearInterval(id);
+  }, [link.poll, refresh]);
+
+  useEffect(() => {
+    if (!link.reconnect || reconnectedAt.current === polls) return;
+    reconnectedAt.current = polls;
+    setAttempt((n) => n + 1);
+  }, [link.reconnect, polls]);
+
+  const connection: Connection = link.kind === 'live' ? 'open' : link.kind === 'lost' ? 'lost' : 'closed';
   const hasFiles = s.workspace?.has_files !== false;
   const models = (s.workspace?.files ?? []).filter((f) => f.kind === 'model').map((f) => f.path);
   const chosen = reloadFile || (s.doc?.path && models.includes(s.doc.path) ? s.doc.path : models[0]) || '';
   const control: ControlInput = {
     controllable: !!info?.real && info.controls,
     ended: live.runEnd !== null,
+    connection,
     phase: live.phase,
     pending,
     reloadReady: !hasFiles || chosen !== '',
@@ -143,20 +194,21 @@ export function LiveView() {
         )}
         <label>
           follow
-          <select data-testid="live-runs" value={following ?? ''} onChange={(e) => setFollowing(e.target.value || null)}>
+          <select data-testid="live-runs" value={following ?? ''} onChange={(e) => follow(e.target.value || null)}>
             <option value="">— choose a run —</option>
+            {following && !info && <option value={following}>{following} (not here)</option>}
             {runs.map((r) => (
               <option key={r.id} value={r.id}>
-                {r.task} · {r.id} · {r.real ? 'real run' : 'simulation'} · {teamCounts(r.agents, r.strategy)} · {r.state} ({r.real ? r.events : `${r.sent}/${r.events}`})
+                {runOptionText(r, teamCounts(r.agents, r.strategy), r.id === following ? link : null)}
               </option>
             ))}
           </select>
         </label>
-        <span className="muted" data-testid="live-status">
-          {status}
+        <span className={link.error ? 'goal-bad live-status' : 'muted live-status'} data-testid="live-status" data-link={link.kind} role="status">
+          {link.kind === 'missing' ? '' : link.text}
         </span>
       </div>
-      {following && info?.real && (
+      {following && info?.real && link.kind !== 'missing' && (
         <div className="live-bar live-controls" data-testid="live-controls">
           <span className="muted" data-testid="live-phase">
             {info.controls || live.runEnd ? phaseText(control) : 'this run takes no commands'}
@@ -191,7 +243,22 @@ export function LiveView() {
           </button>
         </div>
       )}
-      {following ? (
+      {following && link.kind === 'missing' ? (
+        <div className="live-missing pad" data-testid="live-missing" data-run={following}>
+          <p>{link.text}</p>
+          {runs.length > 0 && (
+            <ul>
+              {runs.map((r) => (
+                <li key={r.id}>
+                  <button type="button" className="link" data-testid="live-missing-run" data-run={r.id} onClick={() => follow(r.id)}>
+                    {runOptionText(r, teamCounts(r.agents, r.strategy), null)}
+                  </button>
+                </li>
+              ))}
+            </ul>
+          )}
+        </div>
+      ) : following ? (
         <div className="live-body">
           <section className="live-ops">
             <h3>

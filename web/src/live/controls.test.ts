@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { controlButtons, phaseText, type ControlInput } from './controls';
 import { applyLive, emptyLive, type LiveState } from './state';
 
-const base: ControlInput = { controllable: true, ended: false, phase: 'running', pending: null, reloadReady: true };
+const base: ControlInput = { controllable: true, ended: false, connection: 'open', phase: 'running', pending: null, reloadReady: true };
 
 function event(s: LiveState, kind: string, seq: number): LiveState {
   return applyLive(s, { type: 'run_event', event: { seq, t: seq, robot: 'robot-1', kind, op: null, text: kind }, ops: [] });
@@ -24,6 +24,18 @@ describe('live controls', () => {
     expect(controlButtons({ ...base, controllable: false })).toEqual(none);
     expect(phaseText({ ...base, pending: 'stop' })).toBe('sending stop…');
     expect(phaseText({ ...base, ended: true })).toBe('finished');
+  });
+
+  it('disables everything once the connection is down, and says a lost one is lost', () => {
+    const none = { pause: false, resume: false, stop: false, reload: false };
+    expect(controlButtons({ ...base, connection: 'lost' })).toEqual(none);
+    expect(controlButtons({ ...base, connection: 'closed', phase: 'paused' })).toEqual(none);
+    expect(phaseText({ ...base, connection: 'lost' })).toBe('connection lost');
+    expect(phaseText({ ...base, connection: 'closed' })).toBe('not connected');
+    // How a run ended outlasts its process.
+    expect(phaseText({ ...base, connection: 'lost', ended: true })).toBe('finished');
+    // Back again: the controls follow the run's phase.
+    expect(controlButtons({ ...base, connection: 'open' }).pause).toBe(true);
   });
 
   it('takes the phase from the run events: paused, resumed, then a stop that stays', () => {
