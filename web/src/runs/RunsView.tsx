@@ -4,7 +4,7 @@ import { useCallback, useEffect, useMemo, useReducer, useRef, useState } from 'r
 import { api, ApiError } from '../api/client';
 import type { RunDetail } from '../api/types';
 import { Player } from '../sim/SimulationView';
-import { emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow, statusText } from './state';
+import { detailStale, emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow, statusText } from './state';
 
 function message(e: unknown): string {
   return e instanceof ApiError ? e.message : String(e);
@@ -81,12 +81,21 @@ export function RunsView() {
   const [s, dispatch] = useReducer(runsReducer, undefined, emptyRuns);
   const [now, setNow] = useState(() => Date.now());
 
+  // One list and one detail request at a time: a slow server must not pile up a request
+  // per tick of the timer.
+  const listing = useRef(false);
+  const loadingDetail = useRef(false);
+
   const refresh = useCallback(async () => {
+    if (listing.current) return;
+    listing.current = true;
     try {
       dispatch({ type: 'listed', runs: await api.runs() });
       setNow(Date.now());
     } catch (e) {
       dispatch({ type: 'failed', message: `The runs cannot be listed: ${message(e)}` });
+    } finally {
+      listing.current = false;
     }
   }, []);
 
@@ -106,17 +115,29 @@ export function RunsView() {
   }, [refresh]);
 
   const load = useCallback(async (id: number) => {
+    loadingDetail.current = true;
     try {
       dispatch({ type: 'loaded', detail: await api.run(id) });
     } catch (e) {
       if (e instanceof ApiError && e.status === 404) dispatch({ type: 'missing', id });
       else dispatch({ type: 'failed', message: `Run ${id} cannot be shown: ${message(e)}` });
+    } finally {
+      loadingDetail.current = false;
     }
   }, []);
 
   useEffect(() => {
     if (s.selected !== null) void load(s.selected);
   }, [s.selected, load]);
+
+  // Each list that says the chosen run is running or has changed brings its detail up to
+  // date too. The detail keeps its component (keyed by run), so the replay's position and
+  // speed stay where the user left them.
+  const stale = detailStale(s);
+  useEffect(() => {
+    if (stale && s.selected !== null && !loadingDetail.current) void load(s.selected);
+    // Once per list: `s.runs` is a new array each time one arrives.
+  }, [s.runs]);
 
   // A run chosen from the address may be far down a long list, which scrolls on its own.
   // Only the list is scrolled: scrollIntoView would also pull the page back up to it.

@@ -1,7 +1,7 @@
 //! Tests of the runs page's state: rows, selection, late answers, what can be replayed.
 import { describe, expect, it } from 'vitest';
 import type { RunDetail, RunInfo } from '../api/types';
-import { emptyRuns, formatDuration, missingText, opCounts, replayOf, runRobots, runRow, runsReducer, scrollToShow } from './state';
+import { detailStale, emptyRuns, formatDuration, missingText, opCounts, replayOf, runRobots, runRow, runsReducer, scrollToShow } from './state';
 import { palletizingCell, palletizingTrace } from '../test/fixtures';
 
 const info = (id: number, over: Partial<RunInfo> = {}): RunInfo => ({
@@ -171,5 +171,36 @@ describe('runs state', () => {
       ['executing', 1],
       ['waiting', 2],
     ]);
+  });
+
+  it("reloads the chosen run's detail while it runs or once the list says it changed, not otherwise", () => {
+    const chosen = (row: RunInfo, shown: RunInfo) => {
+      let st = runsReducer(emptyRuns(), { type: 'listed', runs: [row, info(2)] });
+      st = runsReducer(st, { type: 'select', id: row.id });
+      return runsReducer(st, { type: 'loaded', detail: detail(row.id, { run: shown }) });
+    };
+    const running = info(1, { status: 'running', ended_unix_ms: null, events: 15, ops_done: 7 });
+    // The list and the detail agree on a completed run: nothing to fetch every 5 s.
+    expect(detailStale(chosen(info(1), info(1)))).toBe(false);
+    // Running: its events grow whatever the list's counts say.
+    expect(detailStale(chosen(running, running))).toBe(true);
+    // The detail says running, the list completed 8/8: the run ended since.
+    expect(detailStale(chosen(info(1), running))).toBe(true);
+    expect(detailStale(chosen(info(1, { events: 41 }), info(1)))).toBe(true);
+    expect(detailStale(chosen(info(1, { resumes: 1 }), info(1)))).toBe(true);
+    // No detail yet (its load is in flight) or nothing chosen: nothing more to ask for.
+    const loading = runsReducer(runsReducer(emptyRuns(), { type: 'listed', runs: [running] }), { type: 'select', id: 1 });
+    expect(detailStale(loading)).toBe(false);
+    expect(detailStale(runsReducer(emptyRuns(), { type: 'listed', runs: [running] }))).toBe(false);
+  });
+
+  it('keeps the selection when a reloaded detail of the same run replaces the shown one', () => {
+    let st = runsReducer(emptyRuns(), { type: 'listed', runs: [info(1, { status: 'running' })] });
+    st = runsReducer(st, { type: 'select', id: 1 });
+    st = runsReducer(st, { type: 'loaded', detail: detail(1, { run: info(1, { status: 'running', events: 15 }) }) });
+    st = runsReducer(st, { type: 'loaded', detail: detail(1, { run: info(1, { events: 27 }) }) });
+    expect(st.selected).toBe(1);
+    expect(st.loading).toBe(false);
+    expect(st.detail?.run.events).toBe(27);
   });
 });

@@ -78,6 +78,29 @@ export function runsReducer(s: RunsState, a: RunsAction): RunsState {
   }
 }
 
+/**
+ * Whether the chosen run's detail is to be loaded again after a list came: while the run is
+ * running (its events grow though the list's counts may lag), or once the list says it
+ * changed since the detail was loaded (it ended, got events, was resumed or reloaded). The
+ * list is polled, the detail only loaded on a choice: without this the detail of a run that
+ * has since completed still said `running`.
+ */
+export function detailStale(s: RunsState): boolean {
+  if (s.selected === null || s.detail === null || s.detail.run.id !== s.selected) return false;
+  const row = s.runs.find((r) => r.id === s.selected);
+  if (!row) return false;
+  const d = s.detail.run;
+  return (
+    row.status === 'running' ||
+    row.status !== d.status ||
+    row.events !== d.events ||
+    row.ops_done !== d.ops_done ||
+    row.ended_unix_ms !== d.ended_unix_ms ||
+    row.resumes !== d.resumes ||
+    row.task_digest !== d.task_digest
+  );
+}
+
 /** What the page says of a run the journal does not hold, and what to do instead. */
 export function missingText(id: number, runs: readonly RunInfo[]): string {
   if (runs.length === 0) return `There is no run ${id} in this journal: it holds no runs yet.`;
