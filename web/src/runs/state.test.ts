@@ -47,6 +47,9 @@ describe('runs state', () => {
     expect(row).toMatchObject({ id: 3, task: 'palletizing', cell: 'bench', robots: 'robot-1, robot-2', status: 'completed', statusText: 'completed', duration: '3 min 05 s', ops: '5/8', resumes: 2 });
     // A run given up when another began afresh is not just "failed".
     expect(runRow(info(4, { status: 'failed', abandoned_by: 9 }), 0)).toMatchObject({ status: 'failed', statusText: 'abandoned (run 9 began afresh)' });
+    // A server from before the field leaves it out: the run was not abandoned.
+    const { abandoned_by: _, ...older } = info(4);
+    expect(runRow(older as RunInfo, 0).statusText).toBe('completed');
     expect(row.start).toBe(new Date(1_000_000).toLocaleString());
     // A run still going is timed up to now; one that crashed without an end has no duration.
     expect(runRow(info(4, { status: 'running', ended_unix_ms: null }), 1_000_000 + 12_000).duration).toBe('12 s so far');

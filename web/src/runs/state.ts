@@ -132,7 +132,8 @@ export function formatDuration(ms: number): string {
 
 /** How a run stands, in words: `failed` for an abandoned run said as what happened to it. */
 export function statusText(r: RunInfo): string {
-  return r.abandoned_by !== null ? `abandoned (run ${r.abandoned_by} began afresh)` : r.status;
+  // `== null` also takes a server from before `abandoned_by`, which leaves it out, as none.
+  return r.abandoned_by != null ? `abandoned (run ${r.abandoned_by} began afresh)` : r.status;
 }
 
 /** A run as its table row; `now` (ms since the epoch) times a run that has not ended. */
