@@ -32,6 +32,8 @@ struct Proc {
     name: String,
     child: Child,
     lines: Option<Receiver<String>>,
+    /// Every line read from its output so far.
+    said: Vec<String>,
 }
 
 impl Drop for Proc {
@@ -65,6 +67,7 @@ impl Proc {
             name: name.to_string(),
             child,
             lines,
+            said: Vec::new(),
         }
     }
 
@@ -72,19 +75,18 @@ impl Proc {
     fn wait_for(&mut self, needle: &str) -> String {
         let until = Instant::now() + DEADLINE;
         let rx = self.lines.as_ref().unwrap();
-        let mut seen = Vec::new();
         while Instant::now() < until {
             if let Ok(line) = rx.recv_timeout(Duration::from_millis(100)) {
+                self.said.push(line.clone());
                 if line.contains(needle) {
                     return line;
                 }
-                seen.push(line);
             }
         }
         panic!(
             "{}: no line with `{needle}` within {DEADLINE:?}; it said:\n{}",
             self.name,
-            seen.join("\n")
+            self.said.join("\n")
         );
     }
 
@@ -456,6 +458,15 @@ fn stop_ends_the_run_and_the_journal_records_it() {
     control(&cell, &["stop"]);
     run.wait_for("stopped by the operator");
     assert_eq!(run.exit(), 0);
+    // Regression: the stop reached the hardware agent first, and the robot was reported to
+    // have lost it in the middle of its operation.
+    assert!(
+        !run.said
+            .iter()
+            .any(|l| l.contains("lost the hardware agent")),
+        "{}",
+        run.said.join("\n")
+    );
     for a in agents.iter_mut() {
         a.exit();
     }

@@ -44,6 +44,9 @@ const PERCEPTION_PATIENCE: Duration = Duration::from_secs(5);
 const REPUBLISH_AFTER: Duration = Duration::from_secs(2);
 /// How often the loop wakes to check the run's state while nothing arrives.
 const TICK: Duration = Duration::from_millis(100);
+/// How long a hardware agent gone mid-operation is given before it counts as lost: a stop
+/// of the cell may reach the agent before it reaches this coordinator.
+const STOP_GRACE: Duration = Duration::from_millis(500);
 
 /// One coordination agent.
 #[derive(Debug, Clone)]
@@ -455,8 +458,16 @@ impl Agent {
             }
             self.republish_if_due()?;
             if !self.hardware_up {
+                // A stop reaches the hardware agent and this coordinator at about the same
+                // time: an agent that went because the cell was stopped is not lost.
+                let grace = Instant::now() + STOP_GRACE;
+                while !self.hardware_up && !self.stop && Instant::now() < grace {
+                    self.pump(None)?;
+                }
                 // The hardware agent went away with our command: wait for it to return.
-                if let Pending::Execute { op, .. } = pending {
+                if let Pending::Execute { op, .. } = pending
+                    && !self.stop
+                {
                     self.emit(EventKind::Lost {
                         op: self.task.op_id(op).to_string(),
                     });
