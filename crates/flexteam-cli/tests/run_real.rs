@@ -239,6 +239,11 @@ impl Cell {
         )
     }
 
+    /// The cell's run journal, as the runs left it.
+    fn journal(&self) -> flexteam_journal::Journal {
+        flexteam_journal::Journal::open(Path::new(&self.file("runs.sqlite"))).unwrap()
+    }
+
     /// Makes `flexteam run` start the cell's agents itself, as the bundled cell does.
     fn spawning(&self) {
         let text = std::fs::read_to_string(self.file("cell.toml")).unwrap();
@@ -346,7 +351,7 @@ fn a_coordinator_killed_mid_run_is_resumed_without_redoing_anything() {
     assert_eq!(resumed.exit(), 0);
     cell.check_trace(&mut agents);
     // The journal has one run, resumed once, completed.
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(runs[0].resumes, 1);
@@ -470,7 +475,7 @@ fn stop_ends_the_run_and_the_journal_records_it() {
     for a in agents.iter_mut() {
         a.exit();
     }
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(
@@ -494,7 +499,7 @@ fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
     let mut resumed = cell.run(&["--resume"]);
     resumed.wait_for("finished: every operation is done");
     assert_eq!(resumed.exit(), 0);
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!((runs.len(), runs[0].resumes), (1, 1), "{runs:?}");
     let journaled = j.trace(runs[0].id).unwrap();
@@ -530,7 +535,7 @@ fn ctrl_c_stops_the_run_and_its_agents_in_order() {
     run.signal("-INT");
     run.wait_for("stopped by the operator");
     assert_eq!(run.exit(), 0);
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(
@@ -586,7 +591,7 @@ fn a_new_run_after_a_killed_one_starts_afresh_and_abandons_it() {
             .contains("\"completed\":false"),
         "{first}"
     );
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!(runs.len(), 2, "{runs:?}");
     let (new, old) = (&runs[0], &runs[1]);
@@ -633,7 +638,7 @@ fn a_resume_whose_virtual_cell_is_gone_is_refused() {
         said.contains("cannot be resumed: its virtual cell is no longer running"),
         "{said}"
     );
-    let j = flexteam_journal::Journal::open(Path::new(&cell.file("runs.sqlite"))).unwrap();
+    let j = cell.journal();
     let runs = j.runs().unwrap();
     assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(
