@@ -427,7 +427,7 @@ fn pause_holds_the_robot_resume_and_a_reload_continue_and_nothing_is_lost() {
     let mut run = cell.run(&[]);
     run.wait_for("dispatched");
     control(&cell, &["pause"]);
-    run.wait_for("paused");
+    let paused = run.wait_for("paused");
     // Paused: nothing more is dispatched, however long it lasts.
     let rx = run.lines.as_ref().unwrap();
     let until = Instant::now() + Duration::from_secs(2);
@@ -440,7 +440,11 @@ fn pause_holds_the_robot_resume_and_a_reload_continue_and_nothing_is_lost() {
         }
     }
     control(&cell, &["resume"]);
-    run.wait_for("resumed");
+    let resumed = run.wait_for("resumed");
+    // Regression: `resumed` was told at the time the pause began. The pause lasted over
+    // 2 s, 20 s of cell time at speed 10.
+    let t = |line: &str| -> f64 { line.split_whitespace().next().unwrap().parse().unwrap() };
+    assert!(t(&resumed) - t(&paused) >= 15.0, "{paused}\n{resumed}");
     // The same model, handed over as if edited: done stays done, the rest goes on.
     let task = cell.task();
     control(&cell, &["reload", &task]);

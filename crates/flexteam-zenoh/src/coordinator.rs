@@ -445,6 +445,14 @@ impl Agent {
             self.pump(None)?;
         }
         if !self.stop {
+            // The cell's clock went on during the pause, and this coordinator knows the
+            // time only from the robot's answers: a wait of nothing asks it, so that
+            // `resumed` is told when it happened, not when the pause began.
+            let seq = self.send(Action::Wait { max_s: 0.0 })?;
+            let woke = self.await_answer(Pending::Wait { seq })?;
+            self.t = self.t.max(woke.t());
+        }
+        if !self.stop {
             self.emit(EventKind::Resumed);
         }
         Ok(())
