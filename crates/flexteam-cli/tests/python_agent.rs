@@ -113,7 +113,7 @@ fn the_python_hardware_agent_drives_a_robot_of_the_virtual_cell() {
     std::fs::write(
         &cell,
         format!(
-            "name = \"{cell_name}\"\nrobots = [\"r1\"]\n\n[network]\nlisten = [\"{endpoint}\"]\nconnect = [\"{endpoint}\"]\n\n[virtual]\nhumans = 1\nspeed = 20\nhardware = \"external\"\n"
+            "name = \"{cell_name}\"\nrobots = [\"r1\"]\n\n[network]\nlisten = [\"{endpoint}\"]\nconnect = [\"{endpoint}\"]\n\n[virtual]\nhumans = 1\nspeed = 5\nhardware = \"external\"\n"
         ),
     )
     .expect("write the cell file");
@@ -153,7 +153,9 @@ fn the_python_hardware_agent_drives_a_robot_of_the_virtual_cell() {
             .stdout(run_out_file)
             .stderr(run_err_file),
     );
-    // About 30 simulated seconds at speed 20; the margin is for a loaded CI machine.
+    // About 30 simulated seconds at speed 5 (at 20, on a loaded machine, the simulated
+    // person had done everything before the robot's first image, and the robot did
+    // nothing); the margin is for a loaded CI machine.
     let status = procs.wait(run, Instant::now() + Duration::from_secs(180));
     let (stdout, stderr) = (read(&run_out), read(&run_err));
     let context = || {
