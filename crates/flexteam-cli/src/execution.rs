@@ -243,11 +243,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
         journal.resumed(prev.id, unix_ms())?;
         // What the virtual cell wrote while no hub recorded it comes first.
         feed = TraceFeed::new(journal.trace(prev.id)?.len() as u64);
-        let _ = hub.publish_raw_with(
-            &keys.virtual_trace_resend(),
-            feed.next().to_string().into_bytes(),
-            Vec::new(),
-        );
+        ask_for_trace_from(&hub, &keys, feed.next());
         stderr(&format!(
             "flexteam run: resuming run {} of cell `{}` (journal {})\n",
             prev.id,
@@ -295,6 +291,12 @@ pub fn run(args: RunArgs) -> Result<u8> {
         id
     };
 
+    let mut trace = JournalTrace {
+        feed,
+        run: run_id,
+        hub: &hub,
+        keys: &keys,
+    };
     let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
     let interrupted = interrupts();
     let mut stopping = false;
@@ -375,15 +377,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
             {
                 match tag {
                     "trace" => {
-                        feed_trace(
-                            &mut feed,
-                            &mut journal,
-                            run_id,
-                            &hub,
-                            &keys,
-                            &payload,
-                            attachment.as_deref(),
-                        )?;
+                        trace.take(&mut journal, &payload, attachment.as_deref())?;
                     }
                     "control" => {
                         // A new model mid-run: the journal keeps what the run continues with.
@@ -438,7 +432,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
         300
     };
     let until = Instant::now() + Duration::from_millis(wait);
-    while Instant::now() < until && !feed.ended() {
+    while Instant::now() < until && !trace.feed.ended() {
         if let Ok(Inbound::Sample {
             tag: "trace",
             payload,
@@ -446,19 +440,15 @@ pub fn run(args: RunArgs) -> Result<u8> {
             ..
         }) = hub_rx.recv_timeout(Duration::from_millis(50))
         {
-            feed_trace(
-                &mut feed,
-                &mut journal,
-                run_id,
-                &hub,
-                &keys,
-                &payload,
-                attachment.as_deref(),
-            )?;
+            trace.take(&mut journal, &payload, attachment.as_deref())?;
         }
     }
+    if !trace.feed.ended() {
+        // Perhaps not heard: an agent that was reconnecting just then is told again.
+        publish_stop(&hub, &keys);
+    }
     journal.finish(run_id, status, unix_ms())?;
-    stop_agents(&hub, &keys, &mut children);
+    wait_for_children(&mut children);
     hub.close();
     if let Some(e) = failed {
         return Err(e.into());
@@ -551,29 +541,44 @@ fn spawn_agents(
     Ok(children)
 }
 
-/// A trace line from the virtual cell into the journal, in order and once (`TraceFeed`).
-fn feed_trace(
-    feed: &mut TraceFeed,
-    journal: &mut Journal,
+/// The virtual cell's trace on its way into this run's journal (`TraceFeed`).
+struct JournalTrace<'a> {
+    feed: TraceFeed,
     run: RunId,
-    hub: &Bus,
-    keys: &Keys,
-    payload: &[u8],
-    attachment: Option<&[u8]>,
-) -> Result<()> {
-    let line = String::from_utf8_lossy(payload);
-    match feed.take(line_number(attachment), &line, Instant::now()) {
-        Take::Append => journal.append_trace(run, &line)?,
-        Take::Skip => {}
-        Take::Ask(from) => {
-            let _ = hub.publish_raw_with(
-                &keys.virtual_trace_resend(),
-                from.to_string().into_bytes(),
-                Vec::new(),
-            );
+    hub: &'a Bus,
+    keys: &'a Keys,
+}
+
+impl JournalTrace<'_> {
+    /// A trace line from the virtual cell: appended in order and once, or the lines after a
+    /// gap asked for again.
+    fn take(
+        &mut self,
+        journal: &mut Journal,
+        payload: &[u8],
+        attachment: Option<&[u8]>,
+    ) -> Result<()> {
+        let line = String::from_utf8_lossy(payload);
+        match self
+            .feed
+            .take(line_number(attachment), &line, Instant::now())
+        {
+            Take::Append => journal.append_trace(self.run, &line)?,
+            Take::Skip => {}
+            Take::Ask(from) => ask_for_trace_from(self.hub, self.keys, from),
         }
+        Ok(())
     }
-    Ok(())
+}
+
+/// Asks the virtual cell to publish its trace again from line `from`; best effort, as a
+/// line that comes later than the next one expected asks again.
+fn ask_for_trace_from(hub: &Bus, keys: &Keys, from: u64) {
+    let _ = hub.publish_raw_with(
+        &keys.virtual_trace_resend(),
+        from.to_string().into_bytes(),
+        Vec::new(),
+    );
 }
 
 /// Whether Ctrl-C (SIGINT) was pressed. The first press stops the run as `flexteam control
@@ -668,9 +673,9 @@ fn publish_stop(hub: &Bus, keys: &Keys) {
     let _ = hub.publish(&keys.control(), &stop);
 }
 
-/// Tells the agents the run is over, and waits for the ones this run started.
-fn stop_agents(hub: &Bus, keys: &Keys, children: &mut [(String, Child)]) {
-    publish_stop(hub, keys);
+/// Waits for the agents this run started, which have been told to stop, and ends those
+/// that have not after 5 s.
+fn wait_for_children(children: &mut [(String, Child)]) {
     let until = Instant::now() + Duration::from_secs(5);
     for (_, c) in children.iter_mut() {
         loop {

@@ -109,32 +109,34 @@ impl Cell {
     /// rules, and a person who prefers what the task does not have.
     pub fn check_scenario(&self, scenario: &Scenario) -> Result<(), SimError> {
         scenario.validate()?;
+        let types: Vec<&str> = self
+            .task
+            .object_types
+            .iter()
+            .map(|t| t.id.as_str())
+            .collect();
+        let mut templates: Vec<&str> = self.plan.ops.iter().map(|o| o.template.as_str()).collect();
+        templates.sort_unstable();
+        templates.dedup();
+        let quoted = |v: &[&str]| {
+            v.iter()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         for h in &scenario.humans {
-            for p in &h.prefers {
-                let types = self.task.object_types.iter().map(|t| t.id.as_str());
-                let mut templates: Vec<&str> =
-                    self.plan.ops.iter().map(|o| o.template.as_str()).collect();
-                templates.sort_unstable();
-                templates.dedup();
-                if !types
-                    .clone()
-                    .chain(templates.iter().copied())
-                    .any(|k| k == p)
-                {
-                    let quoted = |v: Vec<&str>| {
-                        v.iter()
-                            .map(|k| format!("`{k}`"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    };
-                    return Err(SimError::Scenario(format!(
-                        "[[human]] `{}` prefers `{p}`, which is neither an object type nor a template of task `{}`; give an object type ({}) or a template ({})",
-                        h.id,
-                        self.task.name,
-                        quoted(types.collect()),
-                        quoted(templates)
-                    )));
-                }
+            if let Some(p) = h
+                .prefers
+                .iter()
+                .find(|p| !types.contains(&p.as_str()) && !templates.contains(&p.as_str()))
+            {
+                return Err(SimError::Scenario(format!(
+                    "[[human]] `{}` prefers `{p}`, which is neither an object type nor a template of task `{}`; give an object type ({}) or a template ({})",
+                    h.id,
+                    self.task.name,
+                    quoted(&types),
+                    quoted(&templates)
+                )));
             }
         }
         Ok(())
