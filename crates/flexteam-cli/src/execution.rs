@@ -201,13 +201,8 @@ pub fn run(args: RunArgs) -> Result<u8> {
         }
     })?;
     // After the hub: a run that cannot open it printed a monitor address that led nowhere.
-    let monitor = crate::run_monitor::Monitor::start(
-        args.monitor.as_deref(),
-        args.token.as_deref(),
-        &task,
-        &args.task,
-        &cell.robots,
-    )?;
+    let mut monitor =
+        crate::run_monitor::Monitor::start(args.monitor.as_deref(), args.token.as_deref())?;
     hub.subscribe(&keys.all_events(), "event")?;
     hub.subscribe(&keys.virtual_trace(), "trace")?;
     hub.subscribe(&keys.control(), "control")?;
@@ -291,6 +286,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
         id
     };
 
+    monitor.open(run_id.0.max(0) as u64, &task, &args.task, &cell.robots);
     let mut trace = JournalTrace {
         feed,
         run: run_id,

@@ -18,29 +18,32 @@ use std::sync::mpsc::{self, Receiver};
 
 /// The live monitor of one run; without `--monitor` it does nothing.
 pub struct Monitor {
+    /// Bound, and waiting for [`Monitor::open`] to give it the run.
+    serving: Option<Serving>,
     /// Dropped before the runtime, so that the feed's end is sent while the server runs.
     feed: Option<Mutex<Feed>>,
     commands: Option<Receiver<ControlRequest>>,
     runtime: Option<tokio::runtime::Runtime>,
 }
 
+struct Serving {
+    state: flexteam_studio::AppState,
+    addr: std::net::SocketAddr,
+    token: Option<String>,
+}
+
 impl Monitor {
-    /// With an address, binds the monitor there (a non-loopback address needs `token`),
-    /// prints its URL on standard error and opens the run's feed of `task` by `robots`; a
-    /// reload without a file reads `task_file` again.
-    pub fn start(
-        addr: Option<&str>,
-        token: Option<&str>,
-        task: &LoadedTask,
-        task_file: &Path,
-        robots: &[String],
-    ) -> Result<Monitor> {
+    /// With an address, binds the monitor there (a non-loopback address needs `token`), so
+    /// that a bad address is said before the run begins.
+    pub fn start(addr: Option<&str>, token: Option<&str>) -> Result<Monitor> {
+        let mut monitor = Monitor {
+            serving: None,
+            feed: None,
+            commands: None,
+            runtime: None,
+        };
         let Some(text) = addr else {
-            return Ok(Monitor {
-                feed: None,
-                commands: None,
-                runtime: None,
-            });
+            return Ok(monitor);
         };
         let addr = studio::parse_bind("--monitor", text)?;
         let token = token.filter(|t| !t.is_empty()).map(str::to_string);
@@ -53,24 +56,46 @@ impl Monitor {
         let runtime = studio::runtime()?;
         let state = flexteam_studio::AppState::new(None, token.clone());
         let server = runtime.block_on(studio::Server::bind(addr, state.clone(), "--monitor"))?;
+        monitor.serving = Some(Serving {
+            state,
+            addr: server.addr,
+            token,
+        });
+        // The server task keeps running on the runtime's threads until the runtime goes.
+        drop(server);
+        monitor.runtime = Some(runtime);
+        Ok(monitor)
+    }
+
+    /// Opens the feed of the journal's run `number` of `task` by `robots`, named `run-N` as
+    /// the journal names it, and prints its URL on standard error; a reload without a file
+    /// reads `task_file` again.
+    pub fn open(&mut self, number: u64, task: &LoadedTask, task_file: &Path, robots: &[String]) {
+        let Some(serving) = self.serving.take() else {
+            return;
+        };
         let (sender, commands) = mpsc::channel();
         let controls = Controls {
             sender,
             task_file: Some(task_file.to_path_buf()),
         };
-        let feed = state
-            .live()
-            .feed_with_control(&task.name, &task.cell.plan, robots, controls);
-        let url = studio::page_url(server.addr, token.as_deref(), None, Some(feed.id()));
+        let feed = serving.state.live().feed_with_control(
+            &task.name,
+            &task.cell.plan,
+            robots,
+            controls,
+            Some(number),
+        );
+        let url = studio::page_url(
+            serving.addr,
+            serving.token.as_deref(),
+            None,
+            Some(feed.id()),
+        );
         stderr(&format!("flexteam monitor: {url}\n"));
         studio::warn_if_placeholder();
-        // The server task keeps running on the runtime's threads until the runtime goes.
-        drop(server);
-        Ok(Monitor {
-            feed: Some(Mutex::new(feed)),
-            commands: Some(commands),
-            runtime: Some(runtime),
-        })
+        self.feed = Some(Mutex::new(feed));
+        self.commands = Some(commands);
     }
 
     /// The next command an operator gave in the monitor, if any; never waits.
@@ -129,14 +154,8 @@ mod tests {
 
     #[test]
     fn without_an_address_the_monitor_does_nothing() {
-        let m = Monitor::start(
-            None,
-            None,
-            &palletizing(),
-            FILE.as_ref(),
-            &["robot-1".into()],
-        )
-        .expect("none");
+        let mut m = Monitor::start(None, None).expect("none");
+        m.open(1, &palletizing(), FILE.as_ref(), &["robot-1".into()]);
         assert!(m.feed.is_none() && m.runtime.is_none());
         assert_eq!(m.command(), None);
         m.event(&RunEvent {
@@ -150,15 +169,11 @@ mod tests {
 
     #[test]
     fn other_machines_are_refused_without_a_token_and_bad_addresses_are_said() {
-        let task = palletizing();
-        let robots = ["robot-1".to_string()];
-        let refused = Monitor::start(Some("0.0.0.0:0"), None, &task, FILE.as_ref(), &robots)
+        let refused = Monitor::start(Some("0.0.0.0:0"), None)
             .err()
             .expect("refused");
         assert!(refused.to_string().contains("--token"), "{refused}");
-        let bad = Monitor::start(Some("7878"), None, &task, FILE.as_ref(), &robots)
-            .err()
-            .expect("refused");
+        let bad = Monitor::start(Some("7878"), None).err().expect("refused");
         assert!(format!("{bad:#}").contains("--monitor"), "{bad:#}");
     }
 
@@ -166,14 +181,15 @@ mod tests {
     fn the_monitor_serves_the_runs_feed() {
         let task = palletizing();
         let robots = ["robot-1".to_string()];
-        let m = Monitor::start(Some("127.0.0.1:0"), None, &task, FILE.as_ref(), &robots)
-            .expect("serving");
+        let mut m = Monitor::start(Some("127.0.0.1:0"), None).expect("serving");
+        assert!(m.feed.is_none(), "no feed before the run has its number");
+        m.open(7, &task, FILE.as_ref(), &robots);
         let id = m
             .feed
             .as_ref()
             .map(|f| f.lock().expect("feed").id().to_string())
             .expect("a feed");
-        assert!(id.starts_with("run-"), "{id}");
+        assert_eq!(id, "run-7", "the journal's number");
         // The monitor's buttons: each command comes out as the protocol's, in order.
         let run = m
             .feed

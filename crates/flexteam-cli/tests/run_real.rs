@@ -582,9 +582,11 @@ fn a_new_run_after_a_killed_one_starts_afresh_and_abandons_it() {
     let first_trace = cell.file("first.jsonl");
     cell.killed_run(&["--trace", &first_trace]);
     std::thread::sleep(Duration::from_secs(2));
-    let mut second = cell.run(&[]);
-    second.wait_for("finished: every operation is done");
-    assert_eq!(second.exit(), 0);
+    let (status, said) = cell.run_to_end(&["--monitor", "127.0.0.1:0"]);
+    assert_eq!(status, Some(0), "{said}");
+    // Regression: the monitor called the journal's run 2 `run-1`.
+    assert!(said.contains("run 2 of cell"), "{said}");
+    assert!(said.contains("#/live?run=run-2\n"), "{said}");
     // The left virtual cell was stopped (its trace ended) before it did the task.
     let first = ended_trace(&first_trace);
     assert!(

@@ -286,6 +286,7 @@ impl LiveRuns {
             },
             Some(timed.len()),
             None,
+            None,
         );
         let pacer = Arc::clone(&run);
         tokio::spawn(async move {
@@ -303,19 +304,22 @@ impl LiveRuns {
     /// Opens the live feed of a real run of `task` (its plan) by `robots`: `hello` is sent at
     /// once, each [`Feed::event`] after. Needs no runtime: a run's own thread may push.
     pub fn feed(&self, task: &str, plan: &Plan, robots: &[String]) -> Feed {
-        self.open_feed(task, plan, robots, None)
+        self.open_feed(task, plan, robots, None, None)
     }
 
     /// As [`LiveRuns::feed`], and the monitor's Pause, Resume, Stop and Reload reach
-    /// `controls.sender` (`POST /api/live/{id}/control`).
+    /// `controls.sender` (`POST /api/live/{id}/control`). With the journal's `number` of the
+    /// run, the feed is `run-N` as the journal and `flexteam run` say, unless that id is
+    /// taken already.
     pub fn feed_with_control(
         &self,
         task: &str,
         plan: &Plan,
         robots: &[String],
         controls: Controls,
+        number: Option<u64>,
     ) -> Feed {
-        self.open_feed(task, plan, robots, Some(controls))
+        self.open_feed(task, plan, robots, Some(controls), number)
     }
 
     fn open_feed(
@@ -324,6 +328,7 @@ impl LiveRuns {
         plan: &Plan,
         robots: &[String],
         controls: Option<Controls>,
+        number: Option<u64>,
     ) -> Feed {
         let agents: Vec<AgentView> = robots
             .iter()
@@ -336,7 +341,7 @@ impl LiveRuns {
             agents: agents.clone(),
             strategy: None,
         };
-        let run = self.add(task, 1.0, team, None, controls);
+        let run = self.add(task, 1.0, team, None, controls, number);
         let tracker = Tracker::new(plan, robots);
         run.publish(
             LiveMessage::Hello {
@@ -362,8 +367,22 @@ impl LiveRuns {
         team: Team,
         planned: Option<usize>,
         controls: Option<Controls>,
+        number: Option<u64>,
     ) -> Arc<LiveRun> {
-        let n = self.next_id.fetch_add(1, Ordering::Relaxed) + 1;
+        let mut runs = self.runs.lock().unwrap_or_else(|p| p.into_inner());
+        let n = match number {
+            Some(n) if !runs.contains_key(&n) => {
+                // The runs numbered after it come after it.
+                self.next_id.fetch_max(n, Ordering::Relaxed);
+                n
+            }
+            _ => loop {
+                let n = self.next_id.fetch_add(1, Ordering::Relaxed) + 1;
+                if !runs.contains_key(&n) {
+                    break n;
+                }
+            },
+        };
         let (count, _) = watch::channel(0);
         let run = Arc::new(LiveRun {
             id: format!("run-{n}"),
@@ -375,7 +394,6 @@ impl LiveRuns {
             sent: Mutex::new(Sent::default()),
             count,
         });
-        let mut runs = self.runs.lock().unwrap_or_else(|p| p.into_inner());
         runs.insert(n, Arc::clone(&run));
         while runs.len() > MAX_RUNS {
             let Some(oldest) = runs.iter().find(|(_, r)| r.is_finished()).map(|(k, _)| *k) else {

@@ -42,6 +42,14 @@ fn controlled_feed(
     state: &AppState,
     task_file: Option<std::path::PathBuf>,
 ) -> (Feed, Receiver<ControlRequest>) {
+    numbered_feed(state, task_file, None)
+}
+
+fn numbered_feed(
+    state: &AppState,
+    task_file: Option<std::path::PathBuf>,
+    number: Option<u64>,
+) -> (Feed, Receiver<ControlRequest>) {
     let registry = flexteam_model::Registry::default();
     let model = flexteam_model::load(&example("palletizing.xml"), &registry).expect("valid");
     let cell = flexteam_sim::Cell::new(&model, &registry).expect("a cell");
@@ -51,6 +59,7 @@ fn controlled_feed(
         &cell.plan,
         &["robot-1".to_string()],
         Controls { sender, task_file },
+        number,
     );
     (feed, rx)
 }
@@ -252,4 +261,22 @@ async fn the_process_gone_is_a_conflict_and_the_token_is_required() {
     drop(rx);
     let got = send(&s.app, authed("resume")).await;
     assert_error(&got, StatusCode::CONFLICT, "conflict");
+}
+
+/// The monitor of `flexteam run` said `run-1` for what the journal and the terminal called run 9.
+#[tokio::test]
+async fn a_feed_numbered_by_the_journal_has_that_number_and_never_takes_a_used_one() {
+    let s = studio(None);
+    let (nine, _rx) = numbered_feed(&s.state, None, Some(9));
+    assert_eq!(nine.id(), "run-9");
+    let (again, _rx2) = numbered_feed(&s.state, None, Some(9));
+    assert_ne!(again.id(), "run-9", "an id names one feed");
+    let (unnumbered, _rx3) = controlled_feed(&s.state, None);
+    let ids = [nine.id(), again.id(), unnumbered.id()];
+    for (i, a) in ids.iter().enumerate() {
+        for b in &ids[i + 1..] {
+            assert_ne!(a, b, "{ids:?}");
+        }
+    }
+    assert_eq!(s.state.live().list().len(), 3);
 }
