@@ -273,6 +273,7 @@ pub fn run(args: AgentArgs) -> Result<u8> {
                 network: cell.network.clone(),
                 keys: Keys::new(&cell.name)?,
                 hub: false,
+                since: 0.0,
             };
             let (tx, rx) = std::sync::mpsc::channel();
             let printer = std::thread::spawn(move || {

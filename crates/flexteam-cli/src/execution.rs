@@ -209,6 +209,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
     let jpath = journal_path(&args, &cell)?;
     let mut journal = Journal::open(&jpath)?;
     let mut feed = TraceFeed::new(0);
+    let mut since = 0.0;
     let run_id = if args.resume {
         let Some(prev) = journal.latest_unfinished(&cell.name)? else {
             bail!(
@@ -235,6 +236,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
                 prev.id
             );
         }
+        since = journal.reached(prev.id)?;
         journal.resumed(prev.id, unix_ms())?;
         // What the virtual cell wrote while no hub recorded it comes first.
         feed = TraceFeed::new(journal.trace(prev.id)?.len() as u64);
@@ -307,6 +309,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
             network: cell.network.clone(),
             keys: keys.clone(),
             hub: false,
+            since,
         };
         let task = task.clone();
         let tx = ev_tx.clone();

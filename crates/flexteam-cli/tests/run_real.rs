@@ -356,6 +356,14 @@ fn a_coordinator_killed_mid_run_is_resumed_without_redoing_anything() {
     assert_eq!(runs.len(), 1, "{runs:?}");
     assert_eq!(runs[0].resumes, 1);
     assert_eq!(runs[0].status, flexteam_journal::RunStatus::Completed);
+    // Regression: the resumed coordinator's events began again at 0 s, before the cell's
+    // time reached it, and the journal's times went back.
+    let events = j.events(runs[0].id, 0).unwrap();
+    let resumed_at = events.iter().position(|e| e.kind == "resumed").unwrap();
+    assert!(events[resumed_at + 1].t > 0.0, "{events:?}");
+    for w in events.windows(2) {
+        assert!(w[1].t >= w[0].t, "time went back: {w:?}");
+    }
 }
 
 #[test]

@@ -423,6 +423,20 @@ impl Journal {
         self.read("read a run", |conn| summary(conn, id))
     }
 
+    /// How far the run has got in run time: the latest time of its events (0 with none), from
+    /// which a resumed run's coordinators go on.
+    pub fn reached(&self, run: RunId) -> Result<f64, JournalError> {
+        self.read("read a run's time", |conn| {
+            status_of(conn, run)?;
+            let t: Option<Option<f64>> = value(
+                conn,
+                "SELECT max(t) FROM events WHERE run = ?1",
+                params![run.0],
+            )?;
+            Ok(t.flatten().unwrap_or(0.0))
+        })
+    }
+
     /// The run's events with a sequence number greater than `after_seq` (0 for all), in order.
     pub fn events(&self, run: RunId, after_seq: u64) -> Result<Vec<StoredEvent>, JournalError> {
         self.read("read a run's events", |conn| {

@@ -120,6 +120,7 @@ fn a_done_operation_stays_done() {
 #[test]
 fn a_resume_counts_and_continues_the_sequence_numbers() {
     let (mut journal, run) = journal_with_run();
+    assert_eq!(journal.reached(run).expect("time"), 0.0, "no event yet");
     for i in 1..=3_u64 {
         assert_eq!(
             journal
@@ -145,6 +146,11 @@ fn a_resume_counts_and_continues_the_sequence_numbers() {
     assert_eq!(events[3].json, r#"{"at_unix_ms":61000,"resumes":1}"#);
     assert_eq!(events[5].json, r#"{"at_unix_ms":62000,"resumes":2}"#);
     assert_eq!(journal.run(run).expect("summary").resumes, 2);
+    assert_eq!(
+        journal.reached(run).expect("time"),
+        4.0,
+        "the latest event's"
+    );
 }
 
 #[test]

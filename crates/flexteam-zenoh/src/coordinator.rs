@@ -59,6 +59,10 @@ pub struct CoordinatorSpec {
     pub hub: bool,
     /// Unique per start of this agent: results for other sessions are not ours.
     pub session: String,
+    /// The cell time the run has reached already (0 for a new run; for a resumed one, its
+    /// last journaled event's), which this agent's events go on from until the hardware
+    /// tells it the cell's time: a resumed run's log does not begin again at 0.
+    pub since: f64,
 }
 
 /// How a coordinator's run ended.
@@ -148,6 +152,11 @@ pub fn run(
     bus.watch(&keys.alive_of("perception"), "perception")?;
     let _alive = bus.token(&keys.alive("coordinator", &spec.robot))?;
     let coord = new_coordinator(&spec, &task);
+    let since = if spec.since.is_finite() {
+        spec.since.max(0.0)
+    } else {
+        0.0
+    };
     let mut agent = Agent {
         spec,
         bus,
@@ -155,7 +164,7 @@ pub fn run(
         task,
         coord,
         seq: 0,
-        t: 0.0,
+        t: since,
         hardware_up: false,
         perception_up: BTreeSet::new(),
         claims: BTreeMap::new(),
