@@ -4,7 +4,7 @@ import { useCallback, useEffect, useMemo, useReducer, useRef, useState } from 'r
 import { api, ApiError } from '../api/client';
 import type { RunDetail } from '../api/types';
 import { Player } from '../sim/SimulationView';
-import { detailStale, emptyRuns, missingText, OP_STATE_LABEL, opCounts, replayOf, runRow, runsReducer, scrollToShow, statusText } from './state';
+import { detailStale, emptyRuns, missingText, opCounts, opLabel, replayOf, runRow, runsReducer, scrollToShow, statusText } from './state';
 
 function message(e: unknown): string {
   return e instanceof ApiError ? e.message : String(e);
@@ -47,13 +47,13 @@ function Detail({ d }: { d: RunDetail }) {
       <div className="live-body">
         <section className="live-ops">
           <h4>
-            Operations <span className="muted">{opCounts(d).map(([k, n]) => `${n} ${OP_STATE_LABEL[k]}`).join(' · ')}</span>
+            Operations <span className="muted">{opCounts(d).map(([k, n]) => `${n} ${opLabel(k, d.run.status)}`).join(' · ')}</span>
           </h4>
           <ul className="op-states" data-testid="run-ops">
             {d.ops.map((o) => (
               <li key={o.op} className={`op-state ${o.state}`} data-testid="run-op" data-op={o.op} data-state={o.state}>
                 <span className="op-id">{o.op}</span>
-                <span className="state">{OP_STATE_LABEL[o.state]}</span>
+                <span className="state">{opLabel(o.state, d.run.status)}</span>
                 <span className="by">
                   {o.by ? `by ${o.by}` : ''} {o.state !== 'waiting' ? `at ${o.t_s.toFixed(1)} s` : ''}
                 </span>

@@ -1,7 +1,7 @@
 //! Tests of the runs page's state: rows, selection, late answers, what can be replayed.
 import { describe, expect, it } from 'vitest';
 import type { RunDetail, RunInfo } from '../api/types';
-import { detailStale, emptyRuns, formatDuration, missingText, opCounts, replayOf, runRobots, runRow, runsReducer, scrollToShow } from './state';
+import { detailStale, emptyRuns, formatDuration, missingText, opCounts, opLabel, replayOf, runRobots, runRow, runsReducer, scrollToShow } from './state';
 import { palletizingCell, palletizingTrace } from '../test/fixtures';
 
 const info = (id: number, over: Partial<RunInfo> = {}): RunInfo => ({
@@ -166,6 +166,14 @@ describe('runs state', () => {
     // Above it (or under the header): scrolled down to just below the header.
     expect(scrollToShow({ top: 40, height: 24 }, { top: 30, height: 100 }, 24)).toBe(16);
     expect(scrollToShow({ top: 10, height: 24 }, { top: 5, height: 100 }, 24)).toBe(0);
+  });
+
+  it('says an operation a stopped or failed run left executing was executing when the run ended', () => {
+    expect(opLabel('executing', 'running')).toBe('executing');
+    expect(opLabel('executing', 'stopped')).toBe('executing when the run ended');
+    expect(opLabel('in_progress', 'failed')).toBe('in progress when the run ended');
+    expect(opLabel('done', 'stopped')).toBe('done');
+    expect(opLabel('waiting', 'completed')).toBe('waiting');
   });
 
   it('counts the operations by state', () => {

@@ -1,6 +1,6 @@
 //! The runs page's state: the past runs of `flexteam run` as listed rows, the chosen run and
 //! its detail, and whether that detail can be replayed from a trace.
-import type { CellView, RobotView, RunDetail, RunInfo, RunOpState } from '../api/types';
+import type { CellView, RobotView, RunDetail, RunInfo, RunOpState, RunStatus } from '../api/types';
 import type { Replayable } from '../sim/SimulationView';
 
 /** One row of the runs table, every cell as shown. */
@@ -188,6 +188,16 @@ export const OP_STATE_LABEL: Record<RunOpState, string> = {
   executing: 'executing',
   done: 'done',
 };
+
+/**
+ * An operation's last state as the Runs page says it. A run that has ended executes nothing:
+ * an operation it still lists as executing (or in progress) was when the run was stopped or
+ * failed, and whether the robot finished it is not known.
+ */
+export function opLabel(state: RunOpState, status: RunStatus): string {
+  if (status !== 'running' && (state === 'executing' || state === 'in_progress')) return `${OP_STATE_LABEL[state]} when the run ended`;
+  return OP_STATE_LABEL[state];
+}
 
 /** How many operations are in each state, in the order of the states. */
 export function opCounts(d: RunDetail): [RunOpState, number][] {
