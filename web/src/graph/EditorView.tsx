@@ -27,7 +27,7 @@ import { edgeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge,
 import { OpNodeComponent, TerminalNodeComponent } from './OpNode';
 import { Palette } from './Palette';
 import { drawingOf } from './positions';
-import { tabSequence, tabTarget, type StopKind } from './tabOrder';
+import { tabSequence, tabTarget, virtualSequence, virtualTarget, type StopKind } from './tabOrder';
 
 const nodeTypes = { op: OpNodeComponent, terminal: TerminalNodeComponent };
 const edgeTypes = { model: ModelEdge };
@@ -60,6 +60,15 @@ function tabStops(root: HTMLElement): Stop[] {
 }
 const stopKind = (el: Stop): StopKind =>
   el.classList.contains('react-flow__node') ? 'node' : el.classList.contains('react-flow__edge') ? 'edge' : 'other';
+/** React Flow's own controls stand after its layers of edges and boxes; the toolbar before them. */
+const afterBoxes = (el: Stop) => el.closest('.react-flow') !== null;
+/** Whether a box stands wholly inside `frame`. */
+function wholly(box: DOMRect, frame: Element | null): boolean {
+  const f = frame?.getBoundingClientRect();
+  return !!f && box.left >= f.left && box.right <= f.right && box.top >= f.top && box.bottom <= f.bottom;
+}
+/** Frames to wait for a box Tab moved to (React Flow draws it a few frames later); then Tab gives up on it. */
+const DRAWN_WITHIN_FRAMES = 30;
 
 export interface GraphApi {
   /** Where a new node should go: near the centre of what the user is looking at. */
@@ -220,16 +229,16 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   // into view only when it is not in view already: the view jumped on every rename.
   const sel = s.selection;
   const clicked = useRef<string | null>(null);
-  /** Centres the view on these operations at `zoom`, unless all of them are in view. */
+  /** Centres the view on these operations at `zoom`, unless all of them are in view (or `always`). */
   const bringIntoView = useCallback(
-    (ids: readonly string[], zoom: number) => {
+    (ids: readonly string[], zoom: number, { duration = 200, always = false } = {}) => {
       const places = ids.map((id) => positions.get(id)).filter((p): p is XY => p !== undefined);
       const area = shownArea();
       if (places.length === 0 || !area) return;
-      if (places.every((p) => inArea(p, area))) return;
+      if (!always && places.every((p) => inArea(p, area))) return;
       const cx = places.reduce((a, p) => a + p.x, 0) / places.length + OP_WIDTH / 2;
       const cy = places.reduce((a, p) => a + p.y, 0) / places.length + OP_HEIGHT / 2;
-      void rf.setCenter(cx, cy, { zoom, duration: 200 });
+      void rf.setCenter(cx, cy, { zoom, duration });
     },
     [rf, positions, shownArea],
   );
@@ -326,13 +335,52 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     const stops = tabStops(e.currentTarget);
     const active = document.activeElement as Stop | null;
     const current = active && stops.includes(active) ? active : null;
+    if (model && ops > VISIBLE_ONLY_ABOVE) return onLargeTab(e, stops, current, model.operations.map((o) => o.id));
     const to = tabTarget(tabSequence(stops, stopKind), current, stopKind, e.shiftKey);
     if (!to) return;
     e.preventDefault();
+    focusStop(to);
+  };
+  const focusStop = (to: Stop) => {
     // React Flow pans to a box that gets the focus out of view, but not to an edge.
     to.focus({ preventScroll: true });
     const edge = stopKind(to) === 'edge' ? edges.find((g) => g.id === to.dataset.id) : undefined;
     if (edge) bringIntoView([edge.source, edge.target], rf.getZoom());
+  };
+
+  // Only the boxes in view are drawn: Tab to an operation out of view brings it into view and
+  // focuses its box once drawn. Meanwhile the graph itself holds the focus (the box left may
+  // be gone from the page), and `awaited` is where the focus stands for a Tab pressed then.
+  const awaited = useRef<{ op: string; frame: number } | null>(null);
+  const onLargeTab = (e: KeyboardEvent<HTMLDivElement>, stops: Stop[], current: Stop | null, opIds: string[]) => {
+    const graph = e.currentTarget;
+    const waiting = awaited.current && document.activeElement === graph ? { op: awaited.current.op } : null;
+    const seq = virtualSequence(stops, stopKind, (el) => el.dataset.id, afterBoxes, opIds);
+    const to = virtualTarget(seq, current ? { stop: current } : waiting, stopKind, e.shiftKey);
+    if (!to) return;
+    e.preventDefault();
+    if (awaited.current) window.cancelAnimationFrame(awaited.current.frame);
+    awaited.current = null;
+    // At once, not animated: a box out of view is drawn only when the view has reached it.
+    const centre = { duration: 0, always: true };
+    if (to.stop) {
+      focusStop(to.stop);
+      // React Flow draws a box the view cuts, and does not pan to it when it gets the focus.
+      if (to.op !== undefined && !wholly(to.stop.getBoundingClientRect(), graph.querySelector('.graph-canvas')))
+        bringIntoView([to.op], rf.getZoom(), centre);
+      return;
+    }
+    const op = to.op;
+    graph.focus({ preventScroll: true });
+    bringIntoView([op], rf.getZoom(), centre);
+    const wait = (left: number) => {
+      const box = graph.querySelector<HTMLElement>(`.react-flow__node[data-id="${CSS.escape(op)}"]`);
+      // Focus that went elsewhere meanwhile (a click) stays there.
+      if (box && document.activeElement === graph) box.focus({ preventScroll: true });
+      if (box || left === 0 || document.activeElement !== graph) awaited.current = null;
+      else awaited.current = { op, frame: window.requestAnimationFrame(() => wait(left - 1)) };
+    };
+    awaited.current = { op, frame: window.requestAnimationFrame(() => wait(DRAWN_WITHIN_FRAMES)) };
   };
 
   // React Flow's attribution stays in view, but as a link in the graph it was a Tab stop
