@@ -9,6 +9,7 @@ import editSpeed from './tests/edit-speed.mjs';
 import runsPage from './tests/runs-page.mjs';
 import keyboardAndViews from './tests/keyboard-and-views.mjs';
 import overlappingPositions from './tests/overlapping-positions.mjs';
+import largeGraphTab from './tests/large-graph-tab.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -18,6 +19,7 @@ const TESTS = [
   ['runs-page', runsPage],
   ['keyboard-and-views', keyboardAndViews],
   ['overlapping-positions', overlappingPositions],
+  ['large-graph-tab', largeGraphTab],
 ];
 const TIMEOUT_MS = 180_000;
 
