@@ -148,12 +148,15 @@ impl Oracle {
         })
     }
 
-    fn reachable(&self, op: usize) -> bool {
-        self.plan.ops[op]
-            .places
-            .iter()
-            .filter_map(|p| self.plan.position(p))
-            .all(|p| self.robot.reaches(p))
+    /// Whether this robot may execute `op`: in its reach, and not left to the people by a
+    /// capability weight of 0.
+    fn mine(&self, op: usize) -> bool {
+        self.plan.ops[op].capability > 0.0
+            && self.plan.ops[op]
+                .places
+                .iter()
+                .filter_map(|p| self.plan.position(p))
+                .all(|p| self.robot.reaches(p))
     }
 
     fn peek(&mut self) -> Command {
@@ -239,7 +242,7 @@ impl Oracle {
         let active = |o: usize| r[o] == Some(true) && s[o] == Some(false);
         if let Some(o) = self
             .progress
-            .select_among(&self.plan, |o| active(o) && self.reachable(o))
+            .select_among(&self.plan, |o| active(o) && self.mine(o))
         {
             if self.verify && self.verified != Some(o) {
                 let mut poses = self.verification(o);

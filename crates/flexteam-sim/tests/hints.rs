@@ -68,3 +68,64 @@ fn a_hint_longer_than_any_run_is_refused_by_name() {
         flexteam_model::load(&model(r#" robot-duration-s="1e6""#), &registry).expect("valid");
     assert!(Cell::new(&model, &registry).is_ok(), "1e6 s is the limit");
 }
+
+/// Regression: `capability="0"` was only a factor on the critical-path priority, and the
+/// robot did the operations it was to leave to the people, although the format docs say
+/// it never executes them. Now `memory` and `oracle` only watch them being done; `paper`,
+/// the paper's algorithm, knows no capability index.
+#[test]
+fn an_operation_of_capability_0_is_never_the_robots() {
+    let registry = Registry::default();
+    let xml = include_str!("../../../examples/palletizing.xml").replace(
+        r#"template="pick-and-place" object="lid-"#,
+        r#"capability="0" template="pick-and-place" object="lid-"#,
+    );
+    assert_eq!(xml.matches(r#"capability="0""#).count(), 4, "the four lids");
+    let model = flexteam_model::load(&xml, &registry).expect("valid");
+    let cell = Cell::new(&model, &registry).expect("cell");
+    let robot_did = |run: &flexteam_sim::RunResult, kind: &str| {
+        run.done
+            .iter()
+            .filter(|d| d.agent.starts_with("robot") && d.op.starts_with(kind))
+            .count()
+    };
+    let (mut paper_lids, mut bottles) = (0, 0);
+    for seed in 1..=10 {
+        for strategy in [Strategy::Memory, Strategy::Oracle] {
+            let run = simulate(
+                &cell,
+                &Scenario::team(1, 1),
+                strategy,
+                seed,
+                &RunOptions::default(),
+            )
+            .expect("run");
+            assert!(run.report.completed, "{strategy:?} seed {seed}");
+            assert_eq!(robot_did(&run, "lid"), 0, "{strategy:?} seed {seed}");
+            bottles += robot_did(&run, "bottle");
+        }
+        let paper = simulate(
+            &cell,
+            &Scenario::team(1, 1),
+            Strategy::Paper,
+            seed,
+            &RunOptions::default(),
+        )
+        .expect("run");
+        paper_lids += robot_did(&paper, "lid");
+    }
+    assert!(bottles > 0, "the robot still does the rest");
+    assert!(paper_lids > 0, "paper ignores the hint");
+    // Alone, the robot cannot finish: it does what it may and waits for the people.
+    let alone = simulate(
+        &cell,
+        &Scenario::team(0, 1),
+        Strategy::Memory,
+        1,
+        &RunOptions::default(),
+    )
+    .expect("run");
+    assert!(!alone.report.completed && alone.report.stalled);
+    assert_eq!(robot_did(&alone, "bottle"), 4);
+    assert_eq!(robot_did(&alone, "lid"), 0);
+}

@@ -300,7 +300,9 @@ pub struct Memory {
     /// order (looked up once: a decision evaluates hundreds of conditions).
     pre_at: Vec<Vec<Option<usize>>>,
     post_at: Vec<Vec<Option<usize>>>,
-    reachable: Vec<bool>,
+    /// Per operation: whether this robot may execute it: every place in its reach, and a
+    /// capability weight above 0 (0 leaves it to the people: the robot only watches it).
+    mine: Vec<bool>,
     /// Per operation: the longest path from it to the goal, itself included, in typical
     /// operations (see [`order_and_critical`]).
     critical: Vec<f64>,
@@ -458,9 +460,10 @@ impl Memory {
         let at = |cs: &[Condition]| cs.iter().map(|c| world.index(c.position())).collect();
         let pre_at = plan.ops.iter().map(|o| at(&o.pre)).collect();
         let post_at = plan.ops.iter().map(|o| at(&o.post)).collect();
-        let reachable = places
+        let mine = places
             .iter()
-            .map(|ps| ps.iter().all(|&p| robot.reaches(world.point(p))))
+            .zip(&plan.ops)
+            .map(|(ps, o)| o.capability > 0.0 && ps.iter().all(|&p| robot.reaches(world.point(p))))
             .collect();
         let (order, rank, critical) = order_and_critical(&plan);
         let (writer_before, after) = chains(&plan, &world, &order, &places);
@@ -508,7 +511,7 @@ impl Memory {
             places,
             pre_at,
             post_at,
-            reachable,
+            mine,
             critical,
             rank,
             ready_at: vec![0.0; n],
@@ -832,7 +835,7 @@ impl Memory {
     }
 
     fn dispatchable(&self, op: usize) -> bool {
-        self.reachable[op] && !self.given_up[op] && !self.started[op] && !self.foreign[op]
+        self.mine[op] && !self.given_up[op] && !self.started[op] && !self.foreign[op]
     }
 
     /// When a position becomes due for another look (its belief stale, and no hand seen
