@@ -354,6 +354,12 @@ fn push_jobs(
 
 /// Refuses to start when an output would be replaced without `--force`, or could not be written.
 fn check_outputs(args: &BenchArgs) -> Result<()> {
+    let inputs: Vec<&Path> = args.tasks.iter().map(PathBuf::as_path).collect();
+    let outputs: Vec<(&str, &Path)> = [("--report", &args.report), ("--markdown", &args.markdown)]
+        .into_iter()
+        .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
+        .collect();
+    files::distinct_outputs(&inputs, &outputs)?;
     if let (Some(a), Some(b)) = (&args.report, &args.markdown)
         && a == b
     {

@@ -177,7 +177,9 @@ pub fn run(args: RunArgs) -> Result<u8> {
         let inputs: Vec<&Path> = std::iter::once(args.task.as_path())
             .chain(args.cell.cell.as_deref())
             .collect();
-        crate::files::distinct_outputs(&inputs, &[("--trace", t)])?;
+        // The journal too: a trace written over it destroyed every run it held.
+        let journal = journal_path(&args, &cell)?;
+        crate::files::distinct_outputs(&inputs, &[("--journal", &journal), ("--trace", t)])?;
         crate::files::check_new(t, args.force)?;
     }
     // The cell's network before the journal: a run that cannot open the hub (another run

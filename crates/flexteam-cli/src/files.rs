@@ -181,11 +181,24 @@ pub fn distinct_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<(
         };
         Some(std::fs::canonicalize(dir).ok()?.join(p.file_name()?))
     };
-    let inputs: Vec<_> = inputs.iter().filter_map(|p| Some((key(p)?, *p))).collect();
+    // The same file under another name, a hard link: a rename over it would leave the
+    // input whole but break the link, and truncation would lose it.
+    let file_id = |p: &Path| {
+        use std::os::unix::fs::MetadataExt;
+        std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()))
+    };
+    let inputs: Vec<_> = inputs
+        .iter()
+        .filter_map(|p| Some((key(p)?, file_id(p), *p)))
+        .collect();
     let mut seen: Vec<(std::path::PathBuf, &str)> = Vec::new();
     for (flag, path) in outputs {
         let Some(k) = key(path) else { continue };
-        if let Some((_, input)) = inputs.iter().find(|(i, _)| *i == k) {
+        let id = file_id(path);
+        if let Some((_, _, input)) = inputs
+            .iter()
+            .find(|(i, input_id, _)| *i == k || (id.is_some() && *input_id == id))
+        {
             bail!(
                 "{flag} {} would replace {}, which this command reads; choose another name",
                 path.display(),

@@ -107,6 +107,9 @@ fn model_text(args: &ImportArgs, registry: &Registry) -> Result<Result<String, u
 }
 
 pub fn run(args: ImportArgs, registry: &Registry) -> Result<u8> {
+    if let Some(out) = &args.output {
+        files::distinct_outputs(&[&args.file], &[("-o", out)])?;
+    }
     let text = match model_text(&args, registry)? {
         Ok(t) => t,
         Err(status) => return Ok(status),

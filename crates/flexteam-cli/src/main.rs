@@ -230,6 +230,11 @@ fn run(cli: Cli) -> Result<u8> {
                             files::write_atomic(&file, &bytes)?;
                         }
                     } else if let Some(o) = output {
+                        files::distinct_outputs(&[&file], &[("-o", &o)]).map_err(|e| {
+                            anyhow::anyhow!(
+                                "{e}, or give --in-place to add the conditions to the file itself"
+                            )
+                        })?;
                         files::write_new(&o, out.as_bytes(), force)?;
                     } else {
                         stdout(&out)?;
@@ -302,6 +307,9 @@ fn run(cli: Cli) -> Result<u8> {
                 ));
             }
             let text = export::export(&task, to);
+            if let Some(o) = &output {
+                files::distinct_outputs(&[&file], &[("-o", o)])?;
+            }
             match output {
                 Some(o) => files::write_new(&o, text.as_bytes(), force)?,
                 None => stdout(&text)?,

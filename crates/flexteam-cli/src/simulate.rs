@@ -208,7 +208,7 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
         }
     }
     if let (Some(path), Some(r), Some(text)) = (&args.report, results.first(), &trace_text) {
-        let run = serde_json::to_value(&r.report)?;
+        let run = run_json(r)?;
         let html = flexteam_report::render_run(&model.task, &model.conditions, text, &run)
             .map_err(|e| anyhow::anyhow!("cannot draw the report: {e}"))?;
         files::write_new(path, html.as_bytes(), args.force)?;
@@ -216,8 +216,12 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     if args.json {
         let reports: Vec<flexteam_sim::RunReport> =
             results.iter().map(|r| r.report.clone()).collect();
+        let runs = results
+            .iter()
+            .map(run_json)
+            .collect::<Result<Vec<_>, _>>()?;
         let doc = serde_json::json!({
-            "runs": &reports,
+            "runs": runs,
             "summary": flexteam_sim::summary(&reports),
         });
         stdout(&format!("{}\n", serde_json::to_string_pretty(&doc)?))?;
@@ -360,6 +364,30 @@ fn run_all(
 }
 
 /// `ops`: the task's operation ids, for what a run that did not complete left undone.
+/// One RUN of `--json`: the spec's report, then the operations the robots gave up on
+/// (`memory`'s bounded retries, which the spec says are reported to the user), each with its
+/// operation, so that a script sees them as the terminal's summary shows them.
+fn run_json(r: &RunResult) -> serde_json::Result<serde_json::Value> {
+    let mut v = serde_json::to_value(&r.report)?;
+    if let serde_json::Value::Object(m) = &mut v {
+        let gave_up: Vec<serde_json::Value> = r
+            .gave_up
+            .iter()
+            .map(|g| {
+                serde_json::json!({
+                    "t": g.t,
+                    "agent": g.agent,
+                    "op": g.op,
+                    "failures": g.failures,
+                    "reason": g.reason,
+                })
+            })
+            .collect();
+        m.insert("gave_up".into(), gave_up.into());
+    }
+    Ok(v)
+}
+
 fn human_summary(results: &[RunResult], args: &SimulateArgs, ops: &[&str]) -> String {
     let mut s = String::new();
     let Some(first) = results.first() else {

@@ -597,6 +597,82 @@ fn an_output_that_would_replace_an_input_or_another_output_is_refused() {
     );
 }
 
+/// Regression: `export`, `import`, `conditions` and `bench` with `-o INPUT --force` replaced
+/// their input by their output (the task model by its DOT graph, the data set by the model),
+/// also through another path, a symbolic link or a hard link; and `run --trace J --journal
+/// J --force` wrote the trace over the run journal, losing every run it held.
+#[test]
+fn no_command_writes_over_the_file_it_reads() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("task.xml"), example("palletizing.xml")).expect("write");
+    std::fs::hard_link(p.join("task.xml"), p.join("hard.xml")).expect("hard link");
+    std::os::unix::fs::symlink(p.join("task.xml"), p.join("soft.xml")).expect("symlink");
+    let in2 = "3\n1\n2\n3\n1,2\n2,3\n-1,-1\n";
+    std::fs::write(p.join("g.IN2"), in2).expect("write");
+    std::fs::create_dir(p.join("sub")).expect("mkdir");
+    for args in [
+        vec![
+            "export", "--to", "dot", "task.xml", "-o", "task.xml", "--force",
+        ],
+        vec![
+            "export",
+            "--to",
+            "graphml",
+            "task.xml",
+            "-o",
+            "./sub/../task.xml",
+            "--force",
+        ],
+        vec![
+            "export", "--to", "mermaid", "task.xml", "-o", "soft.xml", "--force",
+        ],
+        vec![
+            "export", "--to", "dot", "task.xml", "-o", "hard.xml", "--force",
+        ],
+        vec!["conditions", "task.xml", "-o", "task.xml", "--force"],
+        vec!["import", "salbp", "g.IN2", "-o", "g.IN2", "--force"],
+        vec![
+            "bench",
+            "task.xml",
+            "--seeds",
+            "1",
+            "--markdown",
+            "task.xml",
+            "--force",
+        ],
+    ] {
+        let (code, _, err) = run_in(p, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("which this command reads"), "{args:?}: {err}");
+    }
+    let (_, _, err) = run_in(p, &["conditions", "task.xml", "-o", "task.xml", "--force"]);
+    assert!(err.contains("or give --in-place"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(p.join("task.xml")).expect("kept"),
+        example("palletizing.xml")
+    );
+    assert_eq!(std::fs::read_to_string(p.join("g.IN2")).expect("kept"), in2);
+    let (code, _, err) = run_in(
+        p,
+        &[
+            "run",
+            "task.xml",
+            "--journal",
+            "j.sqlite",
+            "--trace",
+            "j.sqlite",
+            "--force",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--journal and --trace name the same file"),
+        "{err}"
+    );
+    assert!(!p.join("j.sqlite").exists(), "nothing was journaled");
+}
+
 /// Regression: every output was renamed over whatever its name was: a link became a plain
 /// file (the file it named kept its old text), a device node a regular file, and a
 /// read-only model was rewritten by `--in-place`.
@@ -728,6 +804,16 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
     std::fs::write(p.join("keep.jsonl"), "mine").expect("write");
     std::fs::write(p.join("bad.toml"), "[virtual]\nscenario = \"gone.toml\"\n").expect("write");
     std::fs::write(p.join("magic.toml"), "strategy = \"magic\"\n").expect("write");
+    // Regression: a cell name or robot id of 66,000 characters, or an operation id as long,
+    // aborted the run inside Zenoh (its keys outgrew a 64 KiB batch).
+    let long = "a".repeat(66_000);
+    std::fs::write(p.join("long.toml"), format!("name = \"{long}\"\n")).expect("write");
+    std::fs::write(p.join("longrobot.toml"), format!("robots = [\"{long}\"]\n")).expect("write");
+    std::fs::write(
+        p.join("longop.xml"),
+        example("palletizing.xml").replace("\"lid-4\"", &format!("\"lid-4{long}\"")),
+    )
+    .expect("write");
     // Regression: an address that cannot be listened on was taken for a cell in use by
     // another run, and told with a path into Zenoh's source.
     std::fs::write(
@@ -790,6 +876,32 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
                 "magic.toml",
             ],
             "cell file magic.toml: unknown strategy `magic`: a run uses `memory`",
+        ),
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "long.toml",
+            ],
+            "cell name is 66000 bytes long; a name may have at most 255",
+        ),
+        (
+            vec![
+                "run",
+                "task.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "longrobot.toml",
+            ],
+            "robot is 66000 bytes long",
+        ),
+        (
+            vec!["run", "longop.xml", "--journal", "j.sqlite"],
+            "the operation `lid-4aaaa",
         ),
         (
             vec!["agent", "hardware", "--virtual-cell", "--robot", "r9"],

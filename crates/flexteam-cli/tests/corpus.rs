@@ -22,6 +22,7 @@ const CORPUS: &[(&str, i32)] = &[
     ("missing-objects-section", 1),
     ("misspelt-element", 1),
     ("misspelt-template", 1),
+    ("namespaced-task", 1),
     ("not-a-task-model", 1),
     ("note-as-text", 1),
     ("pick-from-under-stack", 1),
@@ -87,7 +88,7 @@ fn corpus_table_lists_every_file() {
     on_disk.sort();
     let listed: Vec<&str> = CORPUS.iter().map(|(n, _)| *n).collect();
     assert_eq!(on_disk, listed, "tests/bad-models and CORPUS differ");
-    assert!((15..=25).contains(&listed.len()));
+    assert!((15..=30).contains(&listed.len()));
 }
 
 #[test]

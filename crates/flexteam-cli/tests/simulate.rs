@@ -410,3 +410,43 @@ fn a_replay_of_the_wrong_files_says_so_in_one_line() {
     let (code, out, _) = flexteam(&["replay", "examples/palletizing.xml", &s(&trace)]);
     assert_eq!(code, 0, "{out}");
 }
+
+/// Regression: the operations a robot gave up on after repeated failures were reported only
+/// in the terminal's summary; `--json` had nothing of them.
+#[test]
+fn an_operation_given_up_is_in_the_json_report_with_its_operation() {
+    let dir = tmp();
+    let scenario = dir.path().join("slipping.toml");
+    std::fs::write(
+        &scenario,
+        "seed = 1\n[[robot]]\nid = \"robot-1\"\ngrasp_failure_rate = 0.9\n",
+    )
+    .expect("write");
+    let args = [
+        "simulate",
+        "examples/palletizing.xml",
+        "--scenario",
+        &s(&scenario),
+    ];
+    let (code, text, err) = flexteam(&args);
+    assert_eq!(code, 0, "{err}");
+    let said = text.lines().filter(|l| l.contains(" gave up `")).count();
+    assert!(said > 0, "{text}");
+    let (code, out, err) = flexteam(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let gave_up = doc["runs"][0]["gave_up"].as_array().expect("gave_up");
+    assert_eq!(gave_up.len(), said, "{gave_up:?}");
+    for g in gave_up {
+        assert_eq!(g["agent"], "robot-1");
+        assert!(
+            g["op"]
+                .as_str()
+                .is_some_and(|o| text.contains(&format!("`{o}`")))
+        );
+        assert!(g["failures"].as_u64().is_some_and(|n| n >= 1), "{g}");
+        assert!(g["reason"].as_str().is_some_and(|r| !r.is_empty()), "{g}");
+    }
+    // Every number of RUN is in the summary, the seed too (the spec says every number).
+    assert_eq!(doc["summary"]["seed"]["median"], 1);
+}

@@ -384,10 +384,16 @@ impl<'r> Reader<'r> {
                     Code::UnknownElement,
                     start_tag(root),
                     format!("/{}", root.tag_name().name()),
-                    format!(
-                        "the file's root element is <{}>, not <task>",
-                        root.tag_name().name()
-                    ),
+                    match root.tag_name().namespace() {
+                        // `<task xmlns="...">` is <task> to the eye: say what differs.
+                        Some(ns) if root.tag_name().name() == "task" => format!(
+                            "the file's root element <task> is in the XML namespace `{ns}`; a task model's elements are in none: remove the xmlns attribute"
+                        ),
+                        _ => format!(
+                            "the file's root element is <{}>, not <task>",
+                            root.tag_name().name()
+                        ),
+                    },
                 )
                 .with_help("a flexteam task model starts with <task name=\"...\" format=\"1\">"),
             );

@@ -11,6 +11,8 @@ pub enum ProtocolError {
     Version { kind: &'static str, found: u32 },
     /// A name that cannot be part of a key expression.
     BadName { what: &'static str, name: String },
+    /// A name longer than [`crate::keys::MAX_NAME_BYTES`].
+    LongName { what: &'static str, bytes: usize },
 }
 
 impl fmt::Display for ProtocolError {
@@ -25,9 +27,16 @@ impl fmt::Display for ProtocolError {
                  run agents of the same flexteam release",
                 crate::VERSION
             ),
+            ProtocolError::LongName { what, bytes } => write!(
+                f,
+                "{what} is {bytes} bytes long; a name may have at most {}",
+                crate::keys::MAX_NAME_BYTES
+            ),
             ProtocolError::BadName { what, name } => write!(
                 f,
-                "{what} `{name}` cannot be used in a key expression: use letters, digits, `-`, `_` and `.` only"
+                "{what} `{}` cannot be used in a key expression: use letters, digits, `-`, `_` and `.` only",
+                // A control character would act on the terminal instead of being shown.
+                name.escape_debug()
             ),
         }
     }

@@ -14,8 +14,18 @@ pub const ROOT: &str = "flexteam";
 /// The kinds of agent that declare a liveliness token.
 pub const AGENT_KINDS: &[&str] = &["coordinator", "hardware", "perception", "cell"];
 
-/// Refuses a cell or robot name that is not a plain key chunk.
+/// The longest cell or robot name, in bytes: a name runs through every key of the cell,
+/// and Zenoh aborts the process on a key longer than its 64 KiB batch.
+pub const MAX_NAME_BYTES: usize = 255;
+
+/// Refuses a cell or robot name that is not a plain key chunk, or is too long for one.
 pub fn check_name(what: &'static str, name: &str) -> Result<(), ProtocolError> {
+    if name.len() > MAX_NAME_BYTES {
+        return Err(ProtocolError::LongName {
+            what,
+            bytes: name.len(),
+        });
+    }
     let ok = !name.is_empty()
         && name
             .bytes()
@@ -244,6 +254,13 @@ mod tests {
         for good in ["cell-1", "robot_2", "ur5.left"] {
             assert!(check_name("robot", good).is_ok(), "{good:?}");
         }
+        // Regression: a 66,000-character cell name aborted `flexteam run` inside Zenoh.
+        assert!(check_name("robot", &"r".repeat(MAX_NAME_BYTES)).is_ok());
+        let long = check_name("cell name", &"a".repeat(66_000)).expect_err("too long");
+        assert_eq!(
+            long.to_string(),
+            "cell name is 66000 bytes long; a name may have at most 255"
+        );
     }
 
     /// Regression: the empty id was written `%00`, which is also the escape of a NUL byte.

@@ -233,6 +233,28 @@ fn metrics_table(out: &mut String, m: &RunMetrics) {
         invalid,
         "dispatches made while the preconditions were false in the true world (safety)",
     );
+    row(
+        "Time near people",
+        m.near_human_s
+            .map_or_else(|| "–".to_string(), |v| format!("{} s", num(v, 1))),
+        "robot time with the arm within 0.15 m of where a person's hand was working",
+    );
+    for g in &m.gave_up {
+        row(
+            "Gave up",
+            format!(
+                "{} by {} at {} s after {} failures",
+                escape(&g.op),
+                escape(&g.agent),
+                num(g.t, 1),
+                g.failures
+            ),
+            &format!(
+                "left to the people; the last failure: {}",
+                escape(&g.reason)
+            ),
+        );
+    }
     out.push_str("</table>\n");
 }
 

@@ -20,7 +20,7 @@ pub use error::Error;
 pub use from_trace::{metrics_from_trace, timeline_from_trace, violation_markers};
 pub use gantt::{MARKER_PX, MIN_PX};
 pub use html::{escape, render};
-pub use metrics::{RobotTime, RunMetrics};
+pub use metrics::{GaveUp, RobotTime, RunMetrics};
 pub use timeline::{Activity, ActivityKind, AgentKind, AgentRow, Marker, MarkerKind, Timeline};
 
 /// The report of a run from its trace text alone (`flexteam simulate --report` on a trace

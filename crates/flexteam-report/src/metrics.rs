@@ -27,6 +27,22 @@ pub struct RunMetrics {
     pub camera_travel_m: Option<f64>,
     pub failed_dispatches: Option<u64>,
     pub invalid_dispatches: Option<u64>,
+    /// Robot time near where a person's hand was working, seconds.
+    #[serde(default)]
+    pub near_human_s: Option<f64>,
+    /// The operations a robot gave up on after repeated failures, in order.
+    #[serde(default)]
+    pub gave_up: Vec<GaveUp>,
+}
+
+/// An operation a robot stopped trying (`gave_up` of a RUN).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GaveUp {
+    pub t: f64,
+    pub agent: String,
+    pub op: String,
+    pub failures: u32,
+    pub reason: String,
 }
 
 /// Robot time split, seconds, summed over the robots.

@@ -58,6 +58,9 @@ fn the_small_report_has_everything() {
     }
     assert!(html.contains("failed dispatch: robot-1\nlid: nothing to grasp at 7 s"));
     assert!(html.contains("Invalid dispatches"));
+    // Regression: the page left out two figures of the RUN it draws.
+    assert!(html.contains("<th>Time near people</th><td class=\"n\">0.5 s</td>"));
+    assert!(html.contains("b&lt;1&gt; by robot-1 at 8.5 s after 3 failures"));
     // The failed attempt at lid does not count as robot-1 having done lid, the later one does.
     assert!(
         html.contains(

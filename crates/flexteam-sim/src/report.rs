@@ -71,9 +71,6 @@ pub fn summary(runs: &[RunReport]) -> Value {
     );
     if let Some(Value::Object(first)) = values.first() {
         for (key, v) in first {
-            if key == "seed" {
-                continue;
-            }
             if let Some(s) = summarise(key, v, &values, &[]) {
                 out.insert(key.clone(), s);
             }
@@ -197,6 +194,8 @@ mod tests {
         assert_eq!(s["sensor_ops"]["max"], 13);
         assert_eq!(s["done_by"]["human-1"]["median"], 2);
         assert_eq!(s["robot_time_s"]["idle"]["max"], 0);
-        assert!(s.get("seed").is_none());
+        // Regression: `seed` was left out, and the spec asks for every number.
+        assert_eq!(s["seed"]["min"], 1);
+        assert_eq!(s["seed"]["max"], 3);
     }
 }

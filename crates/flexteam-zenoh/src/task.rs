@@ -6,6 +6,10 @@ use flexteam_protocol::{PositionRef, Step, XY};
 use flexteam_sim::Cell;
 use flexteam_sim::cell::EffectKind;
 
+/// The longest key chunk of an operation id ([`flexteam_protocol::keys::encode_op`]) that
+/// a run takes.
+pub const MAX_OP_KEY_BYTES: usize = 4096;
+
 /// A task as every agent of the cell needs it. The text is kept: it is what the journal
 /// records and what a reload sends.
 #[derive(Debug)]
@@ -16,7 +20,8 @@ pub struct LoadedTask {
 }
 
 impl LoadedTask {
-    /// Reads and checks a model; an invalid one is refused with its first diagnostics.
+    /// Reads and checks a model; an invalid one is refused with its first diagnostics, and
+    /// so is one with an operation id whose key chunk is longer than [`MAX_OP_KEY_BYTES`].
     pub fn from_xml(name: &str, xml: &str) -> Result<LoadedTask, ZenohError> {
         let registry = Registry::default();
         let model = flexteam_model::load(xml, &registry).map_err(|e| {
@@ -24,6 +29,20 @@ impl LoadedTask {
                 "{name}: {e}; run `flexteam check {name}` to see every problem"
             ))
         })?;
+        // An operation's id runs through its claim's key, and Zenoh aborts the process on a
+        // key longer than its 64 KiB batch: a real model's ids are far shorter.
+        if let Some(op) = model
+            .task
+            .operations
+            .iter()
+            .find(|o| flexteam_protocol::keys::encode_op(&o.id).len() > MAX_OP_KEY_BYTES)
+        {
+            let start: String = op.id.chars().take(40).collect();
+            return Err(ZenohError::Model(format!(
+                "{name}: the operation `{start}...` has an id of {} bytes; a run over the network takes ids of at most {MAX_OP_KEY_BYTES} bytes (each byte outside letters, digits, `-`, `_` and `.` counts 3): give it a shorter id",
+                op.id.len()
+            )));
+        }
         let cell = Cell::new(&model, &registry).map_err(|e| ZenohError::Model(e.to_string()))?;
         Ok(LoadedTask {
             name: name.to_string(),

@@ -87,6 +87,14 @@ pub fn small() -> (Timeline, RunMetrics) {
         camera_travel_m: Some(1.25),
         failed_dispatches: Some(1),
         invalid_dispatches: Some(0),
+        near_human_s: Some(0.5),
+        gave_up: vec![flexteam_report::GaveUp {
+            t: 8.5,
+            agent: "robot-1".into(),
+            op: "b<1>".into(),
+            failures: 3,
+            reason: "nothing to grasp".into(),
+        }],
     };
     (timeline, metrics)
 }
