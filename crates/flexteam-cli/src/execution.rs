@@ -355,7 +355,9 @@ pub fn run(args: RunArgs) -> Result<u8> {
         }
         if !stopping && interrupted.load(Ordering::SeqCst) {
             stopping = true;
-            stderr("flexteam run: Ctrl-C: stopping the run (Ctrl-C again quits at once)\n");
+            stderr(
+                "flexteam run: Ctrl-C (or SIGTERM): stopping the run (Ctrl-C again quits at once)\n",
+            );
             publish_stop(&hub, &keys);
         }
         // The monitor's buttons, published as `flexteam control` publishes them.
@@ -582,9 +584,9 @@ fn ask_for_trace_from(hub: &Bus, keys: &Keys, from: u64) {
     );
 }
 
-/// Whether Ctrl-C (SIGINT) was pressed. The first press stops the run as `flexteam control
-/// stop` does; the second ends this program at once, and the run stays unfinished, for
-/// `--resume`.
+/// Whether Ctrl-C (SIGINT) was pressed, or SIGTERM came. The first stops the run as
+/// `flexteam control stop` does; the second ends this program at once, and the run stays
+/// unfinished, for `--resume`.
 fn interrupts() -> Arc<AtomicBool> {
     let pressed = Arc::new(AtomicBool::new(false));
     let flag = pressed.clone();
@@ -596,16 +598,28 @@ fn interrupts() -> Arc<AtomicBool> {
             return;
         };
         rt.block_on(async {
-            if tokio::signal::ctrl_c().await.is_err() {
+            use tokio::signal::unix::{SignalKind, signal};
+            // SIGTERM (`kill`, `timeout`, a service manager) as Ctrl-C: left unhandled, it
+            // ended this program and left the agents it started running.
+            let (Ok(mut int), Ok(mut term)) = (
+                signal(SignalKind::interrupt()),
+                signal(SignalKind::terminate()),
+            ) else {
                 return;
+            };
+            tokio::select! {
+                _ = int.recv() => {}
+                _ = term.recv() => {}
             }
             flag.store(true, Ordering::SeqCst);
-            if tokio::signal::ctrl_c().await.is_ok() {
-                stderr(
-                    "flexteam run: quit at once; the run stays unfinished: `flexteam run --resume` continues it\n",
-                );
-                std::process::exit(130);
+            tokio::select! {
+                _ = int.recv() => {}
+                _ = term.recv() => {}
             }
+            stderr(
+                "flexteam run: quit at once; the run stays unfinished: `flexteam run --resume` continues it\n",
+            );
+            std::process::exit(130);
         });
     });
     pressed

@@ -539,12 +539,23 @@ fn a_run_killed_and_resumed_finds_the_agents_it_had_started() {
 /// the run as `flexteam control stop` does.
 #[test]
 fn ctrl_c_stops_the_run_and_its_agents_in_order() {
-    let cell = Cell::new(17620, &["r1"], 1, 10.0);
+    stopped_by_signal(17620, "-INT");
+}
+
+/// Regression: SIGTERM (`kill`, `timeout`) ended `flexteam run` at once and left the three
+/// agents it had started running, re-parented to init. Now it stops the run as Ctrl-C does.
+#[test]
+fn sigterm_stops_the_run_and_its_agents_as_ctrl_c_does() {
+    stopped_by_signal(17621, "-TERM");
+}
+
+fn stopped_by_signal(port: u16, signal: &str) {
+    let cell = Cell::new(port, &["r1"], 1, 10.0);
     cell.spawning();
     let trace = cell.file("trace.jsonl");
     let mut run = cell.run(&["--trace", &trace]);
     run.wait_for("dispatched");
-    run.signal("-INT");
+    run.signal(signal);
     run.wait_for("stopped by the operator");
     assert_eq!(run.exit(), 0);
     let j = cell.journal();
