@@ -4,8 +4,10 @@ use crate::error::{ErrorKind, Format, ImportError};
 use std::collections::HashSet;
 
 /// The most tasks a file may have: well above the largest published graphs (SALBP's
-/// largest has 1,000 tasks), and a guard against a stray huge count.
-pub const MAX_TASKS: u64 = 1_000_000;
+/// largest has 1,000 tasks), and a guard against a stray huge count. At a million, an
+/// import took 6 GB and wrote a model larger than `flexteam check` reads; a model of 100,000
+/// operations is some 35 MB, and every command works on it.
+pub const MAX_TASKS: u64 = 100_000;
 
 /// A precedence graph as published: tasks with times, and direct precedence relations.
 #[derive(Debug, Clone, PartialEq)]

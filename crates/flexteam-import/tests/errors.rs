@@ -47,7 +47,7 @@ fn salbp_messages() {
         ),
         (
             b"2000000\r\n",
-            "SALBP .IN2 line 1: 2000000 tasks is more than the 1000000 the importer accepts; is this the right file?",
+            "SALBP .IN2 line 1: 2000000 tasks is more than the 100000 the importer accepts; is this the right file?",
         ),
         (
             b"2\r\n1\r\n1\r\n1,3\r\n-1,-1\r\n",

@@ -15,8 +15,8 @@ pub const DEFAULT_MAX_TIME_S: f64 = 3600.0;
 /// run on for ever; at this limit such a run ends within half a minute.
 pub const MAX_RUN_S: f64 = 1e6;
 /// The largest team a user's count may ask [`Scenario::team`] for (`simulate --humans`,
-/// `--robots`, a cell file's `[virtual] humans`): a billion people was an allocation of
-/// 104 GB and an abort, not a message.
+/// `--robots`, a cell file's `[virtual] humans`), or a scenario file may list: a billion
+/// people was an allocation of 104 GB and an abort, not a message.
 pub const MAX_TEAM_HUMANS: usize = 10_000;
 pub const MAX_TEAM_ROBOTS: usize = 1_000;
 pub const DEFAULT_SEED: u64 = 1;
@@ -297,6 +297,14 @@ impl Scenario {
     /// Checks the values a file or a caller gave: positive durations and speeds, unique ids.
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |m: String| Err(SimError::Scenario(m));
+        // As on the command line: 100,000 `[[human]]` tables ran for minutes.
+        if self.humans.len() > MAX_TEAM_HUMANS || self.robots.len() > MAX_TEAM_ROBOTS {
+            return bad(format!(
+                "{} [[robot]] and {} [[human]] tables; a scenario may have at most {MAX_TEAM_ROBOTS} robots and {MAX_TEAM_HUMANS} people",
+                self.robots.len(),
+                self.humans.len()
+            ));
+        }
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
         for (key, v) in self.limits() {
@@ -508,6 +516,31 @@ for_s = 20.0
         assert!(
             e.contains("`max_time_s` is 1e300 s") && e.contains("at most 1e6 s"),
             "{e}"
+        );
+    }
+
+    /// Regression: the command line capped the team, a scenario file did not, and 100,000
+    /// `[[human]]` tables ran for minutes.
+    #[test]
+    fn a_scenario_file_has_the_command_lines_team_limits() {
+        let humans: String = (0..=MAX_TEAM_HUMANS)
+            .map(|i| format!("[[human]]\nid = \"h{i}\"\n"))
+            .collect();
+        let e = Scenario::from_toml(&humans)
+            .expect_err("too many")
+            .to_string();
+        assert!(
+            e.contains("10001 [[human]]") && e.contains("at most 1000 robots and 10000 people"),
+            "{e}"
+        );
+        let robots: String = (0..=MAX_TEAM_ROBOTS)
+            .map(|i| format!("[[robot]]\nid = \"r{i}\"\n"))
+            .collect();
+        assert!(Scenario::from_toml(&robots).is_err());
+        assert!(
+            Scenario::team(MAX_TEAM_HUMANS, MAX_TEAM_ROBOTS)
+                .validate()
+                .is_ok()
         );
     }
 
