@@ -274,6 +274,7 @@ pub fn run(args: AgentArgs) -> Result<u8> {
                 keys: Keys::new(&cell.name)?,
                 hub: false,
                 since: 0.0,
+                verify_max_age_s: cell.verify_max_age_s,
             };
             let (tx, rx) = std::sync::mpsc::channel();
             let printer = std::thread::spawn(move || {

@@ -312,6 +312,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
             keys: keys.clone(),
             hub: false,
             since,
+            verify_max_age_s: cell.verify_max_age_s,
         };
         let task = task.clone();
         let tx = ev_tx.clone();

@@ -91,9 +91,28 @@ impl Strategy {
 
     /// A coordination agent of this strategy for one robot.
     pub fn coordinator(self, plan: Arc<Plan>, robot: RobotSpec) -> Box<dyn Coordinator> {
+        self.coordinator_verifying(plan, robot, 0.0)
+    }
+
+    /// As [`Strategy::coordinator`], with `memory` dispatching on a grasp image up to
+    /// `verify_max_age_s` old (execution.md's configurable age; 0, the default, is the
+    /// image taken for the dispatch). The other strategies have no such age.
+    pub fn coordinator_verifying(
+        self,
+        plan: Arc<Plan>,
+        robot: RobotSpec,
+        verify_max_age_s: f64,
+    ) -> Box<dyn Coordinator> {
         match self {
             Strategy::Paper => Box::new(Paper::new(plan, robot)),
-            Strategy::Memory => Box::new(Memory::new(plan, robot)),
+            Strategy::Memory => Box::new(Memory::with_config(
+                plan,
+                robot,
+                crate::memory::MemoryConfig {
+                    verify_max_age_s,
+                    ..crate::memory::MemoryConfig::default()
+                },
+            )),
             Strategy::Oracle => Box::new(Oracle::new(plan, robot)),
             Strategy::VerifiedOracle => Box::new(Oracle::verifying(plan, robot)),
         }

@@ -29,5 +29,7 @@ pub use run::{
     AgentNote, Captured, DecisionTiming, Done, GaveUp, RunOptions, RunResult, simulate,
     simulate_timed,
 };
-pub use scenario::{Break, HumanConfig, MAX_TEAM_HUMANS, MAX_TEAM_ROBOTS, RobotConfig, Scenario};
+pub use scenario::{
+    Break, HumanConfig, MAX_TEAM_HUMANS, MAX_TEAM_ROBOTS, MAX_VERIFY_AGE_S, RobotConfig, Scenario,
+};
 pub use virtual_cell::{Answer, RobotAction, VirtualCell};

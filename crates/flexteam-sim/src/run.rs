@@ -412,7 +412,13 @@ impl<'c> Sim<'c> {
             .map(|cfg| {
                 let spec = RobotSpec::from_task(&cell.task, &cfg.id);
                 Robot {
-                    agent: strategy.map(|s| s.coordinator(cell.plan.clone(), spec.clone())),
+                    agent: strategy.map(|s| {
+                        s.coordinator_verifying(
+                            cell.plan.clone(),
+                            spec.clone(),
+                            cfg.verify_max_age_s,
+                        )
+                    }),
                     arm: spec.base,
                     motion: Motion::default(),
                     cfg: cfg.clone(),

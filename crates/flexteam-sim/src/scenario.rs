@@ -20,6 +20,9 @@ pub const MAX_RUN_S: f64 = 1e6;
 pub const MAX_TEAM_HUMANS: usize = 10_000;
 pub const MAX_TEAM_ROBOTS: usize = 1_000;
 pub const DEFAULT_SEED: u64 = 1;
+/// The oldest a verification image may be allowed to be ([`RobotConfig::verify_max_age_s`]):
+/// execution.md asks for a small age, and people change a table within seconds.
+pub const MAX_VERIFY_AGE_S: f64 = 10.0;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -45,6 +48,10 @@ pub struct RobotConfig {
     /// The fraction of grasps that fail because the object slips from the gripper (a worn
     /// gripper), from 0 (never, the default) to below 1.
     pub grasp_failure_rate: f64,
+    /// `memory` only: the oldest the image of an operation's grasp position may be when it
+    /// is dispatched, seconds (execution.md: 0, the default, is an image taken for the
+    /// dispatch). More saves pictures, at the risk of acting on what a person just changed.
+    pub verify_max_age_s: f64,
 }
 
 impl RobotConfig {
@@ -57,6 +64,7 @@ impl RobotConfig {
             stamp_s: 2.0,
             capture_s: 0.5,
             grasp_failure_rate: 0.0,
+            verify_max_age_s: 0.0,
         }
     }
 }
@@ -138,6 +146,7 @@ struct RawRobot {
     stamp_s: Option<f64>,
     capture_s: Option<f64>,
     grasp_failure_rate: Option<f64>,
+    verify_max_age_s: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -244,6 +253,7 @@ impl Scenario {
                 stamp_s: r.stamp_s.unwrap_or(d.stamp_s),
                 capture_s: r.capture_s.unwrap_or(d.capture_s),
                 grasp_failure_rate: r.grasp_failure_rate.unwrap_or(d.grasp_failure_rate),
+                verify_max_age_s: r.verify_max_age_s.unwrap_or(d.verify_max_age_s),
                 ..d
             });
         }
@@ -347,6 +357,13 @@ impl Scenario {
             if !(p.is_finite() && (0.0..1.0).contains(&p)) {
                 return bad(format!(
                     "robot `{}`: `grasp_failure_rate` must be a fraction from 0 to below 1 (e.g. 0.1 for one grasp in ten), not {p}",
+                    r.id
+                ));
+            }
+            let a = r.verify_max_age_s;
+            if !(a.is_finite() && (0.0..=MAX_VERIFY_AGE_S).contains(&a)) {
+                return bad(format!(
+                    "robot `{}`: `verify_max_age_s` must be from 0 to {MAX_VERIFY_AGE_S} s (0, the default, verifies each dispatch with an image taken for it), not {a}",
                     r.id
                 ));
             }

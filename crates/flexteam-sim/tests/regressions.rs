@@ -111,6 +111,34 @@ fn run_toml(scenario: &str) -> flexteam_sim::RunReport {
     .report
 }
 
+/// Regression: execution.md's configurable verification age could not be set: the key was
+/// refused. Alone at the table, an older image is as good, and saves pictures; the default
+/// is the image taken for the dispatch.
+#[test]
+fn the_verification_age_is_set_per_robot_and_saves_images_when_allowed() {
+    let fresh = run_toml("[[robot]]\nid = \"robot-1\"\n");
+    let aged = run_toml("[[robot]]\nid = \"robot-1\"\nverify_max_age_s = 5.0\n");
+    assert!(fresh.completed && aged.completed);
+    assert_eq!(aged.invalid_dispatches, 0, "nobody else changes the table");
+    assert!(
+        aged.sensor_ops < fresh.sensor_ops,
+        "{} images with a 5 s age against {} with none",
+        aged.sensor_ops,
+        fresh.sensor_ops
+    );
+    for bad in ["-1.0", "11.0", "nan"] {
+        let e = Scenario::from_toml(&format!(
+            "[[robot]]\nid = \"robot-1\"\nverify_max_age_s = {bad}\n"
+        ))
+        .expect_err("refused")
+        .to_string();
+        assert!(
+            e.contains("`verify_max_age_s` must be from 0 to 10 s"),
+            "{e}"
+        );
+    }
+}
+
 /// A break of 1e17 s ended at once: its length in ms saturated to `u64::MAX`, and the
 /// sum with the current time wrapped round (in a debug build, it panicked). The only
 /// person now never comes back, and nobody else works: the run stalls.

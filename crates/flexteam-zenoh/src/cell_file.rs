@@ -16,6 +16,8 @@ pub struct CellFile {
     pub name: String,
     pub robots: Vec<String>,
     pub strategy: String,
+    /// `memory`'s oldest grasp image a dispatch may rest on, seconds (0: one taken for it).
+    pub verify_max_age_s: f64,
     pub network: Network,
     pub virtual_cell: Option<VirtualCell>,
     pub journal: Option<PathBuf>,
@@ -72,6 +74,7 @@ struct Raw {
     name: Option<String>,
     robots: Option<Vec<String>>,
     strategy: Option<String>,
+    verify_max_age_s: Option<f64>,
     network: Option<RawNetwork>,
     #[serde(rename = "virtual")]
     virtual_cell: Option<RawVirtual>,
@@ -138,6 +141,13 @@ impl CellFile {
             }
         }
         let strategy = raw.strategy.unwrap_or_else(|| "memory".to_string());
+        let verify_max_age_s = raw.verify_max_age_s.unwrap_or(0.0);
+        let most = flexteam_sim::MAX_VERIFY_AGE_S;
+        if !(verify_max_age_s.is_finite() && (0.0..=most).contains(&verify_max_age_s)) {
+            return Err(bad(format!(
+                "`verify_max_age_s` must be from 0 to {most} s (0, the default, verifies each dispatch with an image taken for it), not {verify_max_age_s}"
+            )));
+        }
         let rel = |p: PathBuf| if p.is_absolute() { p } else { dir.join(p) };
         let net = raw.network.unwrap_or(RawNetwork {
             listen: None,
@@ -201,6 +211,7 @@ impl CellFile {
             name,
             robots,
             strategy,
+            verify_max_age_s,
             network,
             virtual_cell,
             journal: raw.journal.and_then(|j| j.path).map(rel),
@@ -262,6 +273,18 @@ mod tests {
         assert!(!parse("[perception]\nhands_at_work = false"));
     }
 
+    /// Regression: execution.md's configurable verification age could not be set.
+    #[test]
+    fn the_verification_age_is_the_cells_and_0_by_default() {
+        let age = |text: &str| {
+            CellFile::parse(text, "c.toml", Path::new("."))
+                .unwrap()
+                .verify_max_age_s
+        };
+        assert_eq!(age(""), 0.0, "execution.md's default");
+        assert_eq!(age("verify_max_age_s = 0.5"), 0.5);
+    }
+
     #[test]
     fn bad_cell_files_say_what_to_fix() {
         for (text, says) in [
@@ -273,6 +296,8 @@ mod tests {
             ("[virtual]\nspeed = 0", "from 0.01"),
             ("[virtual]\nspeed = 1e-300", "from 0.01"),
             ("[virtual]\nhumans = 4000000000", "at most 10000"),
+            ("verify_max_age_s = -1", "from 0 to 10 s"),
+            ("verify_max_age_s = nan", "from 0 to 10 s"),
             ("[virtual]\nagents = \"maybe\"", "spawn"),
             (
                 "[virtual]\nhardware = \"python\"",

@@ -63,6 +63,9 @@ pub struct CoordinatorSpec {
     /// last journaled event's), which this agent's events go on from until the hardware
     /// tells it the cell's time: a resumed run's log does not begin again at 0.
     pub since: f64,
+    /// `memory`'s oldest grasp image a dispatch may rest on (the cell file's
+    /// `verify_max_age_s`; 0 by default).
+    pub verify_max_age_s: f64,
 }
 
 /// How a coordinator's run ended.
@@ -184,7 +187,8 @@ pub fn run(
 
 fn new_coordinator(spec: &CoordinatorSpec, task: &LoadedTask) -> Box<dyn Coordinator> {
     let robot = RobotSpec::from_task(&task.cell.task, &spec.robot);
-    spec.strategy.coordinator(task.cell.plan.clone(), robot)
+    spec.strategy
+        .coordinator_verifying(task.cell.plan.clone(), robot, spec.verify_max_age_s)
 }
 
 fn from_protocol(seen: &[SeenAt]) -> Vec<(String, Observation)> {
