@@ -149,11 +149,14 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     for w in cell.colour_warnings() {
         stderr(&format!("warning: {name}: {w}\n"));
     }
-    // Said of the file before any run: each run would refuse it, under its seed's name.
-    if let Some(path) = &args.scenario
-        && let Err(e) = cell.check_scenario(&scenario)
-    {
-        stderr(&format!("error: {}: {e}\n", path.display()));
+    // Said of the file (or the team asked for) before any run: each run would refuse it,
+    // under its seed's name.
+    if let Err(e) = cell.check_scenario(&scenario) {
+        let of = args
+            .scenario
+            .as_ref()
+            .map_or_else(|| "--robots".to_string(), |p| p.display().to_string());
+        stderr(&format!("error: {of}: {e}\n"));
         return Ok(UNREADABLE);
     }
     let strategy: Strategy = args.strategy.into();

@@ -450,3 +450,20 @@ fn an_operation_given_up_is_in_the_json_report_with_its_operation() {
     // Every number of RUN is in the summary, the seed too (the spec says every number).
     assert_eq!(doc["summary"]["seed"]["median"], 1);
 }
+
+/// Regression: 1,000 robots on a task of 10,000 operations grew past 12 GB of memory before
+/// anything was said; the run is refused at once, with the largest team that fits.
+#[test]
+fn too_many_robots_for_the_tasks_size_are_refused_before_the_run() {
+    let dir = tmp();
+    let task = dir.path().join("big.xml");
+    let (code, _, err) = flexteam(&["new", "palletizing", "--bottles", "5000", "-o", &s(&task)]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = flexteam(&["simulate", &s(&task), "--robots", "1000"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("1000 robots on a task of 10000 operations is too large")
+            && err.contains("use at most 200 robots"),
+        "{err}"
+    );
+}

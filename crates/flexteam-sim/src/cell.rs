@@ -15,6 +15,10 @@ pub const HAND_OCCLUDES_M: f64 = 0.08;
 pub const NEAR_HUMAN_M: f64 = 0.15;
 /// Grid cell of the position index: about the image's half-width, so a view touches few cells.
 const GRID_M: f64 = 0.1;
+/// The most robots times operations a run may have: every robot's coordinator keeps its
+/// own view of every operation, some 1.5 KB each, and 1,000 robots on 10,000 operations
+/// grew past 12 GB before anything was said (100 on 10,000 took 1.7 GB).
+pub const MAX_ROBOT_OPERATIONS: usize = 2_000_000;
 
 /// An owned [`Effect`], so that the cell needs no borrow of the model.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,10 +109,19 @@ impl Cell {
             .collect()
     }
 
-    /// What a run of this cell refuses in a scenario before it starts: the scenario's own
+    /// What a run of this cell refuses in a scenario before it starts: too many robots for
+    /// the task's size ([`MAX_ROBOT_OPERATIONS`]), the scenario's own
     /// rules, and a person who prefers what the task does not have.
     pub fn check_scenario(&self, scenario: &Scenario) -> Result<(), SimError> {
         scenario.validate()?;
+        let ops = self.plan.ops.len();
+        if scenario.robots.len().saturating_mul(ops) > MAX_ROBOT_OPERATIONS {
+            return Err(SimError::Scenario(format!(
+                "{} robots on a task of {ops} operations is too large a run: each robot's coordinator keeps its own view of every operation, and a run may have at most {MAX_ROBOT_OPERATIONS} robots times operations (about 3 GB); use at most {} robots for this task",
+                scenario.robots.len(),
+                (MAX_ROBOT_OPERATIONS / ops.max(1)).max(1)
+            )));
+        }
         let types: Vec<&str> = self
             .task
             .object_types
