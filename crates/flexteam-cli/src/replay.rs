@@ -32,6 +32,14 @@ pub fn run(args: ReplayArgs, registry: &Registry) -> Result<u8> {
         files::check_new(report, args.force)?;
     }
     let trace = files::read_trace(&args.trace)?;
+    // An empty file is a run that wrote nothing (or the wrong file), not a run that broke
+    // off: "the trace has no end" said the latter.
+    if trace.trim().is_empty() {
+        anyhow::bail!(
+            "{}: the trace is empty; give the trace of a run (JSON Lines, from `flexteam simulate --trace` or `flexteam run --trace`)",
+            args.trace.display()
+        );
+    }
     let options = flexteam_trace::Options {
         registry: Some(registry),
         reported: flexteam_trace::Reported::default(),

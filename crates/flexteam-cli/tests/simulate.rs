@@ -467,3 +467,15 @@ fn too_many_robots_for_the_tasks_size_are_refused_before_the_run() {
         "{err}"
     );
 }
+
+/// Regression: an empty trace was reported as a run that broke off ("the trace has no end",
+/// exit status 1), not as the wrong file.
+#[test]
+fn an_empty_trace_is_said_to_be_empty() {
+    let dir = tmp();
+    let empty = dir.path().join("empty.jsonl");
+    std::fs::write(&empty, "").expect("write");
+    let (code, _, err) = flexteam(&["replay", "examples/palletizing.xml", &s(&empty)]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("the trace is empty"), "{err}");
+}
