@@ -49,9 +49,10 @@ pub fn read_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>> {
     }
     if meta.len() > max_bytes {
         bail!(
-            "{} is {} MiB, larger than the {} MiB {what} file may have; is it the right file?",
+            "{} is {:.1} MiB, larger than the {} MiB {what} file may have; is it the right file?",
             path.display(),
-            meta.len() / (1024 * 1024),
+            // Rounded up: rounded down, 16.2 MiB read "16 MiB, larger than the 16 MiB".
+            (meta.len() as f64 / (1024.0 * 1024.0) * 10.0).ceil() / 10.0,
             max_bytes / (1024 * 1024)
         );
     }
