@@ -151,12 +151,7 @@ impl Oracle {
     /// Whether this robot may execute `op`: in its reach, and not left to the people by a
     /// capability weight of 0.
     fn mine(&self, op: usize) -> bool {
-        self.plan.ops[op].capability > 0.0
-            && self.plan.ops[op]
-                .places
-                .iter()
-                .filter_map(|p| self.plan.position(p))
-                .all(|p| self.robot.reaches(p))
+        self.plan.ops[op].capability > 0.0 && self.plan.reaches_all(&self.robot, op)
     }
 
     fn peek(&mut self) -> Command {

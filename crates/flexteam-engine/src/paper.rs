@@ -111,11 +111,7 @@ impl Paper {
             }
             (Purpose::ExecS, false) => self.start_eval(Purpose::ExecR, op),
             (Purpose::ExecR, true) => {
-                let reachable = self.plan.ops[op]
-                    .places
-                    .iter()
-                    .filter_map(|p| self.plan.position(p))
-                    .all(|p| self.robot.reaches(p));
+                let reachable = self.plan.reaches_all(&self.robot, op);
                 if reachable {
                     self.state = State::Executing { op };
                     return Some(Command::Execute { op });

@@ -58,6 +58,9 @@ pub struct Plan {
     /// [`crate::evidence::Expected`]).
     pub expected: crate::evidence::Expected,
     positions: HashMap<String, Point>,
+    /// The height (`z`) of the positions that give one: a place 1 m above the table is out
+    /// of an arm's reach that its plan view alone would put it in.
+    heights: HashMap<String, f64>,
 }
 
 impl Plan {
@@ -128,6 +131,26 @@ impl Plan {
                 .iter()
                 .map(|p| (p.id.clone(), Point::new(p.x, p.y)))
                 .collect(),
+            heights: task
+                .positions
+                .iter()
+                .filter_map(|p| Some((p.id.clone(), p.z.filter(|z| *z != 0.0)?)))
+                .collect(),
+        })
+    }
+
+    /// Whether `robot` can act at every place of operation `op` the plan knows, its height
+    /// included (the camera, looking down, only needs the plan view: [`RobotSpec::reaches`]).
+    pub fn reaches_all(&self, robot: &RobotSpec, op: usize) -> bool {
+        self.ops[op].places.iter().all(|id| {
+            let Some(p) = self.position(id) else {
+                return true;
+            };
+            let Some(r) = robot.reach else {
+                return true;
+            };
+            let z = self.heights.get(id).copied().unwrap_or(0.0);
+            robot.base.distance(p).hypot(z) <= r + 1e-9
         })
     }
 

@@ -389,19 +389,18 @@ impl<'a> Checker<'a> {
             if !(p.x.is_finite() && p.y.is_finite()) {
                 continue;
             }
+            // The height counts: the robot's base stands at z = 0 of its frame.
+            let z = p.z.filter(|z| z.is_finite()).unwrap_or(0.0);
+            let distance = |r: &crate::model::Robot| (p.x - r.x).hypot(p.y - r.y).hypot(z);
             let reachable = t.robots.iter().any(|r| match r.reach {
                 None => true,
-                Some(reach) => ((p.x - r.x).powi(2) + (p.y - r.y).powi(2)).sqrt() <= reach,
+                Some(reach) => distance(r) <= reach,
             });
             if !reachable {
-                let (d, r) = t
-                    .robots
-                    .iter()
-                    .map(|r| (((p.x - r.x).powi(2) + (p.y - r.y).powi(2)).sqrt(), r))
-                    .fold(
-                        (f64::INFINITY, &t.robots[0]),
-                        |a, b| if b.0 < a.0 { b } else { a },
-                    );
+                let (d, r) = t.robots.iter().map(|r| (distance(r), r)).fold(
+                    (f64::INFINITY, &t.robots[0]),
+                    |a, b| if b.0 < a.0 { b } else { a },
+                );
                 let who = if t.robots.len() == 1 {
                     "the robot".to_string()
                 } else {

@@ -129,3 +129,42 @@ fn an_operation_of_capability_0_is_never_the_robots() {
     assert_eq!(robot_did(&alone, "bottle"), 4);
     assert_eq!(robot_did(&alone, "lid"), 0);
 }
+
+/// Regression: a position's height (`z`) was left out of the reach: `check` had no warning
+/// for a place 1 km above the robot, and the robot carried the part up there.
+#[test]
+fn a_place_above_the_robots_reach_is_out_of_reach() {
+    let registry = Registry::default();
+    let xml = model("").replace(
+        r#"<position id="B" x="0.4" y="0.3"/>"#,
+        r#"<position id="B" x="0.4" y="0.3" z="1000"/>"#,
+    );
+    assert!(xml.contains(r#"z="1000""#));
+    let report = flexteam_model::check_source(&xml, &registry);
+    assert!(
+        report
+            .diagnostics
+            .iter()
+            .any(|d| d.code.as_str() == "W301" && d.message.contains("position `B`")),
+        "{:?}",
+        report.diagnostics
+    );
+    let model = flexteam_model::load(&xml, &registry).expect("valid, with a warning");
+    let cell = Cell::new(&model, &registry).expect("cell");
+    for strategy in [Strategy::Paper, Strategy::Memory, Strategy::Oracle] {
+        let run = simulate(
+            &cell,
+            &Scenario::team(1, 1),
+            strategy,
+            1,
+            &RunOptions::default(),
+        )
+        .expect("run");
+        assert!(run.report.completed, "{strategy:?}: the person does it");
+        assert!(
+            run.done.iter().all(|d| d.agent == "human-1"),
+            "{strategy:?}: {:?}",
+            run.done
+        );
+    }
+}

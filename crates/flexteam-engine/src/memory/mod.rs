@@ -460,10 +460,8 @@ impl Memory {
         let at = |cs: &[Condition]| cs.iter().map(|c| world.index(c.position())).collect();
         let pre_at = plan.ops.iter().map(|o| at(&o.pre)).collect();
         let post_at = plan.ops.iter().map(|o| at(&o.post)).collect();
-        let mine = places
-            .iter()
-            .zip(&plan.ops)
-            .map(|(ps, o)| o.capability > 0.0 && ps.iter().all(|&p| robot.reaches(world.point(p))))
+        let mine = (0..plan.len())
+            .map(|o| plan.ops[o].capability > 0.0 && plan.reaches_all(&robot, o))
             .collect();
         let (order, rank, critical) = order_and_critical(&plan);
         let (writer_before, after) = chains(&plan, &world, &order, &places);
