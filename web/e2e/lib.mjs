@@ -175,6 +175,17 @@ export async function settled(page, selectors, frames = 3) {
 }
 
 /** A mouse drag in small steps, so pointer-move handlers see the way. */
+/** Waits until the graph's view stands still (React Flow fits it once elk's layout lands). */
+export async function viewStill(page) {
+  const viewport = () => page.$eval('.react-flow__viewport', (e) => e.style.transform);
+  for (let still = 0, was = await viewport(); still < 4; ) {
+    await page.waitForTimeout(150);
+    const now = await viewport();
+    still = now === was ? still + 1 : 0;
+    was = now;
+  }
+}
+
 export async function drag(page, from, to, steps = 12) {
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();

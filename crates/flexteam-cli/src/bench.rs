@@ -360,11 +360,6 @@ fn check_outputs(args: &BenchArgs) -> Result<()> {
         .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
         .collect();
     files::distinct_outputs(&inputs, &outputs)?;
-    if let (Some(a), Some(b)) = (&args.report, &args.markdown)
-        && a == b
-    {
-        bail!("--report and --markdown name the same file {}", a.display());
-    }
     for path in [&args.report, &args.markdown].into_iter().flatten() {
         if path.exists() && !args.force {
             bail!(

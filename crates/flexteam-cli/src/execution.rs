@@ -168,8 +168,41 @@ pub fn run(args: RunArgs) -> Result<u8> {
     // records a run: a refusal in an agent left the run waiting for it.
     let spawns = cell.virtual_cell.as_ref().is_some_and(|v| v.spawn_agents);
     if spawns {
-        crate::agent::scenario(&cell)?;
+        let scenario = crate::agent::scenario(&cell)?;
+        task.cell
+            .check_scenario(&scenario)
+            .with_context(|| format!("the virtual cell of cell file {}", cell.source))?;
+        // A virtual cell runs until stopped: without people, what only people may do would
+        // keep it waiting for ever, where a simulation would have stalled.
+        let left_to_people: Vec<&str> = task
+            .cell
+            .task
+            .operations
+            .iter()
+            .filter(|o| o.capability.is_some_and(|c| c.weight() == 0.0))
+            .map(|o| o.id.as_str())
+            .collect();
+        if let Some(r) = scenario
+            .robots
+            .iter()
+            .find(|r| r.verify_max_age_s != cell.verify_max_age_s)
+        {
+            stderr(&format!(
+                "flexteam run: note: the virtual cell's scenario gives robot `{}` verify_max_age_s = {}, which a run does not use: its coordinators use the cell file's verify_max_age_s ({})\n",
+                r.id, r.verify_max_age_s, cell.verify_max_age_s
+            ));
+        }
+        if scenario.humans.is_empty() && !left_to_people.is_empty() {
+            bail!(
+                "{} leaves {} to the people (capability 0), and the virtual cell of cell file {} has none: the run could never finish; give [virtual] humans = 1 or more, or a scenario with a [[human]]",
+                args.task.display(),
+                left_to_people.join(", "),
+                cell.source
+            );
+        }
     }
+    let interrupted = interrupts()?;
+    let jpath = journal_path(&args, &cell)?;
     if let Some(t) = &args.trace {
         if !spawns {
             bail!("--trace records a virtual cell this run starts; this cell starts none");
@@ -178,8 +211,8 @@ pub fn run(args: RunArgs) -> Result<u8> {
             .chain(args.cell.cell.as_deref())
             .collect();
         // The journal too: a trace written over it destroyed every run it held.
-        let journal = journal_path(&args, &cell)?;
-        crate::files::distinct_outputs(&inputs, &[("--journal", &journal), ("--trace", t)])?;
+        let journal = format!("the run journal {}", jpath.display());
+        crate::files::distinct_outputs(&inputs, &[(&journal, &jpath), ("--trace", t)])?;
         crate::files::check_new(t, args.force)?;
     }
     // The cell's network before the journal: a run that cannot open the hub (another run
@@ -208,7 +241,9 @@ pub fn run(args: RunArgs) -> Result<u8> {
     hub.subscribe(&keys.all_events(), "event")?;
     hub.subscribe(&keys.virtual_trace(), "trace")?;
     hub.subscribe(&keys.control(), "control")?;
-    let jpath = journal_path(&args, &cell)?;
+    if interrupted.load(Ordering::SeqCst) {
+        bail!("interrupted before the run began: nothing was journaled, and no agent started");
+    }
     let mut journal = Journal::open(&jpath)?;
     let mut feed = TraceFeed::new(0);
     let mut since = 0.0;
@@ -298,7 +333,6 @@ pub fn run(args: RunArgs) -> Result<u8> {
         keys: &keys,
     };
     let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
-    let interrupted = interrupts();
     let mut stopping = false;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
@@ -588,42 +622,42 @@ fn ask_for_trace_from(hub: &Bus, keys: &Keys, from: u64) {
 /// Whether Ctrl-C (SIGINT) was pressed, or SIGTERM came. The first stops the run as
 /// `flexteam control stop` does; the second ends this program at once, and the run stays
 /// unfinished, for `--resume`.
-fn interrupts() -> Arc<AtomicBool> {
+fn interrupts() -> Result<Arc<AtomicBool>> {
+    use tokio::signal::unix::{SignalKind, signal};
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .context("cannot watch for Ctrl-C")?;
+    // Installed here, before this returns: installed by the thread below, a signal that
+    // came meanwhile still ended this program and left the agents it started running.
+    let (mut int, mut term) = {
+        let _in = rt.enter();
+        (
+            signal(SignalKind::interrupt()).context("cannot watch for Ctrl-C")?,
+            signal(SignalKind::terminate()).context("cannot watch for SIGTERM")?,
+        )
+    };
     let pressed = Arc::new(AtomicBool::new(false));
     let flag = pressed.clone();
     std::thread::spawn(move || {
-        let Ok(rt) = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-        else {
-            return;
-        };
         rt.block_on(async {
-            use tokio::signal::unix::{SignalKind, signal};
-            // SIGTERM (`kill`, `timeout`, a service manager) as Ctrl-C: left unhandled, it
-            // ended this program and left the agents it started running.
-            let (Ok(mut int), Ok(mut term)) = (
-                signal(SignalKind::interrupt()),
-                signal(SignalKind::terminate()),
-            ) else {
-                return;
-            };
             tokio::select! {
                 _ = int.recv() => {}
                 _ = term.recv() => {}
             }
             flag.store(true, Ordering::SeqCst);
-            tokio::select! {
-                _ = int.recv() => {}
-                _ = term.recv() => {}
-            }
+            // The shell's convention: 128 plus the signal's number.
+            let code = tokio::select! {
+                _ = int.recv() => 130,
+                _ = term.recv() => 143,
+            };
             stderr(
                 "flexteam run: quit at once; the run stays unfinished: `flexteam run --resume` continues it\n",
             );
-            std::process::exit(130);
+            std::process::exit(code);
         });
     });
-    pressed
+    Ok(pressed)
 }
 
 /// How long agents left running by an earlier run of the cell may take to reconnect to a new

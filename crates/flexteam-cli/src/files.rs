@@ -167,6 +167,9 @@ fn output_target(path: &Path) -> Result<Target> {
     })
 }
 
+/// A file whatever its name: its device and inode.
+type FileId = (u64, u64);
+
 /// Refuses outputs that would replace one of the command's inputs, or each other: with
 /// `--force`, `simulate task.xml --trace task.xml` replaced the model by its trace, and
 /// `--trace run.out --report run.out` wrote the trace, then failed on the report.
@@ -192,27 +195,27 @@ pub fn distinct_outputs(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<(
         .iter()
         .filter_map(|p| Some((key(p)?, file_id(p), *p)))
         .collect();
-    let mut seen: Vec<(std::path::PathBuf, &str)> = Vec::new();
+    let mut seen: Vec<(std::path::PathBuf, Option<FileId>, &str)> = Vec::new();
     for (flag, path) in outputs {
         let Some(k) = key(path) else { continue };
         let id = file_id(path);
-        if let Some((_, _, input)) = inputs
-            .iter()
-            .find(|(i, input_id, _)| *i == k || (id.is_some() && *input_id == id))
-        {
+        let same = |other: &std::path::PathBuf, other_id: &Option<FileId>| {
+            *other == k || (id.is_some() && *other_id == id)
+        };
+        if let Some((_, _, input)) = inputs.iter().find(|(i, i_id, _)| same(i, i_id)) {
             bail!(
                 "{flag} {} would replace {}, which this command reads; choose another name",
                 path.display(),
                 input.display()
             );
         }
-        if let Some((_, other)) = seen.iter().find(|(o, _)| *o == k) {
+        if let Some((_, _, other)) = seen.iter().find(|(o, o_id, _)| same(o, o_id)) {
             bail!(
                 "{other} and {flag} name the same file ({}); give each its own",
                 path.display()
             );
         }
-        seen.push((k, flag));
+        seen.push((k, id, flag));
     }
     Ok(())
 }

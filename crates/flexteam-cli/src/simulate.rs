@@ -152,10 +152,10 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
     // Said of the file (or the team asked for) before any run: each run would refuse it,
     // under its seed's name.
     if let Err(e) = cell.check_scenario(&scenario) {
-        let of = args
-            .scenario
-            .as_ref()
-            .map_or_else(|| "--robots".to_string(), |p| p.display().to_string());
+        let of = args.scenario.as_ref().map_or_else(
+            || format!("--robots {}", args.robots),
+            |p| p.display().to_string(),
+        );
         stderr(&format!("error: {of}: {e}\n"));
         return Ok(UNREADABLE);
     }
@@ -366,7 +366,6 @@ fn run_all(
         .collect()
 }
 
-/// `ops`: the task's operation ids, for what a run that did not complete left undone.
 /// One RUN of `--json`: the spec's report, then the operations the robots gave up on
 /// (`memory`'s bounded retries, which the spec says are reported to the user), each with its
 /// operation, so that a script sees them as the terminal's summary shows them.
@@ -391,6 +390,7 @@ fn run_json(r: &RunResult) -> serde_json::Result<serde_json::Value> {
     Ok(v)
 }
 
+/// `ops`: the task's operation ids, for what a run that did not complete left undone.
 fn human_summary(results: &[RunResult], args: &SimulateArgs, ops: &[&str]) -> String {
     let mut s = String::new();
     let Some(first) = results.first() else {

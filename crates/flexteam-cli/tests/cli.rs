@@ -667,7 +667,7 @@ fn no_command_writes_over_the_file_it_reads() {
     );
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("--journal and --trace name the same file"),
+        err.contains("the run journal j.sqlite and --trace name the same file"),
         "{err}"
     );
     assert!(!p.join("j.sqlite").exists(), "nothing was journaled");
@@ -806,6 +806,17 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
     std::fs::write(p.join("magic.toml"), "strategy = \"magic\"\n").expect("write");
     // Regression: a cell name or robot id of 66,000 characters, or an operation id as long,
     // aborted the run inside Zenoh (its keys outgrew a 64 KiB batch).
+    // Review: with nobody in the virtual cell, operations of capability 0 kept a run
+    // waiting for ever (a virtual cell does not stall).
+    std::fs::write(p.join("nobody.toml"), "[virtual]\nhumans = 0\n").expect("write");
+    std::fs::write(
+        p.join("cap0.xml"),
+        example("palletizing.xml").replace(
+            r#"<operation id="lid-1" "#,
+            r#"<operation id="lid-1" capability="0" "#,
+        ),
+    )
+    .expect("write");
     let long = "a".repeat(66_000);
     std::fs::write(p.join("long.toml"), format!("name = \"{long}\"\n")).expect("write");
     std::fs::write(p.join("longrobot.toml"), format!("robots = [\"{long}\"]\n")).expect("write");
@@ -898,6 +909,17 @@ fn a_run_refuses_before_it_starts_what_its_agents_would_refuse() {
                 "longrobot.toml",
             ],
             "robot is 66000 bytes long",
+        ),
+        (
+            vec![
+                "run",
+                "cap0.xml",
+                "--journal",
+                "j.sqlite",
+                "--cell",
+                "nobody.toml",
+            ],
+            "cap0.xml leaves lid-1 to the people (capability 0), and the virtual cell of cell file nobody.toml has none",
         ),
         (
             vec!["run", "longop.xml", "--journal", "j.sqlite"],

@@ -428,12 +428,7 @@ impl Journal {
     pub fn reached(&self, run: RunId) -> Result<f64, JournalError> {
         self.read("read a run's time", |conn| {
             status_of(conn, run)?;
-            let t: Option<Option<f64>> = value(
-                conn,
-                "SELECT max(t) FROM events WHERE run = ?1",
-                params![run.0],
-            )?;
-            Ok(t.flatten().unwrap_or(0.0))
+            last_t(conn, run)
         })
     }
 
@@ -604,14 +599,16 @@ fn insert_op(
     Ok(())
 }
 
-/// The time of the run's last event, 0 before the first: the time of the journal's own events.
+/// The latest time of the run's events, 0 before the first: the time of the journal's own
+/// events. The latest, not the last recorded, as two robots' events may come in slightly
+/// out of time order.
 fn last_t(conn: &Connection, run: RunId) -> Result<f64, JournalError> {
-    let t: Option<f64> = value(
+    let t: Option<Option<f64>> = value(
         conn,
-        "SELECT t FROM events WHERE run = ?1 ORDER BY seq DESC LIMIT 1",
+        "SELECT max(t) FROM events WHERE run = ?1",
         params![run.0],
     )?;
-    Ok(t.unwrap_or(0.0))
+    Ok(t.flatten().unwrap_or(0.0))
 }
 
 fn append_event(

@@ -115,11 +115,16 @@ impl Cell {
     pub fn check_scenario(&self, scenario: &Scenario) -> Result<(), SimError> {
         scenario.validate()?;
         let ops = self.plan.ops.len();
+        if ops > MAX_ROBOT_OPERATIONS && !scenario.robots.is_empty() {
+            return Err(SimError::Scenario(format!(
+                "a task of {ops} operations is too large for a robot: a run may have at most {MAX_ROBOT_OPERATIONS} robots times operations; split the task"
+            )));
+        }
         if scenario.robots.len().saturating_mul(ops) > MAX_ROBOT_OPERATIONS {
             return Err(SimError::Scenario(format!(
                 "{} robots on a task of {ops} operations is too large a run: each robot's coordinator keeps its own view of every operation, and a run may have at most {MAX_ROBOT_OPERATIONS} robots times operations (about 3 GB); use at most {} robots for this task",
                 scenario.robots.len(),
-                (MAX_ROBOT_OPERATIONS / ops.max(1)).max(1)
+                MAX_ROBOT_OPERATIONS / ops.max(1)
             )));
         }
         let types: Vec<&str> = self

@@ -60,8 +60,9 @@ pub struct CoordinatorSpec {
     /// Unique per start of this agent: results for other sessions are not ours.
     pub session: String,
     /// The cell time the run has reached already (0 for a new run; for a resumed one, its
-    /// last journaled event's), which this agent's events go on from until the hardware
-    /// tells it the cell's time: a resumed run's log does not begin again at 0.
+    /// latest journaled event's): this agent's clock starts there and only goes forward, to
+    /// the cell's time as the hardware tells it, so a resumed run's log does not begin
+    /// again at 0.
     pub since: f64,
     /// `memory`'s oldest grasp image a dispatch may rest on (the cell file's
     /// `verify_max_age_s`; 0 by default).

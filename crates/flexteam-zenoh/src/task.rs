@@ -39,8 +39,8 @@ impl LoadedTask {
         {
             let start: String = op.id.chars().take(40).collect();
             return Err(ZenohError::Model(format!(
-                "{name}: the operation `{start}...` has an id of {} bytes; a run over the network takes ids of at most {MAX_OP_KEY_BYTES} bytes (each byte outside letters, digits, `-`, `_` and `.` counts 3): give it a shorter id",
-                op.id.len()
+                "{name}: the operation `{start}...` has an id of {} key bytes; a run over the network takes ids of at most {MAX_OP_KEY_BYTES} (each byte outside letters, digits, `-`, `_` and `.` counts 3): give it a shorter id",
+                flexteam_protocol::keys::encode_op(&op.id).len()
             )));
         }
         let cell = Cell::new(&model, &registry).map_err(|e| ZenohError::Model(e.to_string()))?;

@@ -1,7 +1,7 @@
 //! E2E 4: on a generated 500-operation model, the time from an edit to the updated DOM,
 //! measured in the browser with performance.now(), averages under 100 ms.
 import path from 'node:path';
-import { assert, assertNoPageErrors, byTestId, flexteam, screenshot, session, tempDir } from '../lib.mjs';
+import { assert, assertNoPageErrors, byTestId, flexteam, screenshot, session, tempDir, viewStill } from '../lib.mjs';
 
 const LIMIT_MS = 100;
 const PARAM_EDITS = 16;
@@ -76,13 +76,7 @@ export default async function editSpeed(ctx) {
   // Fitting keeps the boxes readable, so it shows only the start of this graph: zoom out
   // until all 500 nodes are drawn, the hardest case. The node edited is one drawn wholly
   // inside the graph, where a user can click it.
-  const viewport = () => page.$eval('.react-flow__viewport', (e) => e.style.transform);
-  for (let still = 0, was = await viewport(); still < 4; ) {
-    await page.waitForTimeout(150);
-    const now = await viewport();
-    still = now === was ? still + 1 : 0;
-    was = now;
-  }
+  await viewStill(page);
   const graph = await page.locator(byTestId('graph')).boundingBox();
   await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height / 2);
   const drawn = () => page.locator(byTestId('op-node')).count();

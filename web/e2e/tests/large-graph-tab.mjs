@@ -3,7 +3,7 @@
 //! is brought into view and its box gets the focus; after the last one Tab goes to the edges.
 import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { assert, assertNoPageErrors, byTestId, flexteam, screenshot, session, tempDir } from '../lib.mjs';
+import { assert, assertNoPageErrors, byTestId, flexteam, screenshot, session, tempDir, viewStill } from '../lib.mjs';
 
 const OPS = 130;
 /** How many Tabs from the first box: far enough that the box was out of view at the start. */
@@ -60,13 +60,7 @@ export default async function largeGraphTab(ctx) {
   await page.waitForSelector(byTestId('op-node'), { timeout: 60_000 });
   await page.waitForSelector(`${byTestId('auto-layout')}:not([disabled])`, { timeout: 60_000 });
   // The view is fitted to elk's layout once it lands: wait until it stands still.
-  const viewport = () => page.$eval('.react-flow__viewport', (e) => e.style.transform);
-  for (let still = 0, was = await viewport(); still < 4; ) {
-    await page.waitForTimeout(150);
-    const now = await viewport();
-    still = now === was ? still + 1 : 0;
-    was = now;
-  }
+  await viewStill(page);
   const drawn = await page.locator('.react-flow__node').count();
   assert(drawn < OPS, `only the boxes in view are drawn: ${drawn} of ${OPS} operations (and start, goal)`);
   const target = ops[STEPS];

@@ -377,7 +377,10 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       const box = graph.querySelector<HTMLElement>(`.react-flow__node[data-id="${CSS.escape(op)}"]`);
       // Focus that went elsewhere meanwhile (a click) stays there.
       if (box && document.activeElement === graph) box.focus({ preventScroll: true });
-      if (box || left === 0 || document.activeElement !== graph) awaited.current = null;
+      if (box || document.activeElement !== graph) awaited.current = null;
+      // Given up on its box (an operation with no place to centre on): the next Tab goes
+      // on from it, not from the first operation.
+      else if (left === 0) awaited.current = { op, frame: 0 };
       else awaited.current = { op, frame: window.requestAnimationFrame(() => wait(left - 1)) };
     };
     awaited.current = { op, frame: window.requestAnimationFrame(() => wait(DRAWN_WITHIN_FRAMES)) };
