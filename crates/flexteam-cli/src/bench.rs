@@ -355,10 +355,7 @@ fn push_jobs(
 /// Refuses to start when an output would be replaced without `--force`, or could not be written.
 fn check_outputs(args: &BenchArgs) -> Result<()> {
     let inputs: Vec<&Path> = args.tasks.iter().map(PathBuf::as_path).collect();
-    let outputs: Vec<(&str, &Path)> = [("--report", &args.report), ("--markdown", &args.markdown)]
-        .into_iter()
-        .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
-        .collect();
+    let outputs = files::given(&[("--report", &args.report), ("--markdown", &args.markdown)]);
     files::distinct_outputs(&inputs, &outputs)?;
     for path in [&args.report, &args.markdown].into_iter().flatten() {
         if path.exists() && !args.force {

@@ -176,10 +176,10 @@ pub fn run(args: RunArgs) -> Result<u8> {
         // keep it waiting for ever, where a simulation would have stalled.
         let left_to_people: Vec<&str> = task
             .cell
-            .task
-            .operations
+            .plan
+            .ops
             .iter()
-            .filter(|o| o.capability.is_some_and(|c| c.weight() == 0.0))
+            .filter(|o| o.for_people_only())
             .map(|o| o.id.as_str())
             .collect();
         if let Some(r) = scenario

@@ -1,7 +1,7 @@
 //! Reading models and writing results without ever leaving a half-written or clobbered file.
 
 use anyhow::{Context, Result, bail};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Larger files are refused before reading: no task model comes near this, and it keeps
 /// a mistaken argument (a disk image, a log) from exhausting memory.
@@ -165,6 +165,14 @@ fn output_target(path: &Path) -> Result<Target> {
         path: resolved,
         existing,
     })
+}
+
+/// The output options of a command that were given, as [`distinct_outputs`] takes them.
+pub fn given<'a>(options: &[(&'a str, &'a Option<PathBuf>)]) -> Vec<(&'a str, &'a Path)> {
+    options
+        .iter()
+        .filter_map(|&(flag, p)| Some((flag, p.as_deref()?)))
+        .collect()
 }
 
 /// A file whatever its name: its device and inode.

@@ -125,14 +125,11 @@ pub fn run(args: SimulateArgs, registry: &Registry) -> Result<u8> {
             "--trace, --images and --report record a single run; drop --runs, or give --runs 1 with the --seed to record"
         );
     }
-    let outputs: Vec<(&str, &Path)> = [
+    let outputs = crate::files::given(&[
         ("--trace", &args.trace),
         ("--report", &args.report),
         ("--images", &args.images),
-    ]
-    .into_iter()
-    .filter_map(|(flag, p)| Some((flag, p.as_deref()?)))
-    .collect();
+    ]);
     let inputs: Vec<&Path> = std::iter::once(args.task.as_path())
         .chain(args.scenario.as_deref())
         .collect();

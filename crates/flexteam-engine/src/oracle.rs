@@ -151,7 +151,7 @@ impl Oracle {
     /// Whether this robot may execute `op`: in its reach, and not left to the people by a
     /// capability weight of 0.
     fn mine(&self, op: usize) -> bool {
-        self.plan.ops[op].capability > 0.0 && self.plan.reaches_all(&self.robot, op)
+        self.plan.robot_may_do(&self.robot, op)
     }
 
     fn peek(&mut self) -> Command {

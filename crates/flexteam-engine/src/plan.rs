@@ -39,14 +39,23 @@ pub struct OpInfo {
     /// The positions the operation's effects touch, in effect order.
     pub places: Vec<String>,
     /// The paper's capability index hook: how much the robot should prefer this operation
-    /// (1.0 neutral, higher: leave it to the robot, lower: leave it to the humans). Read
-    /// by `memory`'s selection; from the operation's `capability` hint, else 1.0.
+    /// (1.0 neutral, higher: leave it to the robot, lower: leave it to the humans, 0: only
+    /// the humans do it, [`OpInfo::for_people_only`]). Read by `memory`'s selection; from
+    /// the operation's `capability` hint, else 1.0.
     pub capability: f64,
     /// How long a partner is expected to take (the model's duration hints, the larger of
     /// the two), seconds; `None` without hints.
     pub expected_s: Option<f64>,
     /// What seeing the postconditions fulfilled proves (see [`crate::evidence`]).
     pub evidence: Evidence,
+}
+
+impl OpInfo {
+    /// Whether the model leaves this operation to the people (capability 0): a robot only
+    /// watches it being done.
+    pub fn for_people_only(&self) -> bool {
+        self.capability <= 0.0
+    }
 }
 
 /// An executable model: operations in file order, indices as operation ids.
@@ -137,6 +146,13 @@ impl Plan {
                 .filter_map(|p| Some((p.id.clone(), p.z.filter(|z| *z != 0.0)?)))
                 .collect(),
         })
+    }
+
+    /// Whether `robot` may execute operation `op`: it is not left to the people, and every
+    /// place of it is in reach (what `memory` and `oracle` dispatch; `paper` asks only
+    /// [`Plan::reaches_all`]).
+    pub fn robot_may_do(&self, robot: &RobotSpec, op: usize) -> bool {
+        !self.ops[op].for_people_only() && self.reaches_all(robot, op)
     }
 
     /// Whether `robot` can act at every place of operation `op` the plan knows, its height

@@ -31,16 +31,13 @@ impl LoadedTask {
         })?;
         // An operation's id runs through its claim's key, and Zenoh aborts the process on a
         // key longer than its 64 KiB batch: a real model's ids are far shorter.
-        if let Some(op) = model
-            .task
-            .operations
-            .iter()
-            .find(|o| flexteam_protocol::keys::encode_op(&o.id).len() > MAX_OP_KEY_BYTES)
-        {
+        if let Some((op, bytes)) = model.task.operations.iter().find_map(|o| {
+            let bytes = flexteam_protocol::keys::encode_op(&o.id).len();
+            (bytes > MAX_OP_KEY_BYTES).then_some((o, bytes))
+        }) {
             let start: String = op.id.chars().take(40).collect();
             return Err(ZenohError::Model(format!(
-                "{name}: the operation `{start}...` has an id of {} key bytes; a run over the network takes ids of at most {MAX_OP_KEY_BYTES} (each byte outside letters, digits, `-`, `_` and `.` counts 3): give it a shorter id",
-                flexteam_protocol::keys::encode_op(&op.id).len()
+                "{name}: the operation `{start}...` has an id of {bytes} key bytes; a run over the network takes ids of at most {MAX_OP_KEY_BYTES} (each byte outside letters, digits, `-`, `_` and `.` counts 3): give it a shorter id"
             )));
         }
         let cell = Cell::new(&model, &registry).map_err(|e| ZenohError::Model(e.to_string()))?;

@@ -461,7 +461,7 @@ impl Memory {
         let pre_at = plan.ops.iter().map(|o| at(&o.pre)).collect();
         let post_at = plan.ops.iter().map(|o| at(&o.post)).collect();
         let mine = (0..plan.len())
-            .map(|o| plan.ops[o].capability > 0.0 && plan.reaches_all(&robot, o))
+            .map(|o| plan.robot_may_do(&robot, o))
             .collect();
         let (order, rank, critical) = order_and_critical(&plan);
         let (writer_before, after) = chains(&plan, &world, &order, &places);
