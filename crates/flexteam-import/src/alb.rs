@@ -5,7 +5,7 @@
 //! lose data. Everything after `<end>` is ignored.
 
 use crate::error::{ErrorKind, Format, ImportError};
-use crate::graph::{EdgeSet, Graph, MAX_TASKS};
+use crate::graph::{self, EdgeSet, Graph, MAX_TASKS};
 use crate::lines::{self, Line};
 
 const FORMAT: Format = Format::Alb;
@@ -106,7 +106,13 @@ pub fn parse(data: &[u8]) -> Result<Graph, ImportError> {
                 ));
             }
             Block::Tasks => {
-                let v = number(line, "the number of tasks (a whole number)")?;
+                let v = graph::count(
+                    FORMAT,
+                    line,
+                    line.text,
+                    "the number of tasks (a whole number)",
+                    "tasks",
+                )?;
                 if v == 0 {
                     return Err(ImportError::expected(
                         FORMAT,
@@ -120,7 +126,7 @@ pub fn parse(data: &[u8]) -> Result<Graph, ImportError> {
                         FORMAT,
                         line.no,
                         ErrorKind::TooManyTasks {
-                            tasks: v,
+                            found: format!("{v} tasks"),
                             max: MAX_TASKS,
                         },
                     ));

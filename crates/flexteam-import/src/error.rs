@@ -60,8 +60,9 @@ pub enum ErrorKind {
     Duplicate { what: String, first_line: usize },
     /// Something required never came.
     Missing { what: String },
-    /// More tasks than the importer accepts (a guard against absurd counts).
-    TooManyTasks { tasks: u64, max: u64 },
+    /// More tasks than the importer accepts (a guard against absurd counts); `found` is the
+    /// count as the file gives it, with its unit (`2000000 tasks`, `99999999999 jobs`).
+    TooManyTasks { found: String, max: u64 },
     /// Valid for the format, but outside what flexteam can import.
     Unsupported { what: String },
 }
@@ -115,9 +116,9 @@ impl fmt::Display for ImportError {
                 write!(f, "{what} is given again (first on line {first_line})")
             }
             ErrorKind::Missing { what } => write!(f, "the file ends without {what}"),
-            ErrorKind::TooManyTasks { tasks, max } => write!(
+            ErrorKind::TooManyTasks { found, max } => write!(
                 f,
-                "{tasks} tasks is more than the {max} the importer accepts; is this the right file?"
+                "{found} is more than the {max} tasks the importer accepts; is this the right file?"
             ),
             ErrorKind::Unsupported { what } => write!(f, "{what}"),
         }

@@ -1,6 +1,7 @@
 //! The parsed precedence graph that every importer produces, and the checks all formats share.
 
 use crate::error::{ErrorKind, Format, ImportError};
+use crate::lines::{self, Line, NumberError};
 use std::collections::HashSet;
 
 /// The most tasks a file may have: well above the largest published graphs (SALBP's
@@ -8,6 +9,29 @@ use std::collections::HashSet;
 /// import took 6 GB and wrote a model larger than `flexteam check` reads; a model of 100,000
 /// operations is some 35 MB, and every command works on it.
 pub const MAX_TASKS: u64 = 100_000;
+
+/// A count of tasks (or of PSPLIB's jobs: `unit`) read from `token`, where `what` describes
+/// it for a message. A count too large to be a number at all is too many tasks too: saying
+/// it exceeds the importer's largest number would name a limit that is not the one hit.
+pub(crate) fn count(
+    format: Format,
+    line: &Line,
+    token: &[u8],
+    what: &str,
+    unit: &str,
+) -> Result<u64, ImportError> {
+    lines::uint(token).map_err(|e| match e {
+        NumberError::TooLarge => ImportError::new(
+            format,
+            line.no,
+            ErrorKind::TooManyTasks {
+                found: format!("{} {unit}", String::from_utf8_lossy(token)),
+                max: MAX_TASKS,
+            },
+        ),
+        _ => ImportError::expected(format, line.no, what, lines::number_found(token, e)),
+    })
+}
 
 /// A precedence graph as published: tasks with times, and direct precedence relations.
 #[derive(Debug, Clone, PartialEq)]

@@ -11,7 +11,7 @@
 //! no predecessor in the model, a predecessor of the sink no successor.
 
 use crate::error::{ErrorKind, Format, ImportError};
-use crate::graph::{EdgeSet, Graph, MAX_TASKS};
+use crate::graph::{self, EdgeSet, Graph, MAX_TASKS};
 use crate::lines::{self, Line};
 
 const FORMAT: Format = Format::Psplib;
@@ -100,14 +100,13 @@ pub fn parse(data: &[u8]) -> Result<Graph, ImportError> {
         {
             let value = line.text[JOBS_KEY.len()..].trim_ascii();
             let value = value.strip_prefix(b":").unwrap_or(value).trim_ascii();
-            let n = lines::uint(value).map_err(|e| {
-                ImportError::expected(
-                    FORMAT,
-                    line.no,
-                    "the number of jobs after `jobs (incl. supersource/sink ):`",
-                    lines::number_found(value, e),
-                )
-            })?;
+            let n = graph::count(
+                FORMAT,
+                &line,
+                value,
+                "the number of jobs after `jobs (incl. supersource/sink ):`",
+                "jobs",
+            )?;
             jobs = Some((n, line.no));
         }
     }
@@ -135,7 +134,7 @@ pub fn parse(data: &[u8]) -> Result<Graph, ImportError> {
             FORMAT,
             jobs_line,
             ErrorKind::TooManyTasks {
-                tasks: n - 2,
+                found: format!("{} tasks", n - 2),
                 max: MAX_TASKS,
             },
         ));

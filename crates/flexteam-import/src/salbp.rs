@@ -4,7 +4,7 @@
 //! the end mark is free text (the data set's source, in German or English) and ignored.
 
 use crate::error::{ErrorKind, Format, ImportError};
-use crate::graph::{EdgeSet, Graph, MAX_TASKS};
+use crate::graph::{self, EdgeSet, Graph, MAX_TASKS};
 use crate::lines::{self, Line};
 
 const FORMAT: Format = Format::Salbp;
@@ -78,14 +78,13 @@ pub fn parse(data: &[u8]) -> Result<Graph, ImportError> {
 }
 
 fn task_count(line: &Line) -> Result<u64, ImportError> {
-    let n = lines::uint(line.text).map_err(|e| {
-        ImportError::expected(
-            FORMAT,
-            line.no,
-            "the number of tasks (a whole number on the first line)",
-            lines::number_found(line.text, e),
-        )
-    })?;
+    let n = graph::count(
+        FORMAT,
+        line,
+        line.text,
+        "the number of tasks (a whole number on the first line)",
+        "tasks",
+    )?;
     if n == 0 {
         return Err(ImportError::expected(
             FORMAT,
@@ -99,7 +98,7 @@ fn task_count(line: &Line) -> Result<u64, ImportError> {
             FORMAT,
             line.no,
             ErrorKind::TooManyTasks {
-                tasks: n,
+                found: format!("{n} tasks"),
                 max: MAX_TASKS,
             },
         ));

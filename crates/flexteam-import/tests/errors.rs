@@ -43,11 +43,11 @@ fn salbp_messages() {
         ),
         (
             b"99999999999999999999999\r\n",
-            "SALBP .IN2 line 1: expected the number of tasks (a whole number on the first line), found `99999999999999999999999`, which is larger than the 1000000000 the importer accepts",
+            "SALBP .IN2 line 1: 99999999999999999999999 tasks is more than the 100000 tasks the importer accepts; is this the right file?",
         ),
         (
             b"2000000\r\n",
-            "SALBP .IN2 line 1: 2000000 tasks is more than the 100000 the importer accepts; is this the right file?",
+            "SALBP .IN2 line 1: 2000000 tasks is more than the 100000 tasks the importer accepts; is this the right file?",
         ),
         (
             b"2\r\n1\r\n1\r\n1,3\r\n-1,-1\r\n",
@@ -131,6 +131,16 @@ fn alb_messages() {
     assert_eq!(
         alb("<number of tasks>\r\n", "3 tasks\r\n<number of tasks>\r\n"),
         "SALBP .alb line 1: expected the first tag, `<number of tasks>`, found `3 tasks`"
+    );
+    // Regression: a count too large for a number named the importer's largest number
+    // (10^9), not the limit on tasks that it broke.
+    assert_eq!(
+        alb("<number of tasks>\r\n3", "<number of tasks>\r\n5000000000"),
+        "SALBP .alb line 2: 5000000000 tasks is more than the 100000 tasks the importer accepts; is this the right file?"
+    );
+    assert_eq!(
+        alb("<number of tasks>\r\n3", "<number of tasks>\r\n100001"),
+        "SALBP .alb line 2: 100001 tasks is more than the 100000 tasks the importer accepts; is this the right file?"
     );
     assert_eq!(
         alb("<end>", "<cycle time>\r\n5\r\n<end>"),
@@ -252,6 +262,14 @@ fn psplib_messages() {
     assert_eq!(
         sm("):  5", "):  five"),
         "PSPLIB .sm line 2: expected the number of jobs after `jobs (incl. supersource/sink ):`, found `five`"
+    );
+    assert_eq!(
+        sm("):  5", "):  100003"),
+        "PSPLIB .sm line 2: 100001 tasks is more than the 100000 tasks the importer accepts; is this the right file?"
+    );
+    assert_eq!(
+        sm("):  5", "):  12345678901"),
+        "PSPLIB .sm line 2: 12345678901 jobs is more than the 100000 tasks the importer accepts; is this the right file?"
     );
     assert_eq!(
         sm("):  5", "):  2"),
