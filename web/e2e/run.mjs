@@ -10,6 +10,7 @@ import runsPage from './tests/runs-page.mjs';
 import keyboardAndViews from './tests/keyboard-and-views.mjs';
 import overlappingPositions from './tests/overlapping-positions.mjs';
 import largeGraphTab from './tests/large-graph-tab.mjs';
+import changedOnDisk from './tests/changed-on-disk.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -20,6 +21,7 @@ const TESTS = [
   ['keyboard-and-views', keyboardAndViews],
   ['overlapping-positions', overlappingPositions],
   ['large-graph-tab', largeGraphTab],
+  ['changed-on-disk', changedOnDisk],
 ];
 const TIMEOUT_MS = 180_000;
 

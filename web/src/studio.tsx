@@ -106,7 +106,13 @@ export function StudioProvider({ children }: { children: ReactNode }) {
   const queue = useRef<Promise<unknown>>(Promise.resolve());
   const latest = useRef<H.History<Document> | null>(null);
   const openPath = useRef<string | null>(null);
+  // The version of the file on disk that the editor's text started from: a save based on
+  // it is refused when another tab or program saved the file since (`changed_on_disk`).
+  const diskVersion = useRef<string | null>(null);
+  const savedTextNow = useRef<string | null>(null);
+  const saving = useRef(false);
   latest.current = history;
+  savedTextNow.current = savedText;
 
   const doc = history?.present ?? null;
   // Why the last change was refused, until one is made or the notice is dismissed: set
@@ -142,6 +148,7 @@ export function StudioProvider({ children }: { children: ReactNode }) {
 
   const load = useCallback((d: Document, p: string | null) => {
     openPath.current = p;
+    diskVersion.current = d.version ?? null;
     setHistory(H.start(d));
     setPath(p);
     setSavedText(d.text);
@@ -223,9 +230,11 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     const h = latest.current;
     if (!h || !path) return false;
     const text = h.present.text;
-    const write = async (allowInvalid: boolean): Promise<boolean> => {
+    const write = async (allowInvalid: boolean, overwrite = false): Promise<boolean> => {
+      saving.current = true;
       try {
-        const saved = await api.save(path, text, allowInvalid);
+        const saved = await api.save(path, text, allowInvalid, overwrite ? null : diskVersion.current);
+        diskVersion.current = saved.document.version ?? null;
         setSavedText(text);
         const cur = latest.current;
         // The server re-checked the same text; keep its analysis without an undo step.
@@ -251,8 +260,22 @@ export function StudioProvider({ children }: { children: ReactNode }) {
           askInvalid();
           return false;
         }
+        if (e instanceof ApiError && e.code === 'changed_on_disk') {
+          setConfirm({
+            title: `${path} changed on disk`,
+            body:
+              `Since you opened ${path}, another tab or program saved it, so it no longer holds the version your edits start from. ` +
+              'Overwrite it with what you see here (the version on disk is kept as its .bak), or reload it to see that version (your unsaved changes here are lost).',
+            confirm: 'Overwrite',
+            onConfirm: () => void write(allowInvalid, true),
+            alternative: { label: 'Reload from disk', onChoose: () => void open(path) },
+          });
+          return false;
+        }
         setNotice({ kind: 'error', text: `${path} was not saved: ${message(e)}` });
         return false;
+      } finally {
+        saving.current = false;
       }
     };
     const errors = h.present.diagnostics.filter((d) => d.severity === 'error');
@@ -273,7 +296,48 @@ export function StudioProvider({ children }: { children: ReactNode }) {
     if (errors.length === 0) return write(false);
     askInvalid();
     return false;
-  }, [path, refreshWorkspace]);
+  }, [path, refreshWorkspace, open]);
+
+  // Coming back to the studio, the file may have been saved by another tab or program: an
+  // unchanged model shows the new version at once, an edited one is told that a save will
+  // ask before overwriting it. Nothing is checked while a save is under way (its own write
+  // would look like another's).
+  useEffect(() => {
+    const check = async () => {
+      const p = openPath.current;
+      if (!p || saving.current || document.visibilityState !== 'visible') return;
+      let onDisk: Document;
+      try {
+        onDisk = await api.open(p);
+      } catch {
+        return; // Gone or unreadable: saving says so, and writes it again.
+      }
+      const h = latest.current;
+      if (p !== openPath.current || saving.current || !h || !onDisk.version) return;
+      if (onDisk.version === diskVersion.current) return;
+      if (onDisk.text === h.present.text) {
+        diskVersion.current = onDisk.version;
+        return;
+      }
+      const edited = savedTextNow.current !== null && h.present.text !== savedTextNow.current;
+      if (edited) {
+        setNotice({
+          kind: 'error',
+          text: `${p} was changed on disk by another tab or program. Saving will ask whether to overwrite that version or reload it.`,
+        });
+      } else {
+        load(onDisk, p);
+        setNotice({ kind: 'info', text: `${p} was changed on disk; this is the new version.` });
+      }
+    };
+    const onVisible = () => void check();
+    window.addEventListener('focus', onVisible);
+    document.addEventListener('visibilitychange', onVisible);
+    return () => {
+      window.removeEventListener('focus', onVisible);
+      document.removeEventListener('visibilitychange', onVisible);
+    };
+  }, [load]);
 
   useEffect(() => {
     void refreshWorkspace();

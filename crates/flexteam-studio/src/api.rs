@@ -112,6 +112,13 @@ pub struct SaveRequest {
     #[serde(default)]
     #[ts(optional = nullable)]
     pub allow_invalid: Option<bool>,
+    /// The `version` of the document this text was edited from: the save is refused with
+    /// `changed_on_disk` when the file on disk is no longer that version (saved since by
+    /// another tab or program), so neither overwrites the other unasked. Absent or `null`,
+    /// the text replaces whatever is on disk.
+    #[serde(default)]
+    #[ts(optional = nullable)]
+    pub base_version: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
@@ -132,6 +139,11 @@ pub struct Saved {
 pub struct Document {
     /// Relative to the workspace, when the text is (or is to be) a file there.
     pub path: Option<String>,
+    /// A tag of the file's content on disk when it was opened or saved (absent for a text
+    /// that was not read from a file): send it back as `base_version` when saving.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub version: Option<String>,
     pub text: String,
     /// No errors (warnings allowed): what `flexteam check` exits 0 for.
     pub valid: bool,
@@ -1023,6 +1035,9 @@ pub enum ErrorCode {
     BadRequest,
     OutsideWorkspace,
     Conflict,
+    /// A save based on a version of the file that is no longer the one on disk: another
+    /// tab or program saved it in between (409, like `conflict`).
+    ChangedOnDisk,
     InvalidModel,
     TooLarge,
     Unauthorized,

@@ -35,6 +35,7 @@ pub fn analyze(path: Option<String>, text: String, registry: &Registry) -> Docum
         conditions,
         valid,
         path,
+        version: None,
         text,
     }
 }
@@ -73,6 +74,7 @@ pub fn scenario(path: Option<String>, text: String) -> Document {
     };
     Document {
         path,
+        version: None,
         valid: diagnostics.is_empty(),
         model: None,
         diagnostics,

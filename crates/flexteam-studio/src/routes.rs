@@ -131,7 +131,11 @@ pub async fn read_file(
     blocking(move || {
         let file = ws.resolve(&path)?;
         let text = ws.read(&file)?;
-        Ok(Json(describe(&file, text, &registry)))
+        let version = crate::workspace::version(&text);
+        Ok(Json(Document {
+            version: Some(version),
+            ..describe(&file, text, &registry)
+        }))
     })
     .await
 }
@@ -174,7 +178,11 @@ pub async fn create_file(
             Starter::Palletizing => PALLETIZING.to_string(),
         };
         ws.create(&file, &text)?;
-        Ok(Json(document::analyze(Some(file.rel), text, &registry)))
+        let version = crate::workspace::version(&text);
+        Ok(Json(Document {
+            version: Some(version),
+            ..document::analyze(Some(file.rel), text, &registry)
+        }))
     })
     .await
 }
@@ -217,7 +225,8 @@ fn empty_model(rel: &str) -> String {
 #[utoipa::path(put, path = "/api/files/{path}", tag = "files", request_body = SaveRequest,
     params(("path" = String, Path, description = "Relative to the workspace, `/`-separated")),
     responses((status = 200, body = Saved), (status = 403, body = ErrorBody),
-        (status = 413, body = ErrorBody), (status = 422, body = ErrorBody)))]
+        (status = 409, body = ErrorBody), (status = 413, body = ErrorBody),
+        (status = 422, body = ErrorBody)))]
 pub async fn save_file(
     State(state): State<AppState>,
     path: Result<Path<String>, PathRejection>,
@@ -247,11 +256,14 @@ pub async fn save_file(
                 if errors == 1 { "" } else { "s" }
             )));
         }
-        let backup = ws.save(&file, &req.text)?;
+        let backup = ws.save(&file, &req.text, req.base_version.as_deref())?;
         Ok(Json(Saved {
             path: file.rel,
             backup,
-            document: doc,
+            document: Document {
+                version: Some(crate::workspace::version(&req.text)),
+                ..doc
+            },
         }))
     })
     .await

@@ -242,8 +242,29 @@ impl Workspace {
     /// any point leaves the old file, or the backup and the old file, or the backup and
     /// the new file. Saving the same text again leaves the backup alone, so it keeps
     /// holding the version before the current one.
-    pub fn save(&self, file: &Resolved, text: &str) -> Result<Option<String>, ApiError> {
+    ///
+    /// With `base`, the [`version`] of the text the editor started from, a file whose text
+    /// is no longer that version is left alone (`changed_on_disk`): looked at under the
+    /// same lock as the write, so of two tabs saving at once, the second is told.
+    pub fn save(
+        &self,
+        file: &Resolved,
+        text: &str,
+        base: Option<&str>,
+    ) -> Result<Option<String>, ApiError> {
         let _one_at_a_time = self.writing.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(base) = base {
+            // A file deleted since is not in the way: saving only writes it again.
+            if file.path.is_file() && version(&read_text(&file.path, &file.rel)?) != base {
+                return Err(ApiError::new(
+                    crate::api::ErrorCode::ChangedOnDisk,
+                    format!(
+                        "`{}` was changed on disk since you opened it (by another tab or program); nothing was saved. Reload it to see that version, or save again and choose to overwrite it",
+                        file.rel
+                    ),
+                ));
+            }
+        }
         let backup_path = with_suffix(&file.path, ".bak");
         // Named where it is: saving through a link backs up beside the file it links to
         // (`sub/assembly.xml.bak`), which the answer called `inlink.xml.bak`.
@@ -438,6 +459,19 @@ fn sync_dir(dir: Option<&Path>) {
 /// Reads a text file the studio opens, named `shown` in messages: at most
 /// [`MAX_FILE_BYTES`], UTF-8, without its byte order mark. A workspace file and the task
 /// file a live run was started with are read alike.
+/// A tag of a file's text, as [`read_text`] gives it: equal texts, equal tags. It tells a
+/// save whether the file is still the one the editor opened; it guards against a mistake,
+/// not an adversary, so a 64-bit FNV-1a of the bytes suffices (and is the same in every
+/// build, unlike the standard library's hasher).
+pub fn version(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in text.as_bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}-{}", text.len())
+}
+
 pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
     let meta = std::fs::metadata(path).map_err(|e| ApiError::io(shown, &e))?;
     if meta.is_dir() {

@@ -535,3 +535,106 @@ async fn concurrent_saves_leave_one_version_and_the_one_before_it() {
     );
     assert_ne!(file, bak, "the backup is the version before the last save");
 }
+
+/// Regression: a save replaced whatever was on disk, so a second tab's save, or an edit
+/// made in another program, was lost without a word (the studio said "Saved").
+#[tokio::test]
+async fn a_save_from_a_version_no_longer_on_disk_is_refused_and_the_file_kept() {
+    let f = Fixture::new();
+    let read = || std::fs::read_to_string(f.root().join("palletizing.xml")).expect("read");
+    let (status, opened) = f.get("/api/files/palletizing.xml").await;
+    assert_eq!(status, StatusCode::OK, "{opened}");
+    let base = opened["version"].as_str().expect("a version").to_string();
+    let mine = read().replace("<task name=\"palletizing\"", "<task name=\"mine\"");
+
+    // Another program adds a comment after the file was opened.
+    let theirs = read().replacen("<operations>", "<operations>\n<!-- theirs -->", 1);
+    std::fs::write(f.root().join("palletizing.xml"), &theirs).expect("write");
+    let refused = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": mine, "base_version": base}),
+        )
+        .await;
+    assert_error(&refused, StatusCode::CONFLICT, "changed_on_disk");
+    let message = refused.1["error"]["message"].as_str().unwrap_or("");
+    assert!(
+        message.contains("`palletizing.xml` was changed on disk since you opened it"),
+        "{message}"
+    );
+    assert_eq!(read(), theirs, "the other program's edit is kept");
+    assert!(!f.root().join("palletizing.xml.bak").exists());
+
+    // Opened again, the same edit saves; the answer's version is the next base.
+    let (_, reopened) = f.get("/api/files/palletizing.xml").await;
+    let (status, saved) = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": mine, "base_version": reopened["version"]}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{saved}");
+    assert_eq!(read(), mine);
+    let next = saved["document"]["version"].clone();
+    assert_ne!(next, reopened["version"]);
+    let again = mine.replace("name=\"mine\"", "name=\"mine-2\"");
+    let (status, saved) = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": again, "base_version": next}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{saved}");
+
+    // Two tabs from one version: the first save lands, the second is told.
+    let tab_b = again.replace("name=\"mine-2\"", "name=\"tab-b\"");
+    let refused = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": tab_b, "base_version": next}),
+        )
+        .await;
+    assert_error(&refused, StatusCode::CONFLICT, "changed_on_disk");
+    assert_eq!(read(), again);
+
+    // Without a base the text replaces the file, as before (scripts, the overwrite choice).
+    let (status, _) = f
+        .put("/api/files/palletizing.xml", json!({"text": tab_b}))
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(read(), tab_b);
+
+    // A file deleted since it was opened is written again: nothing on disk is lost.
+    std::fs::remove_file(f.root().join("palletizing.xml")).expect("remove");
+    let (status, _) = f
+        .put(
+            "/api/files/palletizing.xml",
+            json!({"text": mine, "base_version": next}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(read(), mine);
+}
+
+#[tokio::test]
+async fn the_version_is_of_the_text_so_a_byte_order_mark_or_a_rewrite_of_the_same_text_is_no_change()
+ {
+    let f = Fixture::new();
+    let text = example("stamping.xml");
+    std::fs::write(f.root().join("bom.xml"), format!("\u{feff}{text}")).expect("write");
+    let (_, opened) = f.get("/api/files/bom.xml").await;
+    let base = opened["version"].clone();
+    assert!(base.is_string(), "{opened}");
+    // Written again with the same bytes, by an editor that saves on focus loss.
+    std::fs::write(f.root().join("bom.xml"), format!("\u{feff}{text}")).expect("write");
+    let edited = text.replacen("<operations>", "<operations>\n<!-- mine -->", 1);
+    let (status, saved) = f
+        .put(
+            "/api/files/bom.xml",
+            json!({"text": edited, "base_version": base}),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK, "{saved}");
+    let (_, reopened) = f.get("/api/files/bom.xml").await;
+    assert_eq!(reopened["version"], saved["document"]["version"]);
+}

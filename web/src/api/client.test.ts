@@ -47,7 +47,7 @@ describe('api client', () => {
       token: null,
       fetch: fakeFetch(422, { error: { code: 'invalid_model', message: 'the model has 2 errors' } }, []),
     });
-    const err = await c.save('a.xml', 'x', false).catch((e: unknown) => e);
+    const err = await c.save('a.xml', 'x', false, null).catch((e: unknown) => e);
     expect(err).toBeInstanceOf(ApiError);
     expect((err as ApiError).code).toBe('invalid_model');
     expect((err as ApiError).status).toBe(422);

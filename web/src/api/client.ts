@@ -113,8 +113,13 @@ export class Client {
   create(path: string, from: 'empty' | 'palletizing' | null): Promise<Document> {
     return this.request('POST', '/api/files', { path, from });
   }
-  save(path: string, text: string, allowInvalid: boolean): Promise<Saved> {
-    return this.request('PUT', `/api/files/${encodePath(path)}`, { text, allow_invalid: allowInvalid });
+  /** `baseVersion`: the version `text` was edited from, or null to replace whatever is on disk. */
+  save(path: string, text: string, allowInvalid: boolean, baseVersion: string | null): Promise<Saved> {
+    return this.request('PUT', `/api/files/${encodePath(path)}`, {
+      text,
+      allow_invalid: allowInvalid,
+      base_version: baseVersion,
+    });
   }
   analyze(text: string): Promise<Document> {
     return this.request('POST', '/api/analyze', { text });

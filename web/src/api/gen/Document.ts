@@ -11,7 +11,12 @@ export type Document = {
 /**
  * Relative to the workspace, when the text is (or is to be) a file there.
  */
-path: string | null, text: string, 
+path: string | null, 
+/**
+ * A tag of the file's content on disk when it was opened or saved (absent for a text
+ * that was not read from a file): send it back as `base_version` when saving.
+ */
+version?: string, text: string, 
 /**
  * No errors (warnings allowed): what `flexteam check` exits 0 for.
  */

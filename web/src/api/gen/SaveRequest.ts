@@ -7,4 +7,11 @@ export type SaveRequest = { text: string,
 /**
  * Save even if the model has errors (the user confirmed).
  */
-allow_invalid?: boolean | null, };
+allow_invalid?: boolean | null, 
+/**
+ * The `version` of the document this text was edited from: the save is refused with
+ * `changed_on_disk` when the file on disk is no longer that version (saved since by
+ * another tab or program), so neither overwrites the other unasked. Absent or `null`,
+ * the text replaces whatever is on disk.
+ */
+base_version?: string | null, };
