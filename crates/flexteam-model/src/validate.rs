@@ -237,14 +237,27 @@ impl<'a> Checker<'a> {
                         ParamKind::Object => {
                             self.unknown(Code::UnknownObject, "object", value, span, p, &objects)
                         }
-                        ParamKind::Position => self.unknown(
-                            Code::UnknownPosition,
-                            "position",
-                            value,
-                            span,
-                            p,
-                            &positions,
-                        ),
+                        ParamKind::Position => {
+                            // Not a position the operation already names in another
+                            // parameter: with `from="pos-1"`, suggesting `pos-1` for a `to`
+                            // whose position was deleted would make it go nowhere.
+                            let others: HashSet<&str> = template
+                                .params()
+                                .iter()
+                                .filter(|o| o.kind == ParamKind::Position && o.name != spec.name)
+                                .filter_map(|o| op.param(o.name))
+                                .collect();
+                            let candidates: HashSet<&str> =
+                                positions.difference(&others).copied().collect();
+                            self.unknown(
+                                Code::UnknownPosition,
+                                "position",
+                                value,
+                                span,
+                                p,
+                                &candidates,
+                            )
+                        }
                     }
                 }
             }

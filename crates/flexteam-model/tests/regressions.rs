@@ -170,6 +170,22 @@ fn the_closest_id_is_suggested() {
     assert_eq!(d[0].help.as_deref(), Some("did you mean `station-2`?"));
 }
 
+/// Regression: the suggestion for a `to` whose position is gone was the operation's own
+/// `from`, which would make the move go nowhere.
+#[test]
+fn a_position_the_operation_already_names_is_not_suggested_for_another_parameter() {
+    let d = check(&edit(
+        r#"from="in-1" to="station-1""#,
+        r#"from="in-1" to="in-""#,
+    ));
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(d[0].code, Code::UnknownPosition);
+    assert_eq!(d[0].help.as_deref(), Some("did you mean `in-2`?"));
+    // The same typo in an object's place may still be told its nearest position.
+    let d = check(&edit(r#"from="in-2""#, r#"from="in-""#));
+    assert_eq!(d[0].help.as_deref(), Some("did you mean `in-1`?"));
+}
+
 #[test]
 fn misspelt_attribute_gets_a_suggestion() {
     let d = check(&edit(r#"from="in-2""#, r#"form="in-2""#));

@@ -1,7 +1,7 @@
 //! E2E 6: what a keyboard user and a returning user rely on, each a regression: Tab through
 //! the graph's boxes before its edges, an operation opened from the keyboard, Ctrl+Z after a
 //! drop-down, renaming it, Ctrl+S from a field, the Back button, the workcell holding still while
-//! positions are added, a replay marked stale by an edit, saving a model with errors, and Fit
+//! positions are added, a replay marked stale by an edit, Tab after Delete, saving a model with errors, and Fit
 //! on a long chain keeping its boxes readable.
 import { copyFileSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -156,6 +156,19 @@ export default async function keyboardAndViews(ctx) {
   await page.click(byTestId('delete-selection'));
   await page.waitForSelector(`${byTestId('diagnostic')}[data-code="E201"]`, { state: 'detached' });
   assert((await page.$('.react-flow__node[data-id="stamp-2"]')) !== null, 'the box clicked before is still there');
+
+  // Delete from the keyboard keeps the focus in the graph, so Tab goes on with its first box
+  // (it fell to the page's body, 18 Tabs from the graph).
+  await page.locator('.react-flow__node[data-id="stamp-2"]').focus();
+  await page.keyboard.press('Enter');
+  await page.waitForSelector(`${byTestId('op-form')}[data-op="stamp-2"]`);
+  await page.keyboard.press('Delete');
+  await page.waitForSelector('.react-flow__node[data-id="stamp-2"]', { state: 'detached' });
+  await page.keyboard.press('Tab');
+  const afterDelete = await focused(page);
+  assert(afterDelete.startsWith('node:'), `Tab after Delete goes to a box: ${afterDelete}`);
+  await page.click(byTestId('undo'));
+  await page.waitForSelector('.react-flow__node[data-id="stamp-2"]');
 
   // Saving a model with errors asks first, without a refused request in the console
   // (checked by assertNoPageErrors below); cancelling leaves the file as it was.

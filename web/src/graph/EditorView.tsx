@@ -81,6 +81,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const s = useStudio();
   const rf = useReactFlow<GraphNode, GraphEdge>();
   const wrapper = useRef<HTMLDivElement>(null);
+  const frame = useRef<HTMLDivElement>(null);
   const drawing = useMemo(() => drawingOf(s.loadId), [s.loadId]);
   const positions = drawing.positions;
   const cache = useRef<DataCache>(new Map());
@@ -318,6 +319,9 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       edits.push({ kind: 'remove_edge', from: e.data.from, to: e.data.to });
     }
     if (edits.length === 0) return;
+    // The focused box or edge is about to go, and the focus with it to the page's body: 18
+    // Tabs from the graph. Kept on the graph instead, Tab goes on with its first box.
+    if (document.activeElement?.closest('.react-flow__node, .react-flow__edge')) frame.current?.focus({ preventScroll: true });
     s.select(null);
     void edit(edits);
   }, [nodes, edges, edit, s]);
@@ -415,7 +419,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const anySelected = nodes.some((n) => n.selected && n.type === 'op') || edges.some((e) => e.selected && !e.data?.implicit);
 
   return (
-    <div className="graph-wrap" onKeyDown={onKeyDown} tabIndex={-1} data-testid="graph">
+    <div className="graph-wrap" ref={frame} onKeyDown={onKeyDown} tabIndex={-1} data-testid="graph">
       <div className="graph-toolbar">
         <button data-testid="auto-layout" onClick={() => void runLayout(true)} disabled={layingOut}>
           {layingOut ? 'Laying out…' : '⇄ Auto layout'}

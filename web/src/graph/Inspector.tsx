@@ -1,7 +1,7 @@
 //! The inspector: a form for the selected operation, edge, object, object type or position,
 //! the task's name and description, and the list of every diagnostic.
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
-import { diagnosticsOf, diagnosticsOfField, reachWarnings, summary, targetOf } from '../model/diagnostics';
+import { diagnosticsOf, diagnosticsOfField, problemPlace, reachWarnings, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
 import { deletionLeaves, operationsNaming } from '../model/uses';
 import { useStudio, type Selection } from '../studio';
@@ -482,7 +482,7 @@ export function DiagnosticsList() {
           const sel = selectionOf(d);
           return (
             <li key={i} className={d.severity} data-testid="diagnostic" data-code={d.code}>
-              <ProblemButton diagnostic={d} onSelect={sel ? () => s.select(sel) : undefined} />
+              <ProblemButton diagnostic={d} onSelect={sel ? () => s.select(sel) : undefined} place={problemPlace(d)} />
             </li>
           );
         })}

@@ -5,6 +5,7 @@ import {
   diagnosticsOf,
   diagnosticsOfField,
   indexDiagnostics,
+  problemPlace,
   summary,
   targetFromPath,
   reachWarnings,
@@ -120,7 +121,12 @@ describe('studioHelp', () => {
   });
   it("points at the form's drop-down instead of the XML for a missing parameter", () => {
     expect(studioHelp(missing, true)).toBe('choose the object above');
-    expect(studioHelp(missing)).toBe("choose its object in the operation's form");
+    expect(studioHelp(missing)).toBe("choose the object in the operation's form");
+  });
+  it('names a position parameter as the form labels it', () => {
+    const at = { ...missing, target: { kind: 'operation' as const, id: 'stamp-1', field: 'at' } };
+    expect(studioHelp(at, true)).toBe('choose the position for “at” above');
+    expect(studioHelp(at)).toBe("choose the position for “at” in the operation's form");
   });
   it("keeps the checker's help otherwise", () => {
     expect(studioHelp(diag({ help: 'pick it at `plate-in-1`' }))).toBe('pick it at `plate-in-1`');
@@ -135,5 +141,17 @@ describe('reachWarnings', () => {
     const op = { params: [['object', 'box'], ['from', 'far'], ['to', 'far']] as [string, string][] };
     expect(reachWarnings(index, op).map((d) => [d.code, d.message])).toEqual([['W301', 'uses `far`: position `far` is out of reach']]);
     expect(reachWarnings(index, { params: [['from', 'near']] })).toEqual([]);
+  });
+});
+
+describe('problemPlace', () => {
+  it('names the element a message does not name', () => {
+    const gone = diag({ message: 'there is no position `pos-3`', target: { kind: 'operation', id: 'stamp-1', field: 'at' } });
+    expect(problemPlace(gone)).toBe('stamp-1');
+  });
+  it('adds nothing when the message names it, or for the task', () => {
+    expect(problemPlace(diag({ message: 'operation `stamp-1` needs `at`', target: { kind: 'operation', id: 'stamp-1', field: 'at' } }))).toBe(null);
+    expect(problemPlace(diag({ message: 'no operations', target: { kind: 'task', id: '', field: null } }))).toBe(null);
+    expect(problemPlace(diag({ message: 'x', target: null, path: '' }))).toBe(null);
   });
 });

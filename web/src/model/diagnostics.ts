@@ -129,8 +129,22 @@ export function summary(list: readonly DiagnosticView[]): string {
  */
 export function studioHelp(d: DiagnosticView, atField = false): string | null {
   const field = targetOf(d)?.field;
-  if (d.code === 'E107' && field) return atField ? `choose the ${field} above` : `choose its ${field} in the operation's form`;
+  if (d.code === 'E107' && field) {
+    // The form labels a parameter by its name ("at", "to"): "choose the at above" read as a typo.
+    const what = field === 'object' ? 'the object' : `the position for “${field}”`;
+    return atField ? `choose ${what} above` : `choose ${what} in the operation's form`;
+  }
   return d.help;
+}
+
+/**
+ * The element a problem in the Problems list is about, when its message does not name it:
+ * two "there is no position `pos-3`" lines, one for each operation, could not be told apart.
+ */
+export function problemPlace(d: DiagnosticView): string | null {
+  const t = targetOf(d);
+  if (!t || t.kind === 'task' || !t.id) return null;
+  return d.message.includes(`\`${t.id}\``) ? null : t.id;
 }
 
 /**

@@ -111,11 +111,20 @@ export function CountField(props: {
  * its first line only. Without `onSelect` (a problem of the task as a whole) it is shown
  * but does nothing.
  */
-export function ProblemButton({ diagnostic: d, onSelect }: { diagnostic: DiagnosticView; onSelect?: () => void }) {
+/** `place`: the element it concerns, for a list of the whole model's problems. */
+export function ProblemButton({
+  diagnostic: d,
+  onSelect,
+  place,
+}: {
+  diagnostic: DiagnosticView;
+  onSelect?: () => void;
+  place?: string | null;
+}) {
   const help = studioHelp(d);
   return (
     <button className="link problem" disabled={!onSelect} onClick={() => onSelect?.()} title={`line ${d.line}, column ${d.column}`}>
-      <b>{d.code}</b> {d.message}
+      <b>{d.code}</b> {place && <span className="problem-place">{place}:</span>} {d.message}
       {help && <span className="help">{help}</span>}
     </button>
   );
