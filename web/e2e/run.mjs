@@ -11,6 +11,7 @@ import keyboardAndViews from './tests/keyboard-and-views.mjs';
 import overlappingPositions from './tests/overlapping-positions.mjs';
 import largeGraphTab from './tests/large-graph-tab.mjs';
 import changedOnDisk from './tests/changed-on-disk.mjs';
+import duplicateIds from './tests/duplicate-ids.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -22,6 +23,7 @@ const TESTS = [
   ['overlapping-positions', overlappingPositions],
   ['large-graph-tab', largeGraphTab],
   ['changed-on-disk', changedOnDisk],
+  ['duplicate-ids', duplicateIds],
 ];
 const TIMEOUT_MS = 180_000;
 

@@ -288,6 +288,10 @@ pub struct OperationView {
     pub human_duration_s: Option<f64>,
     /// As written: `robot-preferred`, `human-preferred` or a weight 0..10.
     pub capability: Option<String>,
+    /// The lines of the `<operation>` element, first and last (1-based): two operations
+    /// that share an id (E101) are told apart by them, and so are their diagnostics.
+    pub line: usize,
+    pub end_line: usize,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]

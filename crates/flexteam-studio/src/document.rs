@@ -144,6 +144,8 @@ pub fn objects(task: &Task) -> Vec<ObjectView> {
 }
 
 fn model_view(task: &Task, src: &str, goal: Vec<GoalStackView>) -> ModelView {
+    let lines = flexteam_model::span::LineIndex::new(src);
+    let line_of = |offset: usize| lines.line_col(src, offset).0;
     ModelView {
         name: task.name.clone(),
         description: task.description.clone(),
@@ -171,6 +173,8 @@ fn model_view(task: &Task, src: &str, goal: Vec<GoalStackView>) -> ModelView {
                     // Unreadable as written: show what was written, next to its diagnostic.
                     None => written_attr(src, &op.loc, "capability"),
                 },
+                line: line_of(op.loc.full.start),
+                end_line: line_of(op.loc.full.end.saturating_sub(1).max(op.loc.full.start)),
             })
             .collect(),
         edges: task

@@ -3,6 +3,7 @@
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
 import { diagnosticsOf, diagnosticsOfField, problemPlace, reachWarnings, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
+import { parseOpNodeId } from './nodes';
 import { deletionLeaves, operationsNaming } from '../model/uses';
 import { useStudio, type Selection } from '../studio';
 import { CommitInput, ProblemButton, Problems, useIdOptions } from '../ui/fields';
@@ -102,8 +103,11 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
   const s = useStudio();
   const template = templatesOf(s.workspace?.templates).find((t) => t.name === op.template);
   const value = (name: string) => op.params.find(([n]) => n === name)?.[1] ?? '';
-  const field = (f: string) => diagnosticsOfField(s.diagnostics, 'operation', op.id, f);
-  const own = diagnosticsOf(s.diagnostics, 'operation', op.id);
+  // Problems of a later operation with the same id (E101) are that one's, not this form's.
+  const copies = model.operations.filter((o) => o.id === op.id).slice(1);
+  const mine = (d: DiagnosticView) => !copies.some((o) => d.line >= o.line && d.line <= o.end_line);
+  const field = (f: string) => diagnosticsOfField(s.diagnostics, 'operation', op.id, f).filter(mine);
+  const own = diagnosticsOf(s.diagnostics, 'operation', op.id).filter(mine);
   const general = [...own.filter((d) => !targetOf(d)?.field), ...reachWarnings(s.diagnostics, op)];
   const conditions = s.doc?.conditions[op.id];
   const faults = s.faultsByOp.get(op.id) ?? [];
@@ -430,6 +434,34 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
   );
 }
 
+/**
+ * The second or later operation of an id another took first (E101). Edits reach the first
+ * one only, so this one is shown, with its own problems, and the way out: rename the first,
+ * and this one keeps the id and whatever names it.
+ */
+function CopyForm({ op, copy }: { op: OperationView; copy: number }) {
+  const s = useStudio();
+  const problems = (s.doc?.diagnostics ?? []).filter((d) => d.line >= op.line && d.line <= op.end_line);
+  return (
+    <div className="form" data-testid="op-copy-form" data-op={op.id}>
+      <h3>
+        Operation {op.id} <span className="muted">(copy {copy}, line {op.line})</span>
+      </h3>
+      <p>
+        An operation before this one in the file has the id <code>{op.id}</code> too. The studio edits the first one: rename it
+        to tell the two apart, and this one keeps the id, its edges and everything that names it.
+      </p>
+      <p className="muted">
+        {op.template}: {op.params.map(([n, v]) => `${n} ${v || '?'}`).join(', ')}
+      </p>
+      <button data-testid="select-first-copy" onClick={() => s.select({ kind: 'operation', id: op.id, field: 'id' })}>
+        Rename the first {op.id}
+      </button>
+      <Problems list={problems} />
+    </div>
+  );
+}
+
 function TaskForm({ model }: { model: ModelView }) {
   const s = useStudio();
   return (
@@ -498,8 +530,14 @@ export function Inspector() {
   let body = null;
   if (model && sel) {
     if (sel.kind === 'operation') {
-      const op = model.operations.find((o) => o.id === sel.id);
-      if (op) body = <OperationForm op={op} model={model} />;
+      const { id, copy } = parseOpNodeId(sel.id);
+      if (copy !== null) {
+        const op = model.operations.filter((o) => o.id === id)[copy - 1];
+        if (op) body = <CopyForm op={op} copy={copy} />;
+      } else {
+        const op = model.operations.find((o) => o.id === sel.id);
+        if (op) body = <OperationForm op={op} model={model} />;
+      }
     } else if (sel.kind === 'edge') body = <EdgeForm id={sel.id} />;
     else if (sel.kind === 'object') body = <ObjectForm id={sel.id} model={model} />;
     else if (sel.kind === 'object_type') body = <ObjectTypeForm id={sel.id} model={model} />;

@@ -42,6 +42,11 @@ function OpNodeView({ data, selected }: NodeProps<OpNodeT>) {
       <Handle type="target" position={Position.Left} className="handle" data-testid="handle-in" />
       <div className="op-head">
         <span className="op-id">{data.id}</span>
+        {data.copy !== null && (
+          <span className="op-copy" data-testid="op-copy" title="An operation before it in the file has the same id (E101)">
+            copy {data.copy}
+          </span>
+        )}
         <span className="op-template">{data.template}</span>
         {data.problems.length > 0 && (
           <span className={`badge ${data.severity}`} title={data.problems.join('\n')} data-testid="op-problems">

@@ -4,7 +4,7 @@ import type { DiagnosticView, ModelView } from '../api/types';
 import { indexDiagnostics } from '../model/diagnostics';
 import { palletizing } from '../test/fixtures';
 import { GOAL_ID, START_ID } from './layout';
-import { IMPLICIT_EDGES_UP_TO, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode, type OpNode } from './nodes';
+import { IMPLICIT_EDGES_UP_TO, opNodeId, parseOpNodeId, reconcileEdges, reconcileNodes, type DataCache, type GraphEdge, type GraphNode, type OpNode } from './nodes';
 
 const none = indexDiagnostics([]);
 const at = { x: 0, y: 0 };
@@ -141,3 +141,37 @@ describe('a cycle', () => {
     expect([onCycle('bottle-1', 'lid-1'), onCycle('lid-1', 'bottle-1'), onCycle('bottle-2', 'lid-2')]).toEqual([true, true, false]);
   });
 });
+
+describe('operations that share an id (E101)', () => {
+  /** palletizing with lid-1 written twice, the second at another place, on lines 10 and 20. */
+  function twice(): ModelView {
+    const m: ModelView = JSON.parse(JSON.stringify(palletizing));
+    const first = m.operations.find((o) => o.id === 'lid-1')!;
+    Object.assign(first, { line: 10, end_line: 10 });
+    m.operations.push({ ...first, params: [['object', 'lid-2'], ['from', 'lid-in-2'], ['to', 'pos-9']], line: 20, end_line: 21 });
+    return m;
+  }
+  const diag = (line: number, code: string, field: string | null): DiagnosticView => ({
+    severity: 'error', code, message: code, help: null, line, column: 1, path: '',
+    target: { kind: 'operation', id: 'lid-1', field }, related: [],
+  });
+
+  it('draws each one, the later ones under their own node ids', () => {
+    const nodes = build(twice(), [], new Map());
+    const lids = nodes.filter((n) => n.type === 'op' && n.data.id === 'lid-1') as OpNode[];
+    expect(lids.map((n) => n.id)).toEqual(['lid-1', opNodeId('lid-1', 1)]);
+    expect(lids.map((n) => n.data.copy)).toEqual([null, 2]);
+    expect(lids[1].data.params.map((p) => p.value)).toEqual(['lid-in-2', 'pos-9']);
+    expect(parseOpNodeId(lids[1].id)).toEqual({ id: 'lid-1', copy: 2 });
+    expect(parseOpNodeId('lid-1')).toEqual({ id: 'lid-1', copy: null });
+  });
+
+  it("puts each problem on the operation whose lines it stands on, the rest on the first", () => {
+    const diags = indexDiagnostics([diag(20, 'E101', 'id'), diag(21, 'E105', 'to'), diag(40, 'E203', null)]);
+    const nodes = build(twice(), [], new Map(), diags);
+    const [first, second] = nodes.filter((n) => n.type === 'op' && n.data.id === 'lid-1') as OpNode[];
+    expect(second.data.problems).toEqual(['E101 E101', 'E105 E105']);
+    expect(first.data.problems).toEqual(['E203 E203']);
+  });
+});
+

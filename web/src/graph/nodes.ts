@@ -29,6 +29,8 @@ export interface OpParam {
 
 export interface OpData extends Record<string, unknown> {
   id: string;
+  /** For the second and later operations of one id (E101): which one, counting from 1. */
+  copy: number | null;
   template: string;
   /** The object the operation handles, drawn as a block in its type's colour. */
   object: { id: string; type: string | null; color: string | null } | null;
@@ -74,6 +76,7 @@ export function opData(
   conditions: OpConditions | undefined,
   diagnostics: readonly DiagnosticView[],
   faults: readonly Fault[] | undefined,
+  copy: number | null = null,
 ): OpData {
   const objectId = op.params.find(([n]) => n === 'object')?.[1] ?? null;
   const type = objectId ? (l.objectType.get(objectId) ?? null) : null;
@@ -83,6 +86,7 @@ export function opData(
   if (op.capability !== null) hints.push(op.capability);
   return {
     id: op.id,
+    copy,
     template: op.template,
     object: objectId ? { id: objectId, type, color: type ? (l.typeColor.get(type) ?? null) : null } : null,
     params: op.params
@@ -96,16 +100,46 @@ export function opData(
   };
 }
 
-/** Node data by operation id with a content signature, kept between edits. */
+/** Node data by node id with a content signature, kept between edits. */
 export type DataCache = Map<string, { sig: string; data: OpData }>;
 
-/** The data object of an operation: the cached one when its content is the same. */
-export function cachedData(cache: DataCache, data: OpData): OpData {
+/** The data object of a node: the cached one when its content is the same. */
+export function cachedData(cache: DataCache, key: string, data: OpData): OpData {
   const sig = JSON.stringify(data);
-  const hit = cache.get(data.id);
+  const hit = cache.get(key);
   if (hit && hit.sig === sig) return hit.data;
-  cache.set(data.id, { sig, data });
+  cache.set(key, { sig, data });
   return data;
+}
+
+/**
+ * The node id of the `k`-th operation (from 0) with the id `id`. Every operation is drawn,
+ * also one whose id another took first (E101): drawn once, the second one could not be
+ * seen, and its problems showed on the first. A NUL cannot be in an XML id, so these node
+ * ids are never an operation's.
+ */
+export function opNodeId(id: string, k: number): string {
+  return k === 0 ? id : `${id}\u0000${k + 1}`;
+}
+
+/** The operation id and copy (from 2) of a node id made by opNodeId; copy null for the first. */
+export function parseOpNodeId(nodeId: string): { id: string; copy: number | null } {
+  const at = nodeId.indexOf('\u0000');
+  if (at < 0) return { id: nodeId, copy: null };
+  return { id: nodeId.slice(0, at), copy: Number(nodeId.slice(at + 1)) };
+}
+
+/**
+ * The diagnostics of one of several operations that share an id, told apart by the lines
+ * they stand on; one within no operation's lines (an edge naming the id) goes to the first,
+ * which is the one edits and edges reach.
+ */
+function ofCopy(all: readonly DiagnosticView[], copies: readonly OperationView[], k: number): DiagnosticView[] {
+  const within = (d: DiagnosticView, o: OperationView) => d.line >= o.line && d.line <= o.end_line;
+  return all.filter((d) => {
+    const owner = copies.findIndex((o) => within(d, o));
+    return owner === k || (owner < 0 && k === 0);
+  });
 }
 
 /**
@@ -128,21 +162,30 @@ export function reconcileNodes(
   const place = (id: string): XY => positions.get(id) ?? before.get(id)?.position ?? fallback;
   const ops: GraphNode[] = [];
   const seen = new Set<string>();
+  const copiesOf = new Map<string, OperationView[]>();
   for (const op of model.operations) {
-    // A duplicate id (E101) would make two nodes with one key; the first one is drawn.
-    if (seen.has(op.id)) continue;
-    seen.add(op.id);
-    let own = [...diagnosticsOf(index, 'operation', op.id), ...reachWarnings(index, op)];
-    if (cyc.problem && cyc.on.has(op.id) && !own.some((d) => d.code === CYCLE)) {
+    const list = copiesOf.get(op.id);
+    if (list) list.push(op);
+    else copiesOf.set(op.id, [op]);
+  }
+  for (const op of model.operations) {
+    const copies = copiesOf.get(op.id) ?? [op];
+    const k = copies.indexOf(op);
+    const nodeId = opNodeId(op.id, k);
+    seen.add(nodeId);
+    const mine = diagnosticsOf(index, 'operation', op.id);
+    let own = [...(copies.length > 1 ? ofCopy(mine, copies, k) : mine), ...reachWarnings(index, op)];
+    if (k === 0 && cyc.problem && cyc.on.has(op.id) && !own.some((d) => d.code === CYCLE)) {
       own = [...own, { ...cyc.problem, message: `on a cycle of the precedence graph: ${cyc.problem.message}` }];
     }
-    const data = cachedData(cache, opData(op, l, conditions[op.id], own, faultsByOp.get(op.id)));
-    const p = place(op.id);
-    const old = before.get(op.id) as OpNode | undefined;
+    const faults = k === 0 ? faultsByOp.get(op.id) : undefined;
+    const data = cachedData(cache, nodeId, opData(op, l, conditions[op.id], own, faults, k === 0 ? null : k + 1));
+    const p = place(nodeId);
+    const old = before.get(nodeId) as OpNode | undefined;
     if (old && old.data === data && old.position.x === p.x && old.position.y === p.y) {
       ops.push(old);
     } else {
-      ops.push({ ...(old ?? {}), id: op.id, type: 'op', position: p, data } as OpNode);
+      ops.push({ ...(old ?? {}), id: nodeId, type: 'op', position: p, data } as OpNode);
     }
   }
   for (const id of cache.keys()) if (!seen.has(id)) cache.delete(id);

@@ -6,8 +6,10 @@ import type { CellView, ModelView, OperationView, TraceEvent } from '../api/type
 const bottles = [1, 2, 3, 4];
 
 /** A pick-and-place named after the object it moves, as in the example. */
-function move(object: string, from: string, to: string): OperationView {
+function move(object: string, from: string, to: string, line = 0): OperationView {
   return {
+    line,
+    end_line: line,
     id: object,
     template: 'pick-and-place',
     params: [

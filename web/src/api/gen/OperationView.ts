@@ -8,4 +8,9 @@ params: Array<[string, string]>, robot_duration_s: number | null, human_duration
 /**
  * As written: `robot-preferred`, `human-preferred` or a weight 0..10.
  */
-capability: string | null, };
+capability: string | null, 
+/**
+ * The lines of the `<operation>` element, first and last (1-based): two operations
+ * that share an id (E101) are told apart by them, and so are their diagnostics.
+ */
+line: number, end_line: number, };
