@@ -216,8 +216,15 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
       if (at && !positions.has(to)) positions.set(to, at);
     }
     drawnIds.current = ids;
+    // Of several boxes added at once (a goal state's operations), one joined to a box placed
+    // just before it goes on its right, as a chain reads; one that is not goes under it:
+    // side by side, two independent moves' dashed start and goal lines read as an arrow.
+    const fresh = new Set<string>();
     for (const op of model.operations) {
-      if (!positions.has(op.id)) positions.set(op.id, placeNear(center(), boxes(), shownArea()));
+      if (positions.has(op.id)) continue;
+      const joined = model.edges.some((e) => (fresh.has(e.from) && e.to === op.id) || (fresh.has(e.to) && e.from === op.id));
+      positions.set(op.id, placeNear(center(), boxes(), shownArea(), fresh.size > 0 && !joined));
+      fresh.add(op.id);
     }
     const conditions = showConditions ? s.doc.conditions : {};
     setNodes(reconcileNodes(nodes, model, s.diagnostics, conditions, s.faultsByOp, positions, cache.current, center()));

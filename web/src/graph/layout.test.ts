@@ -62,6 +62,12 @@ describe('layout', () => {
     expect(PLACE_GAP_X).toBeGreaterThanOrEqual(40);
   });
 
+  it('puts a box not joined to the one placed before it under that one, when asked', () => {
+    const first = placeNear({ x: 500, y: 300 }, []);
+    expect(placeNear({ x: 500, y: 300 }, [first], undefined, true)).toEqual({ x: first.x, y: first.y + OP_HEIGHT + PLACE_GAP_Y });
+    expect(placeNear({ x: 500, y: 300 }, [first])).toEqual({ x: first.x + OP_WIDTH + PLACE_GAP_X, y: first.y });
+  });
+
   it('keeps a new box in view while there is room there', () => {
     // A view one box wide and three high, centred on the first box.
     const view = { x: 500 - 370, y: 300 - 280, width: 740, height: 560 };

@@ -119,9 +119,12 @@ export function inArea(p: XY, area: Area, w = OP_WIDTH, h = OP_HEIGHT): boolean 
  * A free spot for a new node near `center`: the nearest cell of a grid the node's size
  * that no existing node overlaps, searched ring by ring; with `view`, the nearest that is
  * wholly in view when there is one (else the view moved to each new box in turn, and boxes
- * added one after another marched off to the right).
+ * added one after another marched off to the right). `down` prefers the cell below to the
+ * one on the right.
  */
-export function placeNear(center: XY, occupied: Iterable<XY>, view?: Area, w = OP_WIDTH, h = OP_HEIGHT): XY {
+export function placeNear(center: XY, occupied: Iterable<XY>, view?: Area, down = false): XY {
+  const w = OP_WIDTH;
+  const h = OP_HEIGHT;
   const taken = [...occupied];
   // Room between boxes for their connection dots and an edge's arrow: 20 units left the
   // dots of neighbours touching, as if they were already joined.
@@ -146,8 +149,12 @@ export function placeNear(center: XY, occupied: Iterable<XY>, view?: Area, w = O
     // The nearest cells of the grid first; between equals right, below, left, above (then
     // below before above, right before left): boxes added one after another fill the
     // view from the first one rightwards and down, as text is read.
-    const rank = ({ dx, dy }: { dx: number; dy: number }) =>
-      dy === 0 ? (dx > 0 ? 0 : 2) : dx === 0 ? (dy > 0 ? 1 : 3) : (dy > 0 ? 4 : 6) + (dx > 0 ? 0 : 1);
+    // `down`: below before right, for a box not joined to the one placed just before.
+    const rank = ({ dx, dy }: { dx: number; dy: number }) => {
+      if (dy === 0) return (dx > 0 ? 0 : 2) + (down ? 1 : 0);
+      if (dx === 0) return (dy > 0 ? 1 : 3) - (down ? 1 : 0);
+      return (dy > 0 ? 4 : 6) + (dx > 0 ? 0 : 1);
+    };
     onRing.sort((a, b) => Math.hypot(a.dx, a.dy) - Math.hypot(b.dx, b.dy) || rank(a) - rank(b));
     for (const { dx, dy } of onRing) {
       const p = { x: origin.x + dx * stepX, y: origin.y + dy * stepY };
