@@ -308,6 +308,8 @@ export function StudioProvider({ children }: { children: ReactNode }) {
       if (!p || saving.current || document.visibilityState !== 'visible') return;
       let onDisk: Document;
       try {
+        // The version alone first: the whole document is checked again, slow on a large model.
+        if ((await api.version(p)).version === diskVersion.current) return;
         onDisk = await api.open(p);
       } catch {
         return; // Gone or unreadable: saving says so, and writes it again.

@@ -103,6 +103,15 @@ pub enum Starter {
     Palletizing,
 }
 
+/// `GET /api/versions/{path}`: the version of a file's text, without checking it (which a
+/// large model makes slow): what the editor asks when it is looked at again.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
+#[ts(export_to = "FileVersion.ts")]
+pub struct FileVersion {
+    pub path: String,
+    pub version: String,
+}
+
 /// `PUT /api/files/{path}`: save a text.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS, ToSchema)]
 #[ts(export_to = "SaveRequest.ts")]

@@ -13,6 +13,7 @@ use utoipa::OpenApi;
     paths(
         routes::workspace,
         routes::read_file,
+        routes::file_version,
         routes::create_file,
         routes::save_file,
         routes::analyze,

@@ -2,7 +2,7 @@
 
 use crate::api::{
     AnalyzeRequest, DeriveRequest, DeriveResponse, Document, DropView, DropsRequest, DropsResponse,
-    EditRequest, EditView, ErrorBody, GoalStackView, LiveCommand, LiveControlRequest,
+    EditRequest, EditView, ErrorBody, FileVersion, GoalStackView, LiveCommand, LiveControlRequest,
     LiveControlSent, LiveRequest, LiveRunInfo, LiveStarted, NewFile, ParamInfo, ParamKind,
     RunDetail, RunInfo, SaveRequest, Saved, SimRequest, SimResult, Starter, TemplateInfo,
     Workspace,
@@ -23,6 +23,7 @@ pub fn router() -> Router<AppState> {
         .route("/api/workspace", get(workspace))
         .route("/api/files", post(create_file))
         .route("/api/files/{*path}", get(read_file).put(save_file))
+        .route("/api/versions/{*path}", get(file_version))
         .route("/api/analyze", post(analyze))
         .route("/api/edit", post(edit))
         .route("/api/derive", post(derive))
@@ -135,6 +136,27 @@ pub async fn read_file(
         Ok(Json(Document {
             version: Some(version),
             ..describe(&file, text, &registry)
+        }))
+    })
+    .await
+}
+
+#[utoipa::path(get, path = "/api/versions/{path}", tag = "files",
+    params(("path" = String, Path, description = "Relative to the workspace, `/`-separated")),
+    responses((status = 200, body = FileVersion), (status = 403, body = ErrorBody),
+        (status = 404, body = ErrorBody), (status = 413, body = ErrorBody)))]
+pub async fn file_version(
+    State(state): State<AppState>,
+    path: Result<Path<String>, PathRejection>,
+) -> Result<Json<FileVersion>, ApiError> {
+    let Path(path) = path?;
+    let ws = state.files()?.clone();
+    blocking(move || {
+        let file = ws.resolve(&path)?;
+        let text = ws.read(&file)?;
+        Ok(Json(FileVersion {
+            version: crate::workspace::version(&text),
+            path: file.rel,
         }))
     })
     .await

@@ -565,8 +565,25 @@ async fn a_save_from_a_version_no_longer_on_disk_is_refused_and_the_file_kept() 
     assert_eq!(read(), theirs, "the other program's edit is kept");
     assert!(!f.root().join("palletizing.xml.bak").exists());
 
+    // What the editor asks when it is looked at again: the version alone, unchecked.
+    let (status, now) = f.get("/api/versions/palletizing.xml").await;
+    assert_eq!(status, StatusCode::OK, "{now}");
+    assert_eq!(now["path"], "palletizing.xml");
+    assert_ne!(now["version"].as_str(), Some(base.as_str()));
+    assert_error(
+        &f.get("/api/versions/missing.xml").await,
+        StatusCode::NOT_FOUND,
+        "not_found",
+    );
+    assert_error(
+        &f.get("/api/versions/../outside.xml").await,
+        StatusCode::FORBIDDEN,
+        "outside_workspace",
+    );
+
     // Opened again, the same edit saves; the answer's version is the next base.
     let (_, reopened) = f.get("/api/files/palletizing.xml").await;
+    assert_eq!(reopened["version"], now["version"]);
     let (status, saved) = f
         .put(
             "/api/files/palletizing.xml",

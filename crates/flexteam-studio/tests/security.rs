@@ -17,6 +17,7 @@ async fn with_a_token_every_request_needs_it() {
     for uri in [
         "/api/workspace",
         "/api/files/palletizing.xml",
+        "/api/versions/palletizing.xml",
         "/api/openapi.json",
         "/",
         "/assets/x.js",

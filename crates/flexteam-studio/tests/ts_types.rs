@@ -12,6 +12,7 @@ fn export_all(dir: &Path) -> Result<(), ts_rs::ExportError> {
     api::NewFile::export_all(&cfg)?;
     api::SaveRequest::export_all(&cfg)?;
     api::Saved::export_all(&cfg)?;
+    api::FileVersion::export_all(&cfg)?;
     api::Document::export_all(&cfg)?;
     api::AnalyzeRequest::export_all(&cfg)?;
     api::EditRequest::export_all(&cfg)?;

@@ -1,6 +1,7 @@
 //! The typed client of the studio's JSON API and its live WebSocket.
 import type {
   Document,
+  FileVersion,
   DropsResponse,
   Edit,
   GoalStack,
@@ -109,6 +110,10 @@ export class Client {
   }
   open(path: string): Promise<Document> {
     return this.request('GET', `/api/files/${encodePath(path)}`);
+  }
+  /** The version of a file's text, without the check that a large model makes slow. */
+  version(path: string): Promise<FileVersion> {
+    return this.request('GET', `/api/versions/${encodePath(path)}`);
   }
   create(path: string, from: 'empty' | 'palletizing' | null): Promise<Document> {
     return this.request('POST', '/api/files', { path, from });

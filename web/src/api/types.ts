@@ -16,6 +16,7 @@ export type {
   Fault,
   FaultKind,
   FileEntry,
+  FileVersion,
   FileKind,
   GanttBar,
   GoalStack,

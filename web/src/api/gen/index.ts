@@ -21,6 +21,7 @@ export type { Fault } from "./Fault";
 export type { FaultKind } from "./FaultKind";
 export type { FileEntry } from "./FileEntry";
 export type { FileKind } from "./FileKind";
+export type { FileVersion } from "./FileVersion";
 export type { GanttBar } from "./GanttBar";
 export type { GoalStack } from "./GoalStack";
 export type { How } from "./How";
