@@ -102,10 +102,12 @@ pub struct Break {
 
 /// The top-level keys of a cell file (`flexteam run --cell`, docs/run.md) that a scenario
 /// never has. Both are TOML and sit side by side in a project, so they are easily mixed up.
-const CELL_FILE_KEYS: [&str; 7] = [
+const CELL_FILE_KEYS: [&str; 8] = [
     "name",
     "robots",
     "strategy",
+    // A robot's key in a scenario (`[[robot]] verify_max_age_s`), a cell's at the top.
+    "verify_max_age_s",
     "network",
     "virtual",
     "journal",
