@@ -60,7 +60,11 @@ export function startStudio(workspace, extra = []) {
         proc.kill('SIGTERM');
         setTimeout(() => proc.kill('SIGKILL'), 3000).unref();
       });
-    process.once('exit', () => proc.kill('SIGKILL'));
+    // One listener per studio still running, removed once it exits: one per studio ever
+    // started passed Node's limit of ten (a warning) as the tests grew.
+    const killAtExit = () => proc.kill('SIGKILL');
+    process.once('exit', killAtExit);
+    proc.once('exit', () => process.off('exit', killAtExit));
     proc.stdout.setEncoding('utf8');
     proc.stderr.setEncoding('utf8');
     proc.stdout.on('data', (chunk) => {
