@@ -140,6 +140,14 @@ pub(crate) fn strategy(name: &str) -> Result<Strategy> {
 
 /// The people of a virtual cell: its scenario file, else `humans` people; its robots are the cell's.
 pub(crate) fn scenario(cell: &CellFile) -> Result<Scenario> {
+    Ok(scenario_and_its_robots(cell)?.0)
+}
+
+/// [`scenario`], and the robots the scenario file itself has (none without a file), which
+/// the cell's replace: what the file says of them is what a run does not use.
+pub(crate) fn scenario_and_its_robots(
+    cell: &CellFile,
+) -> Result<(Scenario, Vec<flexteam_sim::RobotConfig>)> {
     let v = cell.virtual_cell.as_ref().context(
         "the cell file has no [virtual] section: this cell is real, there is nothing to simulate",
     )?;
@@ -152,7 +160,8 @@ pub(crate) fn scenario(cell: &CellFile) -> Result<Scenario> {
         None => Scenario::team(v.humans as usize, 0),
     };
     // The cell's robots, whatever the scenario names: the coordinators use the cell's names.
-    let template = s.robots.first().cloned();
+    let own = std::mem::take(&mut s.robots);
+    let template = own.first().cloned();
     s.robots = cell
         .robots
         .iter()
@@ -167,7 +176,7 @@ pub(crate) fn scenario(cell: &CellFile) -> Result<Scenario> {
     // A real-time cell runs until stopped: the simulator's limits do not end it.
     s.stall_after_s = f64::MAX / 4.0;
     s.max_time_s = f64::MAX / 4.0;
-    Ok(s)
+    Ok((s, own))
 }
 
 pub fn run(args: AgentArgs) -> Result<u8> {

@@ -168,7 +168,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
     // records a run: a refusal in an agent left the run waiting for it.
     let spawns = cell.virtual_cell.as_ref().is_some_and(|v| v.spawn_agents);
     if spawns {
-        let scenario = crate::agent::scenario(&cell)?;
+        let (scenario, its_robots) = crate::agent::scenario_and_its_robots(&cell)?;
         task.cell
             .check_scenario(&scenario)
             .with_context(|| format!("the virtual cell of cell file {}", cell.source))?;
@@ -182,13 +182,15 @@ pub fn run(args: RunArgs) -> Result<u8> {
             .filter(|o| o.for_people_only())
             .map(|o| o.id.as_str())
             .collect();
-        if let Some(r) = scenario
-            .robots
+        // Only a robot the scenario file has: the cell's robots made up without one have the
+        // default, which the note called the scenario's (a cell with no scenario at all and
+        // verify_max_age_s = 3 was told its scenario gave 0).
+        if let Some(r) = its_robots
             .iter()
             .find(|r| r.verify_max_age_s != cell.verify_max_age_s)
         {
             stderr(&format!(
-                "flexteam run: note: the virtual cell's scenario gives robot `{}` verify_max_age_s = {}, which a run does not use: its coordinators use the cell file's verify_max_age_s ({})\n",
+                "flexteam run: note: the virtual cell's scenario gives its robot `{}` verify_max_age_s = {}, which a run does not use: its coordinators use the cell file's verify_max_age_s ({})\n",
                 r.id, r.verify_max_age_s, cell.verify_max_age_s
             ));
         }

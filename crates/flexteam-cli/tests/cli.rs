@@ -1012,3 +1012,96 @@ fn a_position_at_the_edge_of_the_numbers_is_checked_and_named() {
         "{err}"
     );
 }
+
+/// Regression: a cell with no scenario and `verify_max_age_s = 3` was told that its
+/// scenario gave robot `r1` verify_max_age_s = 0: the robots made up for a cell without a
+/// scenario file were taken for the scenario's. Only a scenario file's own robots count.
+#[test]
+fn the_verification_age_note_names_only_what_a_scenario_file_says() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("task.xml"), example("palletizing.xml")).expect("write");
+    // An existing trace file ends the run right after the note, before any network.
+    std::fs::write(p.join("keep.jsonl"), "mine").expect("write");
+    std::fs::write(
+        p.join("plain.toml"),
+        "verify_max_age_s = 3\n[virtual]\nhumans = 1\n",
+    )
+    .expect("write");
+    std::fs::write(
+        p.join("team.toml"),
+        "[[robot]]\nid = \"arm\"\nverify_max_age_s = 1\n[[human]]\nid = \"h1\"\n",
+    )
+    .expect("write");
+    std::fs::write(
+        p.join("scenario.toml"),
+        "verify_max_age_s = 3\n[virtual]\nscenario = \"team.toml\"\n",
+    )
+    .expect("write");
+    let run = |cell: &str| {
+        let (code, _, err) = run_in(
+            p,
+            &[
+                "run",
+                "task.xml",
+                "--cell",
+                cell,
+                "--journal",
+                "j.sqlite",
+                "--trace",
+                "keep.jsonl",
+            ],
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("keep.jsonl already exists"), "{err}");
+        err
+    };
+    let err = run("plain.toml");
+    assert!(!err.contains("note:"), "{err}");
+    let err = run("scenario.toml");
+    assert!(
+        err.contains("note: the virtual cell's scenario gives its robot `arm` verify_max_age_s = 1, which a run does not use: its coordinators use the cell file's verify_max_age_s (3)"),
+        "{err}"
+    );
+}
+
+/// Regression: `[network] listen = []` and `connect = []` were taken; the agents never met
+/// and the run waited for its hardware agent for ever, deaf to SIGTERM. A cell of 5000
+/// robots started 5000 hardware agents.
+#[test]
+fn a_cell_file_with_no_endpoints_or_too_many_robots_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("task.xml"), example("palletizing.xml")).expect("write");
+    let many: Vec<String> = (0..5000).map(|i| format!("\"r{i}\"")).collect();
+    for (text, says) in [
+        (
+            "[network]\nlisten = []\n[virtual]\n".to_string(),
+            "cell file c.toml: [network] listen = []: give at least one endpoint",
+        ),
+        (
+            "[network]\nconnect = []\n[virtual]\n".to_string(),
+            "cell file c.toml: [network] connect = []: give at least one endpoint",
+        ),
+        (
+            format!("robots = [{}]\n[virtual]\n", many.join(", ")),
+            "`robots` names 5000 robots: a cell may have at most 1000",
+        ),
+    ] {
+        std::fs::write(p.join("c.toml"), &text).expect("write");
+        let (code, _, err) = run_in(
+            p,
+            &[
+                "run",
+                "task.xml",
+                "--cell",
+                "c.toml",
+                "--journal",
+                "j.sqlite",
+            ],
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(says), "{err}");
+    }
+    assert!(!p.join("j.sqlite").exists(), "no run was journaled");
+}

@@ -134,6 +134,15 @@ impl CellFile {
         if robots.is_empty() {
             return Err(bad("`robots` is empty: name at least one robot".into()));
         }
+        // Each robot is a coordinator thread and, in a virtual cell, a process of its own:
+        // 5000 robots started 5000 hardware agents. The simulator's team limit is the bound.
+        let most = flexteam_sim::MAX_TEAM_ROBOTS;
+        if robots.len() > most {
+            return Err(bad(format!(
+                "`robots` names {} robots: a cell may have at most {most}",
+                robots.len()
+            )));
+        }
         for (i, r) in robots.iter().enumerate() {
             keys::check_name("robot", r).map_err(|e| bad(e.to_string()))?;
             if robots[..i].contains(r) {
@@ -164,6 +173,18 @@ impl CellFile {
                 .unwrap_or_else(|| vec!["tcp/127.0.0.1:0".to_string()]),
             zenoh_config: net.zenoh_config.map(rel),
         };
+        // An empty list is not "the default": with nowhere to listen or connect, the agents
+        // never met, and the run waited for its hardware agent for ever.
+        for (field, list, example) in [
+            ("listen", &network.listen, "where the hub listens"),
+            ("connect", &network.connect, "where every agent connects"),
+        ] {
+            if list.is_empty() {
+                return Err(bad(format!(
+                    "[network] {field} = []: give at least one endpoint ({example}), such as \"tcp/127.0.0.1:7447\", or leave `{field}` out for that default"
+                )));
+            }
+        }
         for e in network
             .listen
             .iter()
@@ -285,6 +306,26 @@ mod tests {
         assert_eq!(age("verify_max_age_s = 0.5"), 0.5);
     }
 
+    /// Regression: a cell of 5000 robots was taken, and its run started 5000 hardware agents.
+    #[test]
+    fn a_cell_of_more_robots_than_a_team_may_have_is_refused() {
+        let list = |n: usize| {
+            let names: Vec<String> = (0..n).map(|i| format!("\"r{i}\"")).collect();
+            format!("robots = [{}]", names.join(", "))
+        };
+        let most = flexteam_sim::MAX_TEAM_ROBOTS;
+        assert!(CellFile::parse(&list(most), "c.toml", Path::new(".")).is_ok());
+        let err = CellFile::parse(&list(5000), "c.toml", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(&format!(
+                "`robots` names 5000 robots: a cell may have at most {most}"
+            )),
+            "{err}"
+        );
+    }
+
     #[test]
     fn bad_cell_files_say_what_to_fix() {
         for (text, says) in [
@@ -293,6 +334,15 @@ mod tests {
             ("robots = [\"r/1\"]", "key expression"),
             ("name = \"a b\"", "key expression"),
             ("[network]\nlisten = [\"127.0.0.1:7447\"]", "tcp/HOST:PORT"),
+            // Regression: empty lists were taken, and the agents never met.
+            (
+                "[network]\nlisten = []",
+                "[network] listen = []: give at least one endpoint",
+            ),
+            (
+                "[network]\nconnect = []",
+                "[network] connect = []: give at least one endpoint",
+            ),
             ("[virtual]\nspeed = 0", "from 0.01"),
             ("[virtual]\nspeed = 1e-300", "from 0.01"),
             ("[virtual]\nhumans = 4000000000", "at most 10000"),
