@@ -328,18 +328,127 @@ pub fn run(args: RunArgs) -> Result<u8> {
     };
 
     monitor.open(run_id.0.max(0) as u64, &task, &args.task, &cell.robots);
+    let mut children = Vec::new();
+    // Everything from here on runs with the run journaled and agents started: a run that
+    // failed here used to exit with its agents left running and the run `running`.
+    let driven = drive(Drive {
+        args: &args,
+        cell: &cell,
+        hub: &hub,
+        hub_rx: &hub_rx,
+        keys: &keys,
+        robots: &robots,
+        task: &task,
+        strategy,
+        since,
+        run_id,
+        feed,
+        interrupted: &interrupted,
+        journal: &mut journal,
+        monitor: &monitor,
+        children: &mut children,
+    });
+    let (status, failed, agent_failed) = match driven {
+        Ok(ended) => ended,
+        Err(e) => {
+            // Regression test `a_reload_that_drops_the_operation_in_progress_is_refused`:
+            // a journal error ended `flexteam run` and left its agents as orphans.
+            stderr(&format!(
+                "flexteam run: stopping the cell and recording run {run_id} as failed, after: {e:#}\n"
+            ));
+            publish_stop(&hub, &keys);
+            match journal.finish(run_id, RunStatus::Failed, unix_ms()) {
+                Ok(()) | Err(flexteam_journal::JournalError::RunEnded { .. }) => {}
+                Err(j) => stderr(&format!(
+                    "flexteam run: run {run_id} could not be recorded as failed: {j}\n"
+                )),
+            }
+            wait_for_children(&mut children);
+            hub.close();
+            return Err(e);
+        }
+    };
+    hub.close();
+    if let Some(e) = failed {
+        return Err(e.into());
+    }
+    if let Some(why) = agent_failed {
+        bail!("run {run_id} failed: {why}");
+    }
+    stderr(&format!(
+        "flexteam run: run {run_id} {}\n",
+        match status {
+            RunStatus::Completed => "completed",
+            RunStatus::Stopped => "stopped",
+            _ => "failed",
+        }
+    ));
+    Ok(0)
+}
+
+/// How long after a stop `flexteam run` waits for its coordinators to end before it gives
+/// up on them: the robots' motions in progress, and then some.
+const COORDINATORS_PATIENCE: Duration =
+    Duration::from_secs(coordinator::STOP_MOTION_PATIENCE.as_secs() + 15);
+
+/// What [`drive`] works with: the run as journaled and the cell's hub.
+struct Drive<'a> {
+    args: &'a RunArgs,
+    cell: &'a flexteam_zenoh::CellFile,
+    hub: &'a Bus,
+    hub_rx: &'a mpsc::Receiver<Inbound>,
+    keys: &'a Keys,
+    robots: &'a [String],
+    task: &'a Arc<flexteam_zenoh::LoadedTask>,
+    strategy: flexteam_sim::Strategy,
+    since: f64,
+    run_id: RunId,
+    feed: TraceFeed,
+    interrupted: &'a AtomicBool,
+    journal: &'a mut Journal,
+    monitor: &'a crate::run_monitor::Monitor,
+    children: &'a mut Vec<(String, Child)>,
+}
+
+/// Starts the agents and coordinators of a journaled run, records it until its
+/// coordinators end, stops the cell and records the ending. An error returned here has
+/// not stopped the cell nor ended the run: the caller does both.
+fn drive(
+    d: Drive<'_>,
+) -> Result<(
+    RunStatus,
+    Option<flexteam_zenoh::ZenohError>,
+    Option<String>,
+)> {
+    let Drive {
+        args,
+        cell,
+        hub,
+        hub_rx,
+        keys,
+        robots,
+        task,
+        strategy,
+        since,
+        run_id,
+        feed,
+        interrupted,
+        journal,
+        monitor,
+        children,
+    } = d;
     let mut trace = JournalTrace {
         feed,
         run: run_id,
-        hub: &hub,
-        keys: &keys,
+        hub,
+        keys,
     };
-    let mut children = spawn_agents(&args, &cell, &hub, &keys, &robots)?;
+    spawn_agents(args, cell, hub, keys, robots, children)?;
     let mut stopping = false;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
     let mut threads = Vec::new();
-    for robot in &robots {
+    for robot in robots {
         let spec = CoordinatorSpec {
             session: session_id(robot),
             robot: robot.clone(),
@@ -367,7 +476,14 @@ pub fn run(args: RunArgs) -> Result<u8> {
             &String::from_utf8_lossy(&e.encode()),
         )?;
         if let Some((op, state, by)) = op_state(e) {
-            journal.set_op(run_id, op, state, by, e.t)?;
+            match journal.set_op(run_id, op, state, by, e.t) {
+                // An operation the run's model no longer has: a robot that took a reload
+                // after finishing what it was doing (a reload is taken between commands),
+                // or a coordinator elsewhere on another model. Its event is journaled; the
+                // model's operations are what the journal keeps states of.
+                Ok(()) | Err(flexteam_journal::JournalError::UnknownOp { .. }) => {}
+                Err(e) => return Err(e.into()),
+            }
         }
         print_event(e, args.json);
         monitor.event(e);
@@ -375,27 +491,39 @@ pub fn run(args: RunArgs) -> Result<u8> {
     };
     let mut local_done = false;
     let mut agent_failed: Option<String> = None;
+    // When the cell was told to stop, by whoever: its coordinators then end soon.
+    let mut stop_asked: Option<Instant> = None;
     while !local_done {
         match ev_rx.recv_timeout(Duration::from_millis(20)) {
-            Ok(e) => record(&mut journal, &e)?,
+            Ok(e) => record(journal, &e)?,
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => local_done = true,
         }
         // An agent this run started that ends by itself with an error (its message is on
         // the terminal above) can never answer: the run stops instead of waiting for it.
         if agent_failed.is_none()
-            && let Some(why) = failed_child(&mut children)
+            && let Some(why) = failed_child(children)
         {
             stderr(&format!("flexteam run: {why}; stopping the run\n"));
-            publish_stop(&hub, &keys);
+            publish_stop(hub, keys);
             agent_failed = Some(why);
+            stop_asked.get_or_insert_with(Instant::now);
         }
         if !stopping && interrupted.load(Ordering::SeqCst) {
             stopping = true;
             stderr(
-                "flexteam run: Ctrl-C (or SIGTERM): stopping the run (Ctrl-C again quits at once)\n",
+                "flexteam run: Ctrl-C (or SIGTERM): stopping the run; a robot in the middle of an operation finishes it first (Ctrl-C again quits at once)\n",
             );
-            publish_stop(&hub, &keys);
+            publish_stop(hub, keys);
+            stop_asked.get_or_insert_with(Instant::now);
+        }
+        // A coordinator that does not end after a stop (one that cannot hear the cell)
+        // must not keep the run, and the agents it started, going for ever.
+        if !local_done && stop_asked.is_some_and(|t| t.elapsed() > COORDINATORS_PATIENCE) {
+            bail!(
+                "the run's coordinators did not end within {} s of the stop",
+                COORDINATORS_PATIENCE.as_secs()
+            );
         }
         // The monitor's buttons, published as `flexteam control` publishes them.
         while let Some(command) = monitor.command() {
@@ -417,22 +545,27 @@ pub fn run(args: RunArgs) -> Result<u8> {
             {
                 match tag {
                     "trace" => {
-                        trace.take(&mut journal, &payload, attachment.as_deref())?;
+                        trace.take(journal, &payload, attachment.as_deref())?;
                     }
                     "control" => {
-                        // A new model mid-run: the journal keeps what the run continues with.
-                        if let Ok(flexteam_protocol::ControlCommand::Reload { name, xml }) =
-                            flexteam_protocol::Control::decode(&payload).map(|c| c.command)
-                            && let Ok(t) = flexteam_zenoh::LoadedTask::from_xml(&name, &xml)
-                        {
-                            journal.reload(run_id, &t.cell.task.name, &xml, &t.op_ids())?;
+                        match flexteam_protocol::Control::decode(&payload).map(|c| c.command) {
+                            // A new model mid-run: the journal keeps what the run continues with.
+                            Ok(flexteam_protocol::ControlCommand::Reload { name, xml }) => {
+                                if let Ok(t) = flexteam_zenoh::LoadedTask::from_xml(&name, &xml) {
+                                    journal.reload(run_id, &t.cell.task.name, &xml, &t.op_ids())?;
+                                }
+                            }
+                            Ok(flexteam_protocol::ControlCommand::Stop) => {
+                                stop_asked.get_or_insert_with(Instant::now);
+                            }
+                            _ => {}
                         }
                     }
                     "event" => {
                         if let Ok(e) = RunEvent::decode(&payload)
                             && !robots.contains(&e.robot)
                         {
-                            record(&mut journal, &e)?;
+                            record(journal, &e)?;
                         }
                     }
                     _ => {}
@@ -465,7 +598,7 @@ pub fn run(args: RunArgs) -> Result<u8> {
     };
     // A virtual cell writes its trace's end when it hears the stop: the journal waits for
     // it (a while), so that it holds the whole trace.
-    publish_stop(&hub, &keys);
+    publish_stop(hub, keys);
     let wait = if cell.virtual_cell.is_some() {
         5000
     } else {
@@ -480,31 +613,16 @@ pub fn run(args: RunArgs) -> Result<u8> {
             ..
         }) = hub_rx.recv_timeout(Duration::from_millis(50))
         {
-            trace.take(&mut journal, &payload, attachment.as_deref())?;
+            trace.take(journal, &payload, attachment.as_deref())?;
         }
     }
     if !trace.feed.ended() {
         // Perhaps not heard: an agent that was reconnecting just then is told again.
-        publish_stop(&hub, &keys);
+        publish_stop(hub, keys);
     }
     journal.finish(run_id, status, unix_ms())?;
-    wait_for_children(&mut children);
-    hub.close();
-    if let Some(e) = failed {
-        return Err(e.into());
-    }
-    if let Some(why) = agent_failed {
-        bail!("run {run_id} failed: {why}");
-    }
-    stderr(&format!(
-        "flexteam run: run {run_id} {}\n",
-        match status {
-            RunStatus::Completed => "completed",
-            RunStatus::Stopped => "stopped",
-            _ => "failed",
-        }
-    ));
-    Ok(0)
+    wait_for_children(children);
+    Ok((status, failed, agent_failed))
 }
 
 /// Starts the virtual cell's agents that are not running yet.
@@ -514,12 +632,13 @@ fn spawn_agents(
     hub: &Bus,
     keys: &Keys,
     robots: &[String],
-) -> Result<Vec<(String, Child)>> {
+    children: &mut Vec<(String, Child)>,
+) -> Result<()> {
     let Some(v) = &cell.virtual_cell else {
-        return Ok(Vec::new());
+        return Ok(());
     };
     if !v.spawn_agents {
-        return Ok(Vec::new());
+        return Ok(());
     }
     let exe = std::env::current_exe().context("cannot find this program to start the agents")?;
     let mut cell_arg = Vec::new();
@@ -535,7 +654,7 @@ fn spawn_agents(
     };
     let alive = |key: &str| wait_alive(hub, key, patience);
     let task = args.task.display().to_string();
-    let mut children = Vec::new();
+    // Into the caller's list as each starts: those started before a failure are stopped too.
     let mut spawn = |what: &str, argv: Vec<String>| -> Result<()> {
         // A group of their own: a Ctrl-C at the terminal reaches this run, which stops
         // them in order, and not them, which died at once and lost the run's end.
@@ -578,7 +697,7 @@ fn spawn_agents(
             spawn("hardware agent", argv)?;
         }
     }
-    Ok(children)
+    Ok(())
 }
 
 /// The virtual cell's trace on its way into this run's journal (`TraceFeed`).

@@ -672,3 +672,131 @@ fn a_resume_whose_virtual_cell_is_gone_is_refused() {
         "{runs:?}"
     );
 }
+
+/// The operation named in a `dispatched OP` or `executed OP` line.
+fn op_of(line: &str) -> String {
+    line.split_whitespace().last().unwrap().to_string()
+}
+
+/// The run's one journaled run and the state of operation `op` in it.
+fn journaled(cell: &Cell, op: &str) -> (flexteam_journal::RunStatus, flexteam_journal::OpState) {
+    let j = cell.journal();
+    let runs = j.runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let ops = j.ops(runs[0].id).unwrap();
+    let state = ops.iter().find(|o| o.0 == op).unwrap().1;
+    (runs[0].status, state)
+}
+
+/// Regression: a stop (SIGTERM or `flexteam control stop`) while the robot was looking (or
+/// waiting) left its coordinator repeating the look for ever, as the agents that would
+/// answer had gone: the virtual cell stopped, `flexteam run` never ended and the run stayed
+/// `running`. Right after an operation, at speed 1, the robot is looking for about a second.
+#[test]
+fn a_stop_while_the_robot_looks_or_waits_ends_the_run() {
+    let cell = Cell::new(17622, &["r1"], 1, 1.0);
+    cell.spawning();
+    let mut run = cell.run(&[]);
+    run.wait_for("executed");
+    std::thread::sleep(Duration::from_millis(200));
+    run.signal("-TERM");
+    let asked = Instant::now();
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    assert!(
+        asked.elapsed() < Duration::from_secs(15),
+        "{:?}",
+        asked.elapsed()
+    );
+    let runs = cell.journal().runs().unwrap();
+    assert_eq!(
+        runs[0].status,
+        flexteam_journal::RunStatus::Stopped,
+        "{runs:?}"
+    );
+}
+
+/// Regression: SIGTERM half a second into an operation said `stopped by the operator` at
+/// once; the virtual cell stopped with the arm mid-motion and the journal kept the
+/// operation `executing` in a stopped run. docs/run.md: the robot finishes its operation.
+#[test]
+fn a_stop_during_an_operation_lets_the_robot_finish_it() {
+    let cell = Cell::new(17623, &["r1"], 0, 1.0);
+    cell.spawning();
+    let trace = cell.file("trace.jsonl");
+    let mut run = cell.run(&["--trace", &trace]);
+    let op = op_of(&run.wait_for("dispatched"));
+    std::thread::sleep(Duration::from_millis(500));
+    run.signal("-TERM");
+    let executed = run.wait_for(&format!("executed {op}"));
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    assert!(
+        run.said.iter().position(|l| *l == executed)
+            < run.said.iter().position(|l| l.contains("stopped by")),
+        "{}",
+        run.said.join("\n")
+    );
+    assert_eq!(
+        journaled(&cell, &op),
+        (
+            flexteam_journal::RunStatus::Stopped,
+            flexteam_journal::OpState::Done
+        )
+    );
+    // The virtual cell carried the motion out to its end before it ended its trace.
+    let written = ended_trace(&trace);
+    let done = format!("\"kind\":\"complete\",\"agent\":\"r1\",\"op\":\"{op}\"");
+    assert!(written.contains(&done), "{written}");
+}
+
+/// Regression: a reload whose model no longer had the operation the robot was executing was
+/// sent; `flexteam run` then ended with an error on the robot's result (its journal had no
+/// such operation any more), without stopping its agents, and the run stayed `running`.
+/// Now the reload is refused until the operation is done, and then goes through.
+#[test]
+fn a_reload_that_drops_the_operation_in_progress_is_refused() {
+    let cell = Cell::new(17624, &["r1"], 0, 1.0);
+    cell.spawning();
+    let mut run = cell.run(&[]);
+    let op = op_of(&run.wait_for("dispatched"));
+    // The model without it (and the precedence edges that name it).
+    let model: String = std::fs::read_to_string(cell.task())
+        .unwrap()
+        .lines()
+        .filter(|l| !l.contains(&format!("\"{op}\"")))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let edited = cell.file("edited.xml");
+    std::fs::write(&edited, model).unwrap();
+    let out = Command::new(BIN)
+        .args([
+            "control",
+            "reload",
+            &edited,
+            "--cell",
+            &cell.file("cell.toml"),
+        ])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    assert!(
+        said.contains(&format!("reload refused: r1 is executing `{op}`")),
+        "{said}"
+    );
+    // The run went on as if nothing was asked; once the operation is done, the same reload
+    // goes through.
+    run.wait_for(&format!("executed {op}"));
+    control(&cell, &["reload", &edited]);
+    run.wait_for("continues with the new model");
+    control(&cell, &["stop"]);
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    let runs = cell.journal().runs().unwrap();
+    assert_eq!(
+        runs[0].status,
+        flexteam_journal::RunStatus::Stopped,
+        "{runs:?}"
+    );
+}

@@ -47,6 +47,11 @@ const TICK: Duration = Duration::from_millis(100);
 /// How long a hardware agent gone mid-operation is given before it counts as lost: a stop
 /// of the cell may reach the agent before it reaches this coordinator.
 const STOP_GRACE: Duration = Duration::from_millis(500);
+/// How long, once the cell is stopped, the motion in progress is waited for (wall-clock):
+/// the robot finishes its operation, and the coordinator hears how it ended, unless its
+/// hardware agent says nothing for this long. The virtual cell and its hardware agents
+/// keep going as long for the same motion.
+pub const STOP_MOTION_PATIENCE: Duration = Duration::from_secs(60);
 
 /// One coordination agent.
 #[derive(Debug, Clone)]
@@ -473,10 +478,44 @@ impl Agent {
     }
 
     /// Waits for the answer to the command just sent.
+    ///
+    /// Once the cell is stopped, a look or a wait ends at once (what it would have told is
+    /// never handed to the engine: the run ends), while an operation in progress is waited
+    /// for, up to [`STOP_MOTION_PATIENCE`], as the robot finishes it. A look used to be
+    /// repeated for ever after a stop, as the agents that would answer it had gone, and
+    /// `flexteam run` never ended (regression test
+    /// `a_stop_while_the_robot_looks_or_waits_ends_the_run`).
     fn await_answer(&mut self, mut pending: Pending) -> Result<Feedback, ZenohError> {
+        let mut stopped_at: Option<Instant> = None;
         loop {
             if let Some(fb) = self.pump(Some(&mut pending))? {
                 return Ok(fb);
+            }
+            if self.stop {
+                match pending {
+                    Pending::Sense { .. } => {
+                        let seen = self
+                            .last_positions()
+                            .into_iter()
+                            .map(|p| (p, Observation::Unknown))
+                            .collect();
+                        return Ok(Feedback::Seen { t: self.t, seen });
+                    }
+                    Pending::Wait { .. } => return Ok(Feedback::Woke { t: self.t }),
+                    Pending::Execute { op, .. } => {
+                        let since = *stopped_at.get_or_insert_with(Instant::now);
+                        if !self.hardware_up || since.elapsed() > STOP_MOTION_PATIENCE {
+                            return Ok(Feedback::Executed {
+                                t: self.t,
+                                op,
+                                outcome: Outcome::Failed(
+                                    "the cell was stopped before the robot told how the operation ended; its outcome is unknown"
+                                        .into(),
+                                ),
+                            });
+                        }
+                    }
+                }
             }
             self.republish_if_due()?;
             if !self.hardware_up {
@@ -496,6 +535,10 @@ impl Agent {
                 }
                 while !self.hardware_up && !self.stop {
                     self.pump(None)?;
+                }
+                if self.stop {
+                    // Ended above, whatever was pending: nothing is sent again.
+                    continue;
                 }
                 match pending {
                     // Whether it moved is unknown: the engine treats it as failed, so it
@@ -523,8 +566,11 @@ impl Agent {
             {
                 // Perception went away, or its answer (or the image) was lost on the way:
                 // a sensor operation is safe to repeat.
-                while self.perception_up.is_empty() {
+                while self.perception_up.is_empty() && !self.stop {
                     self.pump(None)?;
+                }
+                if self.stop {
+                    continue;
                 }
                 pending = self.resend_sense()?;
             }

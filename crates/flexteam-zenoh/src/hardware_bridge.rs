@@ -7,8 +7,10 @@
 use crate::ZenohError;
 use crate::bus::{Bus, Inbound};
 use crate::cell_file::Network;
+use crate::coordinator::STOP_MOTION_PATIENCE;
 use flexteam_protocol::{
-    Control, ControlCommand, HardwareCommand, HardwareResult, ImageHeader, Message, keys::Keys,
+    Action, Control, ControlCommand, HardwareCommand, HardwareResult, ImageHeader, Message,
+    keys::Keys,
 };
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
@@ -42,6 +44,12 @@ pub fn run(
 }
 
 /// One session's life: `true` when an operator stopped the cell, `false` when cut off.
+///
+/// A stop that comes while the robot carries out an operation waits for its result (up to
+/// [`STOP_MOTION_PATIENCE`]) and passes it on, forwarding no new command: the robot
+/// finishes its motion, and the coordinator learns how it ended. The bridge used to leave
+/// at once, and the run's journal kept the operation `executing` in a stopped run
+/// (regression test `a_stop_during_an_operation_lets_the_robot_finish_it`).
 fn serve(
     mut bus: Bus,
     rx: &mpsc::Receiver<Inbound>,
@@ -61,12 +69,23 @@ fn serve(
     let _alive = bus.token(&keys.alive("hardware", robot))?;
     let mut alone_since: Option<std::time::Instant> = None;
     let mut last_tick = std::time::Instant::now();
+    // The operation forwarded and not yet answered: (session, seq).
+    let mut executing: Option<(String, u64)> = None;
+    // When the stop came, while an operation was in progress.
+    let mut stopping: Option<std::time::Instant> = None;
     let stopped = loop {
+        if let Some(since) = stopping
+            && (executing.is_none()
+                || since.elapsed() > STOP_MOTION_PATIENCE
+                || !bus.has_subscribers(&keys.virtual_do(robot))?)
+        {
+            break true;
+        }
         // A pause in this loop of half the lease or more (the process was frozen, the
         // machine suspended) means the others may have dropped this session, whatever it
         // believes; starting afresh costs a fraction of a second.
         if last_tick.elapsed() > LEASE / 2 {
-            break false;
+            break stopping.is_some();
         }
         last_tick = std::time::Instant::now();
         if bus.linked_to_hub() {
@@ -76,7 +95,7 @@ fn serve(
             .elapsed()
             > CUT_OFF
         {
-            break false;
+            break stopping.is_some();
         }
         let msg = match rx.recv_timeout(Duration::from_millis(200)) {
             Ok(m) => m,
@@ -95,8 +114,12 @@ fn serve(
         // Each message is read before it is passed on: a garbled command must not reach
         // the robot, and a garbled answer must not reach the coordinator.
         match tag {
+            // Stopped: nothing new for the robot.
+            "command" if stopping.is_some() => {}
             "command" => match HardwareCommand::decode(&payload) {
                 Ok(c) => {
+                    executing = matches!(c.action, Action::Execute { .. })
+                        .then(|| (c.session.clone(), c.seq));
                     // The virtual cell restarting: hold the command until it is back (the
                     // coordinator repeats it anyway).
                     let until = std::time::Instant::now() + CUT_OFF;
@@ -110,7 +133,15 @@ fn serve(
                 Err(e) => log(&format!("refused a command: {e}")),
             },
             "done" => match HardwareResult::decode(&payload) {
-                Ok(r) => bus.publish(&keys.result(robot), &r)?,
+                Ok(r) => {
+                    if executing
+                        .as_ref()
+                        .is_some_and(|(session, seq)| *session == r.session && *seq == r.seq)
+                    {
+                        executing = None;
+                    }
+                    bus.publish(&keys.result(robot), &r)?
+                }
                 Err(e) => log(&format!("dropped a result of the virtual cell: {e}")),
             },
             "image" => match attachment.as_deref().map(ImageHeader::decode) {
@@ -120,7 +151,10 @@ fn serve(
             },
             "control" => {
                 if let Ok(ControlCommand::Stop) = Control::decode(&payload).map(|c| c.command) {
-                    break true;
+                    if executing.is_none() {
+                        break true;
+                    }
+                    stopping.get_or_insert_with(std::time::Instant::now);
                 }
             }
             _ => {}

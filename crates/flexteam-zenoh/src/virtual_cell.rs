@@ -11,6 +11,7 @@
 use crate::ZenohError;
 use crate::bus::{Bus, Inbound};
 use crate::cell_file::Network;
+use crate::coordinator::STOP_MOTION_PATIENCE;
 use crate::task::LoadedTask;
 use flexteam_engine::{Outcome, Point, SensorOp};
 use flexteam_protocol::{
@@ -39,6 +40,8 @@ struct Current {
     session: String,
     seq: u64,
     positions: Vec<PositionRef>,
+    /// An operation (not a look or a wait): what a stop lets finish.
+    executes: bool,
 }
 
 /// Runs until an operator stops the cell; returns the simulator's result (report, trace).
@@ -84,7 +87,17 @@ pub fn run(
     let mut emitted = 0;
     let start = Instant::now();
     let clock = |speed: f64| start.elapsed().as_secs_f64() * speed;
+    // When the stop came. A stop lets the robots finish the operations they are carrying
+    // out (up to `STOP_MOTION_PATIENCE`), starting nothing new: a virtual cell that ended
+    // at once cut a motion off in the middle, which a robot controller does not do.
+    let mut stopping: Option<Instant> = None;
     loop {
+        if let Some(since) = stopping
+            && (!current.iter().flatten().any(|c| c.executes)
+                || since.elapsed() > STOP_MOTION_PATIENCE)
+        {
+            break;
+        }
         let now = clock(opts.speed).max(vc.now_s());
         let answers = vc
             .advance_to(now)
@@ -97,7 +110,8 @@ pub fn run(
             answered[r] = Some(publish_answer(&bus, &keys, &robots[r], cur, a)?);
         }
         for (r, q) in queued.iter_mut().enumerate() {
-            if current[r].is_none()
+            if stopping.is_none()
+                && current[r].is_none()
                 && !vc.is_busy(r)
                 && let Some(cmd) = q.take()
             {
@@ -122,7 +136,7 @@ pub fn run(
             }) => match tag {
                 "control" => {
                     if let Ok(ControlCommand::Stop) = Control::decode(&payload).map(|c| c.command) {
-                        break;
+                        stopping.get_or_insert_with(Instant::now);
                     }
                 }
                 "resend" => {
@@ -178,6 +192,10 @@ pub fn run(
                         .filter(|a| same(&a.result.session, a.result.seq))
                     {
                         a.publish(&bus, &keys, &robot)?;
+                        continue;
+                    }
+                    if stopping.is_some() {
+                        // Stopped: nothing new is started.
                         continue;
                     }
                     if current[r].is_some() || vc.is_busy(r) {
@@ -274,11 +292,13 @@ fn start_command(
             (RobotAction::Wait { max_s: *max_s }, Vec::new())
         }
     };
+    let executes = matches!(action, RobotAction::Execute { .. });
     match vc.command(r, action) {
         Ok(()) => Ok(Some(Current {
             session: cmd.session,
             seq: cmd.seq,
             positions,
+            executes,
         })),
         Err(e) => refuse(bus, keys, robot, &cmd, t, e.to_string()),
     }
