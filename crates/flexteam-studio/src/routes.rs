@@ -132,11 +132,7 @@ pub async fn read_file(
     blocking(move || {
         let file = ws.resolve(&path)?;
         let text = ws.read(&file)?;
-        let version = crate::workspace::version(&text);
-        Ok(Json(Document {
-            version: Some(version),
-            ..describe(&file, text, &registry)
-        }))
+        Ok(Json(on_disk(describe(&file, text, &registry))))
     })
     .await
 }
@@ -160,6 +156,15 @@ pub async fn file_version(
         }))
     })
     .await
+}
+
+/// A document whose text is what the file now holds: with that text's version, for the
+/// editor to send back when it saves.
+fn on_disk(doc: Document) -> Document {
+    Document {
+        version: Some(crate::workspace::version(&doc.text)),
+        ..doc
+    }
 }
 
 /// A model is checked; a scenario is read as `flexteam simulate --scenario` reads it.
@@ -200,11 +205,11 @@ pub async fn create_file(
             Starter::Palletizing => PALLETIZING.to_string(),
         };
         ws.create(&file, &text)?;
-        let version = crate::workspace::version(&text);
-        Ok(Json(Document {
-            version: Some(version),
-            ..document::analyze(Some(file.rel), text, &registry)
-        }))
+        Ok(Json(on_disk(document::analyze(
+            Some(file.rel),
+            text,
+            &registry,
+        ))))
     })
     .await
 }
@@ -282,10 +287,7 @@ pub async fn save_file(
         Ok(Json(Saved {
             path: file.rel,
             backup,
-            document: Document {
-                version: Some(crate::workspace::version(&req.text)),
-                ..doc
-            },
+            document: on_disk(doc),
         }))
     })
     .await

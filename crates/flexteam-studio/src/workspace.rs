@@ -253,18 +253,6 @@ impl Workspace {
         base: Option<&str>,
     ) -> Result<Option<String>, ApiError> {
         let _one_at_a_time = self.writing.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(base) = base {
-            // A file deleted since is not in the way: saving only writes it again.
-            if file.path.is_file() && version(&read_text(&file.path, &file.rel)?) != base {
-                return Err(ApiError::new(
-                    crate::api::ErrorCode::ChangedOnDisk,
-                    format!(
-                        "`{}` was changed on disk since you opened it (by another tab or program); nothing was saved. Reload it to see that version, or save again and choose to overwrite it",
-                        file.rel
-                    ),
-                ));
-            }
-        }
         let backup_path = with_suffix(&file.path, ".bak");
         // Named where it is: saving through a link backs up beside the file it links to
         // (`sub/assembly.xml.bak`), which the answer called `inlink.xml.bak`.
@@ -281,6 +269,20 @@ impl Workspace {
             return Ok(None);
         }
         let old = std::fs::read(&file.path).map_err(|e| ApiError::io(&file.rel, &e))?;
+        // Against the bytes the backup is made of, read once. A file that is no longer UTF-8
+        // is not the text the editor opened either. (A file deleted since was written above:
+        // it is not in the way.)
+        if let Some(base) = base
+            && decode_text(old.clone()).map_or(true, |on_disk| version(&on_disk) != base)
+        {
+            return Err(ApiError::new(
+                crate::api::ErrorCode::ChangedOnDisk,
+                format!(
+                    "`{}` was changed on disk since you opened it (by another tab or program); nothing was saved. Reload it to see that version, or save again and choose to overwrite it",
+                    file.rel
+                ),
+            ));
+        }
         // Reading dropped a byte order mark; the file keeps it.
         const BOM: &[u8] = b"\xef\xbb\xbf";
         let mut new = if old.starts_with(BOM) {
@@ -456,9 +458,6 @@ fn sync_dir(dir: Option<&Path>) {
     }
 }
 
-/// Reads a text file the studio opens, named `shown` in messages: at most
-/// [`MAX_FILE_BYTES`], UTF-8, without its byte order mark. A workspace file and the task
-/// file a live run was started with are read alike.
 /// A tag of a file's text, as [`read_text`] gives it: equal texts, equal tags. It tells a
 /// save whether the file is still the one the editor opened; it guards against a mistake,
 /// not an adversary, so a 64-bit FNV-1a of the bytes suffices (and is the same in every
@@ -472,6 +471,9 @@ pub fn version(text: &str) -> String {
     format!("{h:016x}-{}", text.len())
 }
 
+/// Reads a text file the studio opens, named `shown` in messages: at most
+/// [`MAX_FILE_BYTES`], UTF-8, without its byte order mark. A workspace file and the task
+/// file a live run was started with are read alike.
 pub fn read_text(path: &Path, shown: &str) -> Result<String, ApiError> {
     let meta = std::fs::metadata(path).map_err(|e| ApiError::io(shown, &e))?;
     if meta.is_dir() {
