@@ -1,7 +1,7 @@
 //! The inspector: a form for the selected operation, edge, object, object type or position,
 //! the task's name and description, and the list of every diagnostic.
 import type { DiagnosticView, Edit, IdKind, ModelView, OperationView, TargetKind } from '../api/types';
-import { diagnosticsOf, diagnosticsOfField, problemPlace, reachWarnings, summary, targetOf } from '../model/diagnostics';
+import { diagnosticsOf, diagnosticsOfField, onLinesOf, problemPlace, reachWarnings, summary, targetOf } from '../model/diagnostics';
 import { edgeEnds } from '../model/ids';
 import { parseOpNodeId } from './nodes';
 import { deletionLeaves, operationsNaming } from '../model/uses';
@@ -105,7 +105,7 @@ function OperationForm({ op, model }: { op: OperationView; model: ModelView }) {
   const value = (name: string) => op.params.find(([n]) => n === name)?.[1] ?? '';
   // Problems of a later operation with the same id (E101) are that one's, not this form's.
   const copies = model.operations.filter((o) => o.id === op.id).slice(1);
-  const mine = (d: DiagnosticView) => !copies.some((o) => d.line >= o.line && d.line <= o.end_line);
+  const mine = (d: DiagnosticView) => !copies.some((o) => onLinesOf(d, o));
   const field = (f: string) => diagnosticsOfField(s.diagnostics, 'operation', op.id, f).filter(mine);
   const own = diagnosticsOf(s.diagnostics, 'operation', op.id).filter(mine);
   const general = [...own.filter((d) => !targetOf(d)?.field), ...reachWarnings(s.diagnostics, op)];
@@ -441,7 +441,7 @@ export function PositionForm({ id, model }: { id: string; model: ModelView }) {
  */
 function CopyForm({ op, copy }: { op: OperationView; copy: number }) {
   const s = useStudio();
-  const problems = (s.doc?.diagnostics ?? []).filter((d) => d.line >= op.line && d.line <= op.end_line);
+  const problems = (s.doc?.diagnostics ?? []).filter((d) => onLinesOf(d, op));
   return (
     <div className="form" data-testid="op-copy-form" data-op={op.id}>
       <h3>

@@ -2,7 +2,7 @@
 //! node and edge object whose content did not change, so React redraws only what changed.
 import type { Edge, Node } from '@xyflow/react';
 import type { DiagnosticView, Fault, ModelView, OpConditions, OperationView, Severity } from '../api/types';
-import { diagnosticsOf, reachWarnings, worst, type DiagnosticIndex } from '../model/diagnostics';
+import { diagnosticsOf, onLinesOf, reachWarnings, worst, type DiagnosticIndex } from '../model/diagnostics';
 import { edgeTargetId } from '../model/ids';
 import { cycleOf } from './cycles';
 import { GOAL_ID, START_ID, terminalPositions, type XY } from './layout';
@@ -135,9 +135,8 @@ export function parseOpNodeId(nodeId: string): { id: string; copy: number | null
  * which is the one edits and edges reach.
  */
 function ofCopy(all: readonly DiagnosticView[], copies: readonly OperationView[], k: number): DiagnosticView[] {
-  const within = (d: DiagnosticView, o: OperationView) => d.line >= o.line && d.line <= o.end_line;
   return all.filter((d) => {
-    const owner = copies.findIndex((o) => within(d, o));
+    const owner = copies.findIndex((o) => onLinesOf(d, o));
     return owner === k || (owner < 0 && k === 0);
   });
 }

@@ -164,3 +164,8 @@ export function reachWarnings(index: DiagnosticIndex, op: { params: readonly (re
   }
   return out;
 }
+
+/** Whether a diagnostic stands on an operation's lines: how operations that share an id (E101) are told apart. */
+export function onLinesOf(d: DiagnosticView, op: { line: number; end_line: number }): boolean {
+  return d.line >= op.line && d.line <= op.end_line;
+}
