@@ -443,7 +443,7 @@ fn drive(
         hub,
         keys,
     };
-    spawn_agents(args, cell, hub, keys, robots, children)?;
+    spawn_agents(args, cell, hub, keys, children)?;
     let mut stopping = false;
 
     let (ev_tx, ev_rx) = mpsc::channel::<RunEvent>();
@@ -631,7 +631,6 @@ fn spawn_agents(
     cell: &flexteam_zenoh::CellFile,
     hub: &Bus,
     keys: &Keys,
-    robots: &[String],
     children: &mut Vec<(String, Child)>,
 ) -> Result<()> {
     let Some(v) = &cell.virtual_cell else {
@@ -683,7 +682,10 @@ fn spawn_agents(
         spawn("perception agent", argv)?;
     }
     // `hardware = "external"`: each robot's hardware agent is the user's own program.
-    let hardware: &[String] = if v.spawn_hardware { robots } else { &[] };
+    // Every robot of the cell gets one, not only those coordinated here: the virtual cell
+    // runs on this machine, and a robot whose coordinator joins from elsewhere
+    // (`flexteam agent coordinator`) waited forever for its hardware agent.
+    let hardware: &[String] = if v.spawn_hardware { &cell.robots } else { &[] };
     for r in hardware {
         if !alive(&keys.alive("hardware", r))? {
             let mut argv = vec![

@@ -399,6 +399,83 @@ fn two_robots_one_leaving_halfway_the_other_finishes_and_nothing_is_done_twice()
     );
 }
 
+/// Regression: `flexteam run --robot r1` on a cell of r1 and r2 started the hardware agent
+/// of r1 only, and r2's coordinator, started beside it as docs/run.md says, waited forever
+/// for its robot. The run starts every robot's hardware agent now.
+#[test]
+fn a_robot_coordinated_from_another_process_gets_its_hardware_agent_from_the_run() {
+    let cell = Cell::new(17625, &["r1", "r2"], 0, 10.0);
+    cell.spawning();
+    let trace = cell.file("trace.jsonl");
+    let mut run = cell.run(&["--robot", "r1", "--trace", &trace]);
+    let (task, cfile) = (cell.task(), cell.file("cell.toml"));
+    let mut r2 = Proc::start(
+        "r2",
+        &[
+            "agent",
+            "coordinator",
+            &task,
+            "--robot",
+            "r2",
+            "--cell",
+            &cfile,
+        ],
+        true,
+    );
+    r2.wait_for("dispatched");
+    run.wait_for("finished: every operation is done");
+    assert_eq!(run.exit(), 0);
+    assert_eq!(r2.exit(), 0);
+    let written = ended_trace(&trace);
+    assert_done_once(&written);
+    assert!(
+        written.contains("\"agent\":\"r2\""),
+        "r2 did some of the work"
+    );
+}
+
+/// Two hardware agents of one robot would each pass on every command: the second is refused
+/// (after the lease, so that an agent killed and restarted at once is not).
+#[test]
+fn a_second_hardware_agent_of_a_robot_is_refused() {
+    let cell = Cell::new(17626, &["r1"], 0, 1.0);
+    let mut agents = cell.agents();
+    let mut run = cell.run(&[]);
+    run.wait_for("dispatched");
+    let mut second = Command::new(BIN)
+        .args(["agent", "hardware", "--virtual-cell", "--robot", "r1"])
+        .args(["--cell", &cell.file("cell.toml")])
+        .stdin(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let until = Instant::now() + Duration::from_secs(30);
+    let status = loop {
+        if let Some(s) = second.try_wait().unwrap() {
+            break s;
+        }
+        if Instant::now() > until {
+            let _ = second.kill();
+            panic!("a second hardware agent of r1 kept running beside the first");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let mut said = String::new();
+    std::io::Read::read_to_string(&mut second.stderr.take().unwrap(), &mut said).unwrap();
+    assert_eq!(status.code(), Some(2), "{said}");
+    assert!(
+        said.contains("robot r1 of this cell already has a hardware agent"),
+        "{said}"
+    );
+    // The first one carries on.
+    control(&cell, &["stop"]);
+    run.wait_for("stopped by the operator");
+    assert_eq!(run.exit(), 0);
+    for a in agents.iter_mut() {
+        a.exit();
+    }
+}
+
 #[test]
 fn a_frozen_link_is_noticed_and_the_run_carries_on_when_it_comes_back() {
     let cell = Cell::new(17614, &["r1"], 1, 10.0);
@@ -447,16 +524,22 @@ fn pause_holds_the_robot_resume_and_a_reload_continue_and_nothing_is_lost() {
             );
         }
     }
+    // The same model, handed over as if edited: done stays done, the rest goes on.
+    // Regression: a reload in a pause said nothing until the resume. It is taken up at once.
+    let task = cell.task();
+    control(&cell, &["reload", &task]);
+    run.wait_for("continues with the new model");
+    assert!(
+        !run.said.iter().any(|l| l.contains("resumed")),
+        "{}",
+        run.said.join("\n")
+    );
     control(&cell, &["resume"]);
     let resumed = run.wait_for("resumed");
     // Regression: `resumed` was told at the time the pause began. The pause lasted over
     // 2 s, 20 s of cell time at speed 10.
     let t = |line: &str| -> f64 { line.split_whitespace().next().unwrap().parse().unwrap() };
     assert!(t(&resumed) - t(&paused) >= 15.0, "{paused}\n{resumed}");
-    // The same model, handed over as if edited: done stays done, the rest goes on.
-    let task = cell.task();
-    control(&cell, &["reload", &task]);
-    run.wait_for("continues with the new model");
     run.wait_for("finished: every operation is done");
     assert_eq!(run.exit(), 0);
     cell.check_trace(&mut agents);

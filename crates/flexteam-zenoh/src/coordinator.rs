@@ -309,33 +309,43 @@ impl Agent {
                     self.await_answer(Pending::Wait { seq })?
                 }
             };
-            self.hold_while_paused()?;
+            let reloaded_in_pause = self.hold_while_paused()?;
             if self.stop {
                 self.emit(EventKind::Stopped);
                 return Ok(Ending::Stopped);
             }
-            if let Some((name, xml)) = self.reload.take() {
-                match LoadedTask::from_xml(&name, &xml) {
-                    Ok(task) => {
-                        // A fresh coordinator: what is done is seen done again, so nothing
-                        // is redone and nothing of the old model's bookkeeping lingers.
-                        self.task = Arc::new(task);
-                        self.coord = new_coordinator(&self.spec, &self.task);
-                        self.claims_dirty = self.claims.keys().cloned().collect();
-                        self.emit(EventKind::Reloaded { task: name });
-                        cmd = self.next(None)?;
-                        continue;
-                    }
-                    Err(e) => {
-                        // The running model stays: a broken edit must not stop the cell.
-                        self.emit(EventKind::Failed {
-                            op: String::new(),
-                            reason: format!("reload refused: {e}"),
-                        });
-                    }
-                }
+            // The fresh coordinator did not ask for the command whose answer this is.
+            if self.apply_reload() || reloaded_in_pause {
+                cmd = self.next(None)?;
+                continue;
             }
             cmd = self.next(Some(feedback))?;
+        }
+    }
+
+    /// Takes up a model the operator reloaded, if any: `true` when it is now the one in force.
+    fn apply_reload(&mut self) -> bool {
+        let Some((name, xml)) = self.reload.take() else {
+            return false;
+        };
+        match LoadedTask::from_xml(&name, &xml) {
+            Ok(task) => {
+                // A fresh coordinator: what is done is seen done again, so nothing
+                // is redone and nothing of the old model's bookkeeping lingers.
+                self.task = Arc::new(task);
+                self.coord = new_coordinator(&self.spec, &self.task);
+                self.claims_dirty = self.claims.keys().cloned().collect();
+                self.emit(EventKind::Reloaded { task: name });
+                true
+            }
+            Err(e) => {
+                // The running model stays: a broken edit must not stop the cell.
+                self.emit(EventKind::Failed {
+                    op: String::new(),
+                    reason: format!("reload refused: {e}"),
+                });
+                false
+            }
         }
     }
 
@@ -455,13 +465,19 @@ impl Agent {
         Ok(())
     }
 
-    fn hold_while_paused(&mut self) -> Result<(), ZenohError> {
+    /// Holds the robot while the cell is paused: `true` when a model reloaded during the
+    /// pause is now in force.
+    fn hold_while_paused(&mut self) -> Result<bool, ZenohError> {
         if !self.paused {
-            return Ok(());
+            return Ok(false);
         }
         self.emit(EventKind::Paused);
+        let mut reloaded = false;
         while self.paused && !self.stop {
             self.pump(None)?;
+            // Taken up at once, so that the operator sees it is (or why it is not): it
+            // used to wait for the resume, and a reload in a pause said nothing.
+            reloaded |= self.apply_reload();
         }
         if !self.stop {
             // The cell's clock went on during the pause, and this coordinator knows the
@@ -474,7 +490,7 @@ impl Agent {
         if !self.stop {
             self.emit(EventKind::Resumed);
         }
-        Ok(())
+        Ok(reloaded)
     }
 
     /// Waits for the answer to the command just sent.

@@ -17,6 +17,8 @@ pub enum ZenohError {
     Engine(String),
     /// Nobody answered in time (an agent that never appeared).
     Timeout(String),
+    /// Another agent already does this agent's job in the cell.
+    AlreadyRunning(String),
 }
 
 impl fmt::Display for ZenohError {
@@ -27,7 +29,7 @@ impl fmt::Display for ZenohError {
             ZenohError::Model(m) => write!(f, "{m}"),
             ZenohError::Protocol(e) => write!(f, "{e}"),
             ZenohError::Engine(m) => write!(f, "{m}"),
-            ZenohError::Timeout(m) => write!(f, "{m}"),
+            ZenohError::Timeout(m) | ZenohError::AlreadyRunning(m) => write!(f, "{m}"),
         }
     }
 }

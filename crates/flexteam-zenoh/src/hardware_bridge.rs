@@ -32,15 +32,34 @@ pub fn run(
     robot: &str,
     log: &mut dyn FnMut(&str),
 ) -> Result<(), ZenohError> {
+    let mut first = true;
     loop {
         let (tx, rx) = mpsc::channel();
         let bus = Bus::open(network, false, keys.clone(), tx)?;
-        let stopped = serve(bus, &rx, &keys, robot, log)?;
+        let stopped = serve(bus, &rx, &keys, robot, std::mem::take(&mut first), log)?;
         if stopped {
             return Ok(());
         }
         log("cut off from the cell's network: starting a new session");
     }
+}
+
+/// Refuses to start beside another hardware agent of the same robot: both would forward
+/// each command, and the robot would be told twice. A token that outlives the lease is a
+/// live agent's; one that goes within it was left by an agent just killed, which this one
+/// replaces (restarting a killed agent at once is how a crash is survived).
+fn refuse_a_second_bridge(bus: &Bus, keys: &Keys, robot: &str) -> Result<(), ZenohError> {
+    let key = keys.alive("hardware", robot);
+    let until = std::time::Instant::now() + LEASE + Duration::from_secs(1);
+    while !bus.alive(&key, Duration::from_millis(300))?.is_empty() {
+        if std::time::Instant::now() >= until {
+            return Err(ZenohError::AlreadyRunning(format!(
+                "robot {robot} of this cell already has a hardware agent: two would each pass on every command to the robot. Stop the other one first (or, when `flexteam run` starts the hardware agents, as it does for a virtual cell unless the cell file says `hardware = \"external\"`, start none yourself)"
+            )));
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    Ok(())
 }
 
 /// One session's life: `true` when an operator stopped the cell, `false` when cut off.
@@ -55,6 +74,7 @@ fn serve(
     rx: &mpsc::Receiver<Inbound>,
     keys: &Keys,
     robot: &str,
+    first: bool,
     log: &mut dyn FnMut(&str),
 ) -> Result<bool, ZenohError> {
     bus.subscribe(&keys.command(robot), "command")?;
@@ -65,6 +85,10 @@ fn serve(
     // first command is not forwarded into the void.
     while !bus.has_subscribers(&keys.virtual_do(robot))? {
         std::thread::sleep(Duration::from_millis(50));
+    }
+    // Asked once linked (the virtual cell is heard), so that the answer covers the cell.
+    if first {
+        refuse_a_second_bridge(&bus, keys, robot)?;
     }
     let _alive = bus.token(&keys.alive("hardware", robot))?;
     let mut alone_since: Option<std::time::Instant> = None;
