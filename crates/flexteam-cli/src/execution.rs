@@ -552,6 +552,9 @@ fn drive(
                             // A new model mid-run: the journal keeps what the run continues with.
                             Ok(flexteam_protocol::ControlCommand::Reload { name, xml }) => {
                                 if let Ok(t) = flexteam_zenoh::LoadedTask::from_xml(&name, &xml) {
+                                    warn_of_a_table_the_model_does_not_describe(
+                                        journal, run_id, &t,
+                                    )?;
                                     journal.reload(run_id, &t.cell.task.name, &xml, &t.op_ids())?;
                                 }
                             }
@@ -623,6 +626,46 @@ fn drive(
     journal.finish(run_id, status, unix_ms())?;
     wait_for_children(children);
     Ok((status, failed, agent_failed))
+}
+
+/// Says where a reloaded model expects the table to hold other than what the run's model
+/// and its done operations left there (`flexteam_model::carry_over`). The coordinators
+/// have taken the model up already; the operator can hand them a mended one.
+fn warn_of_a_table_the_model_does_not_describe(
+    journal: &Journal,
+    run: RunId,
+    new: &flexteam_zenoh::LoadedTask,
+) -> Result<()> {
+    let Ok(old) = flexteam_zenoh::LoadedTask::from_xml("", &journal.task_xml(run)?) else {
+        return Ok(());
+    };
+    let done = journal
+        .ops(run)?
+        .into_iter()
+        .filter(|(_, state, ..)| *state == OpState::Done)
+        .map(|(id, ..)| id)
+        .collect();
+    let registry = flexteam_model::Registry::default();
+    let found =
+        flexteam_model::carry_over::mismatches(&old.cell.task, &new.cell.task, &registry, &done);
+    let holds = |types: &[String]| {
+        if types.is_empty() {
+            "nothing".to_string()
+        } else {
+            types.join(" on ")
+        }
+    };
+    for m in &found {
+        stderr(&format!(
+            "flexteam run: warning: {} does not describe the table as this run left it: {} holds {}, where it expects {} (for {}). Such an operation never becomes active, and the robots leave it to the people. Reload a model that keeps the done operations, or that puts their objects in <objects> where they are now\n",
+            new.name,
+            m.position,
+            holds(&m.now),
+            holds(&m.expected),
+            m.ops.join(", ")
+        ));
+    }
+    Ok(())
 }
 
 /// Starts the virtual cell's agents that are not running yet.

@@ -48,19 +48,24 @@ impl Proc {
         let mut cmd = Command::new(BIN);
         cmd.args(args).stdin(Stdio::null());
         if capture {
-            cmd.stdout(Stdio::piped());
+            cmd.stdout(Stdio::piped()).stderr(Stdio::piped());
         }
         let mut child = cmd.spawn().unwrap();
+        // Both streams, as a terminal shows them: the run's warnings go to stderr.
         let lines = capture.then(|| {
-            let out = child.stdout.take().unwrap();
             let (tx, rx) = mpsc::channel();
-            std::thread::spawn(move || {
-                for line in BufReader::new(out).lines().map_while(Result::ok) {
-                    if tx.send(line).is_err() {
-                        break;
+            let (out, err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+            let forward = |stream: Box<dyn std::io::Read + Send>, tx: mpsc::Sender<String>| {
+                std::thread::spawn(move || {
+                    for line in BufReader::new(stream).lines().map_while(Result::ok) {
+                        if tx.send(line).is_err() {
+                            break;
+                        }
                     }
-                }
-            });
+                });
+            };
+            forward(Box::new(out), tx.clone());
+            forward(Box::new(err), tx);
             rx
         });
         Proc {
@@ -873,6 +878,15 @@ fn a_reload_that_drops_the_operation_in_progress_is_refused() {
     run.wait_for(&format!("executed {op}"));
     control(&cell, &["reload", &edited]);
     run.wait_for("continues with the new model");
+    // The edited model no longer knows what the done operation left on the table: said.
+    // (The hub says it when the reload reaches it, maybe before the robot takes it up.)
+    let k = op.trim_start_matches("bottle-");
+    let warning = format!(
+        "does not describe the table as this run left it: pallet-{k} holds bottle, where it expects nothing (for lid-{k})"
+    );
+    if !run.said.iter().any(|l| l.contains(&warning)) {
+        run.wait_for(&warning);
+    }
     control(&cell, &["stop"]);
     run.wait_for("stopped by the operator");
     assert_eq!(run.exit(), 0);

@@ -2,6 +2,7 @@
 //!
 //! This crate does no IO: it takes and returns strings. The binary reads the files.
 
+pub mod carry_over;
 pub mod conditions;
 pub mod derive;
 pub mod diag;
