@@ -12,6 +12,7 @@ import overlappingPositions from './tests/overlapping-positions.mjs';
 import largeGraphTab from './tests/large-graph-tab.mjs';
 import changedOnDisk from './tests/changed-on-disk.mjs';
 import duplicateIds from './tests/duplicate-ids.mjs';
+import windowFit from './tests/window-fit.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -24,6 +25,7 @@ const TESTS = [
   ['large-graph-tab', largeGraphTab],
   ['changed-on-disk', changedOnDisk],
   ['duplicate-ids', duplicateIds],
+  ['window-fit', windowFit],
 ];
 const TIMEOUT_MS = 180_000;
 

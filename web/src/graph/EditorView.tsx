@@ -127,8 +127,31 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     const bounds = boundsOf(nodes.map(boxOf));
     if (!bounds || r.width === 0 || r.height === 0) return;
     const first = nodes.find((n) => n.type === 'op');
-    void rf.setViewport(readableFit(bounds, r.width, r.height, FIT, first && boxOf(first)));
-  }, [rf]);
+    const viewport = readableFit(bounds, r.width, r.height, FIT, first && boxOf(first));
+    void rf.setViewport(viewport);
+    drawing.fitted = { viewport, width: r.width, height: r.height };
+  }, [rf, drawing]);
+
+  // The first fit of a file is made for the graph's area as it was then: a window narrowed
+  // after that (or a tab left at one size and come back to at another) showed the graph off
+  // to one side or out of view, until ⤢ Fit was pressed.
+  useEffect(() => {
+    const el = wrapper.current;
+    if (!el) return;
+    const seen = new ResizeObserver(() => {
+      const was = drawing.fitted;
+      if (!was) return;
+      const r = el.getBoundingClientRect();
+      if (r.width === 0 || r.height === 0 || (r.width === was.width && r.height === was.height)) return;
+      const now = rf.getViewport();
+      const near = (a: number, b: number, by: number) => Math.abs(a - b) <= by;
+      const untouched = near(now.x, was.viewport.x, 0.5) && near(now.y, was.viewport.y, 0.5) && near(now.zoom, was.viewport.zoom, 1e-4);
+      if (untouched) fit();
+      else drawing.fitted = null;
+    });
+    seen.observe(el);
+    return () => seen.disconnect();
+  }, [drawing, rf, fit]);
 
   // Where the operations' boxes stand: elk's layout also gives start and goal places, but
   // those nodes are drawn beside the boxes wherever they are, and counted as boxes they

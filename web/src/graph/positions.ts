@@ -15,6 +15,13 @@ export interface Drawing {
    */
   placed: boolean;
   viewport: Viewport | null;
+  /**
+   * The view the last fit chose and the size of the graph's area it was chosen for. While
+   * the view is still that one, a change of that size (a window narrowed or snapped to half
+   * the screen after the file was opened, a tablet turned, the panels settling) fits it
+   * again; one the user has moved is left as it is.
+   */
+  fitted: { viewport: Viewport; width: number; height: number } | null;
 }
 
 let current: { loadId: number; drawing: Drawing } | null = null;
@@ -22,7 +29,7 @@ let current: { loadId: number; drawing: Drawing } | null = null;
 /** The drawing of one opened document (`loadId` counts the documents opened). */
 export function drawingOf(loadId: number): Drawing {
   if (!current || current.loadId !== loadId) {
-    current = { loadId, drawing: { positions: new Map(), laidOut: false, placed: false, viewport: null } };
+    current = { loadId, drawing: { positions: new Map(), laidOut: false, placed: false, viewport: null, fitted: null } };
   }
   return current.drawing;
 }
