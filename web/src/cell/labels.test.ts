@@ -205,7 +205,7 @@ describe("a crowd's hands", () => {
     return textBox(spot.x, spot.y, textWidth(h.label.length, size), size, spot.anchor);
   };
 
-  it('leaves out the labels that have no room, and the ones drawn run into no other text', () => {
+  it('leaves out the labels that have no room, and the ones drawn touch no other text', () => {
     const layout = layoutLabels(scene);
     const shown = [...layout.hands.keys()];
     expect(shown.length).toBeGreaterThan(0);
@@ -213,11 +213,10 @@ describe("a crowd's hands", () => {
     const boxes = shown.map((id) => handBox(layout, id));
     const names = [...layout.names].map(([id, spot]) => textBox(spot.x, spot.y, textWidth(id.length, font * NAME_EM), font * NAME_EM, spot.anchor));
     boxes.forEach((a, i) => {
-      const limit = HIDDEN_NAME_SHARE * a.width * a.height;
       boxes.forEach((b, j) => {
-        if (i !== j) expect(overlapArea(a, b)).toBeLessThanOrEqual(limit);
+        if (i !== j) expect(overlapArea(a, b)).toBe(0);
       });
-      for (const n of names) expect(overlapArea(a, n)).toBeLessThanOrEqual(limit);
+      for (const n of names) expect(overlapArea(a, n)).toBe(0);
     });
   });
 
@@ -233,6 +232,45 @@ describe("a crowd's hands", () => {
   it('keeps every label of a few people apart from each other', () => {
     const few = { ...scene, hands: crowd.filter((_, i) => i % 7 === 0) };
     expect(layoutLabels(few).hands.size).toBe(few.hands.length);
+  });
+});
+
+describe("a hand's label beside a name", () => {
+  // A frame of the palletizing replay with one person (1400 x 900): the hand just right of
+  // pallet-4, whose name had moved to the left of its square. The label went left of the
+  // hand, its line right under the name's: "pallet-4" over "human-1" read as one label.
+  const at = (x: number, y: number) => ({ x: -y * 1000, y: -x * 1000 });
+  const places: [string, number, number][] = [
+    ['bottle-in-1', 0.3, -0.4], ['bottle-in-2', 0.4, -0.4], ['bottle-in-3', 0.5, -0.4], ['bottle-in-4', 0.6, -0.4],
+    ['lid-in-1', 0.3, 0.4], ['lid-in-2', 0.4, 0.4], ['lid-in-3', 0.5, 0.4], ['lid-in-4', 0.6, 0.4],
+    ['pallet-1', 0.55, -0.05], ['pallet-2', 0.55, 0.05], ['pallet-3', 0.65, -0.05], ['pallet-4', 0.65, 0.05],
+  ];
+  const font = 25.5914;
+  const scene: LabelScene = {
+    positions: places.map(([id, x, y]) => ({ id, at: at(x, y) })),
+    names: true,
+    placeHalf: 36,
+    nameBaseline: 54,
+    robots: [{ id: 'robot-1', at: at(0, 0) }],
+    seen: [],
+    hands: [{ id: 'human-1', at: { x: -37.65, y: -629.04 }, label: 'human-1' }],
+    handRadius: 50,
+    font,
+    view: { x: -1072.6, y: -1030, width: 2145.2, height: 1190 },
+  };
+
+  it('keeps a line of room between them', () => {
+    const layout = layoutLabels(scene);
+    const spot = layout.hands.get('human-1');
+    expect(spot).toBeDefined();
+    const size = font * HAND_EM;
+    const label = textBox(spot!.x, spot!.y, textWidth('human-1'.length, size), size, spot!.anchor);
+    const gap = size * 0.15;
+    const near = { x: label.x - gap, y: label.y - gap, width: label.width + 2 * gap, height: label.height + 2 * gap };
+    for (const [id, name] of layout.names) {
+      const box = textBox(name.x, name.y, textWidth(id.length, font * NAME_EM), font * NAME_EM, name.anchor);
+      expect(overlapArea(near, box), `human-1's label and ${id}'s name`).toBe(0);
+    }
   });
 });
 

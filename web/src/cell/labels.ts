@@ -64,15 +64,13 @@ function cheapest(candidates: readonly Box[], obstacles: readonly (readonly Obst
   return best;
 }
 
-/** Whether `box` covers more than HIDDEN_NAME_SHARE of itself with one of `text`: then neither could be read. */
-function runsInto(box: Box, text: readonly Obstacle[]): boolean {
-  return text.some((o) => overlapArea(box, o.box) > HIDDEN_NAME_SHARE * box.width * box.height);
-}
-
 /**
- * As `placeLabels`, taking the labels in the order of `order` (indices into `labels`), but a
- * label whose best candidate still runs into text (`text`, or a label kept before it) is left
- * out: null. A label left out is in nobody's way, so the next ones may take its room.
+ * As `placeLabels`, taking the labels in the order of `order` (indices into `labels`), but
+ * only among the candidates that touch no text (`text`, or a label kept before): a label
+ * with none is left out, null. A label left out is in nobody's way, so the next ones may
+ * take its room. Weighed against the squares it covers, a sliver of a name was the cheaper
+ * choice, and a label that covered under a tenth of a name was kept: its line sat on the
+ * name's, and the two read as one label.
  */
 export function placeOrLeaveOut(
   labels: readonly (readonly Box[])[],
@@ -83,14 +81,13 @@ export function placeOrLeaveOut(
 ): (number | null)[] {
   const kept: Obstacle[] = [];
   const out: (number | null)[] = labels.map(() => null);
+  const touches = (box: Box, list: readonly Obstacle[]) => list.some((o) => overlapArea(box, o.box) > 0);
   for (const l of order) {
-    const candidates = labels[l];
-    if (candidates.length === 0) continue;
-    const best = cheapest(candidates, [obstacles, text, kept], view);
-    const box = candidates[best];
-    if (runsInto(box, text) || runsInto(box, kept)) continue;
-    out[l] = best;
-    kept.push({ box, weight: COVER_TEXT });
+    const free = labels[l].flatMap((box, i) => (touches(box, text) || touches(box, kept) ? [] : [{ box, i }]));
+    if (free.length === 0) continue;
+    const best = free[cheapest(free.map((f) => f.box), [obstacles], view)];
+    out[l] = best.i;
+    kept.push({ box: best.box, weight: COVER_TEXT });
   }
   return out;
 }
@@ -256,13 +253,15 @@ export function layoutLabels(scene: LabelScene): LabelLayout {
     weight: COVER_PLACE,
   }));
   const spots = scene.hands.map((h) => spotsAround(h.at.x, h.at.y, scene.handRadius, size));
-  // With a space's width of room at each end: labels side by side in a row of people, end
-  // to end but not overlapping, read as one ("human-13human-16").
+  // With a space's width of room at each end and some above and below: labels side by side
+  // in a row of people, end to end but not overlapping, read as one ("human-13human-16"),
+  // and so did a label whose line sat right under a name's ("pallet-4" over "human-1").
   const room = size * 0.3;
+  const lead = size * 0.2;
   const handCandidates = scene.hands.map((h, i) =>
     spots[i].map((s) => {
       const box = textBox(s.x, s.y, textWidth(h.label.length, size), size, s.anchor);
-      return { ...box, x: box.x - room, width: box.width + 2 * room };
+      return { x: box.x - room, y: box.y - lead, width: box.width + 2 * room, height: box.height + 2 * lead };
     }),
   );
   const handOrder = scene.hands.map((_, i) => i);
