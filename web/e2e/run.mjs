@@ -13,6 +13,7 @@ import largeGraphTab from './tests/large-graph-tab.mjs';
 import changedOnDisk from './tests/changed-on-disk.mjs';
 import duplicateIds from './tests/duplicate-ids.mjs';
 import windowFit from './tests/window-fit.mjs';
+import noticePlace from './tests/notice-place.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -26,6 +27,7 @@ const TESTS = [
   ['changed-on-disk', changedOnDisk],
   ['duplicate-ids', duplicateIds],
   ['window-fit', windowFit],
+  ['notice-place', noticePlace],
 ];
 const TIMEOUT_MS = 180_000;
 
