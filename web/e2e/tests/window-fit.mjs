@@ -1,6 +1,7 @@
 //! E2E 11: the graph of a file just opened is fitted to the window it is shown in, narrow or
-//! wide, also when the window changes size after the file was opened (snapped to half the
-//! screen, a tablet turned) or while another tab was shown; a view the user moved is kept.
+//! wide (narrow, into the part of the scrolling page in sight), also when the window changes
+//! size after the file was opened (snapped to half the screen, a tablet turned) or while
+//! another tab was shown; a view the user moved is kept.
 import { copyFileSync } from 'node:fs';
 import path from 'node:path';
 import { assert, assertNoPageErrors, byTestId, REPO_DIR, screenshot, session, tempDir, viewStill } from '../lib.mjs';
@@ -14,6 +15,19 @@ const outOfView = (page) =>
     const boxes = [...document.querySelectorAll('.react-flow__node-op')].map((n) => n.getBoundingClientRect());
     const out = boxes.filter((b) => b.right <= c.left || b.left >= c.right || b.bottom <= c.top || b.top >= c.bottom);
     return { out: out.length, of: boxes.length };
+  });
+
+/** The operations' boxes not wholly in sight: outside the graph's area or below the window's edge. */
+const outOfSight = (page) =>
+  page.evaluate(() => {
+    const c = document.querySelector('.graph-canvas').getBoundingClientRect();
+    const bottom = Math.min(c.bottom, window.innerHeight);
+    return [...document.querySelectorAll('.react-flow__node-op')]
+      .filter((n) => {
+        const b = n.getBoundingClientRect();
+        return b.left < c.left || b.right > c.right || b.top < c.top || b.bottom > bottom;
+      })
+      .map((n) => n.dataset.id);
   });
 
 /** Waits for elk's layout and the fits that follow it. */
@@ -45,6 +59,16 @@ export default async function windowFit(ctx) {
     const { page, errors } = await session(ctx, ws, { file: 'stamping.xml', view: 'editor', width: 800, height: 600 });
     await laidOut(page);
     await assertFitted(page, 'stamping.xml opened at 800x600');
+    // There the page scrolls, and the graph's area runs on below the window's edge: the
+    // graph was fitted to all of that area, its lower row cut off by the window.
+    await page.click(byTestId('tab-files'));
+    await page.click(`${byTestId('file-item')}[data-path="assembly.xml"] ${byTestId('file-open')}`);
+    await page.waitForSelector('.react-flow__node[data-id="cap-1"]');
+    await laidOut(page);
+    await screenshot(page, 'window-fit-800x600');
+    const hidden = await outOfSight(page);
+    assert(hidden.length === 0, `assembly.xml opened at 800x600: every box in sight without scrolling, but not ${hidden.join(', ')}`);
+    await assertFitted(page, 'assembly.xml opened at 800x600');
     assertNoPageErrors(errors);
   }
   const { page, errors } = await session(ctx, ws, { file: 'assembly.xml', view: 'editor', width: 1400, height: 900 });

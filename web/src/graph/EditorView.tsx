@@ -50,6 +50,24 @@ function inField(target: EventTarget | null): boolean {
   return !!el && ['INPUT', 'TEXTAREA', 'SELECT'].includes(el.tagName);
 }
 
+/**
+ * The part of the graph's area in sight, relative to that area: on a narrow screen the panels
+ * stack and the page scrolls, and at 800 x 600 the area ran on 70 pixels below the window's
+ * edge, so a graph fitted to all of it had its lower boxes cut off there. A part too small
+ * to fit a graph into (the page scrolled away from it) gives the whole area.
+ */
+function inSight(el: HTMLElement): { x: number; y: number; width: number; height: number } {
+  const r = el.getBoundingClientRect();
+  const clip = el.closest('.main')?.getBoundingClientRect();
+  const top = Math.max(r.top, clip?.top ?? -Infinity, 0);
+  const bottom = Math.min(r.bottom, clip?.bottom ?? Infinity, window.innerHeight);
+  const left = Math.max(r.left, clip?.left ?? -Infinity, 0);
+  const right = Math.min(r.right, clip?.right ?? Infinity, window.innerWidth);
+  const whole = { x: 0, y: 0, width: r.width, height: r.height };
+  if (bottom - top < Math.min(200, r.height) || right - left < Math.min(200, r.width)) return whole;
+  return { x: left - r.left, y: top - r.top, width: right - left, height: bottom - top };
+}
+
 type Stop = HTMLElement | SVGElement;
 const TABBABLE = 'a[href], button, input, select, textarea, [tabindex]';
 /** What the browser's Tab would stop on inside `root`, in the document's order. */
@@ -116,7 +134,7 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   const fit = useCallback(() => {
     const el = wrapper.current;
     if (!el) return;
-    const r = el.getBoundingClientRect();
+    const r = inSight(el);
     // Not yet measured (just laid out, or never drawn on a large graph): the nominal size.
     const nodes = rf.getNodes();
     const boxOf = (n: GraphNode) => {
@@ -127,7 +145,8 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
     const bounds = boundsOf(nodes.map(boxOf));
     if (!bounds || r.width === 0 || r.height === 0) return;
     const first = nodes.find((n) => n.type === 'op');
-    const viewport = readableFit(bounds, r.width, r.height, FIT, first && boxOf(first));
+    const inPart = readableFit(bounds, r.width, r.height, FIT, first && boxOf(first));
+    const viewport = { ...inPart, x: inPart.x + r.x, y: inPart.y + r.y };
     void rf.setViewport(viewport);
     drawing.fitted = { viewport, width: r.width, height: r.height };
   }, [rf, drawing]);
@@ -138,19 +157,26 @@ function GraphCanvas({ onApi }: { onApi: (api: GraphApi) => void }) {
   useEffect(() => {
     const el = wrapper.current;
     if (!el) return;
-    const seen = new ResizeObserver(() => {
+    const refit = () => {
       const was = drawing.fitted;
       if (!was) return;
-      const r = el.getBoundingClientRect();
+      const r = inSight(el);
       if (r.width === 0 || r.height === 0 || (r.width === was.width && r.height === was.height)) return;
       const now = rf.getViewport();
       const near = (a: number, b: number, by: number) => Math.abs(a - b) <= by;
       const untouched = near(now.x, was.viewport.x, 0.5) && near(now.y, was.viewport.y, 0.5) && near(now.zoom, was.viewport.zoom, 1e-4);
       if (untouched) fit();
       else drawing.fitted = null;
-    });
+    };
+    const seen = new ResizeObserver(refit);
     seen.observe(el);
-    return () => seen.disconnect();
+    // A window made taller or shorter changes how much of a stacked page's graph is in
+    // sight, not always the graph's area itself.
+    window.addEventListener('resize', refit);
+    return () => {
+      seen.disconnect();
+      window.removeEventListener('resize', refit);
+    };
   }, [drawing, rf, fit]);
 
   // Where the operations' boxes stand: elk's layout also gives start and goal places, but
