@@ -14,6 +14,7 @@ import changedOnDisk from './tests/changed-on-disk.mjs';
 import duplicateIds from './tests/duplicate-ids.mjs';
 import windowFit from './tests/window-fit.mjs';
 import noticePlace from './tests/notice-place.mjs';
+import longNames from './tests/long-names.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -28,6 +29,7 @@ const TESTS = [
   ['duplicate-ids', duplicateIds],
   ['window-fit', windowFit],
   ['notice-place', noticePlace],
+  ['long-names', longNames],
 ];
 const TIMEOUT_MS = 180_000;
 

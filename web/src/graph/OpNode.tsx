@@ -41,7 +41,10 @@ function OpNodeView({ data, selected }: NodeProps<OpNodeT>) {
     <div className={cls} data-testid="op-node" data-op={data.id} data-severity={data.severity ?? 'none'}>
       <Handle type="target" position={Position.Left} className="handle" data-testid="handle-in" />
       <div className="op-head">
-        <span className="op-id">{data.id}</span>
+        {/* Cut short when long: the tooltip gives it whole. */}
+        <span className="op-id" title={data.id}>
+          {data.id}
+        </span>
         {data.copy !== null && (
           <span className="op-copy" data-testid="op-copy" title="An operation before it in the file has the same id (E101)">
             copy {data.copy}
