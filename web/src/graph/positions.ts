@@ -16,8 +16,9 @@ export interface Drawing {
   placed: boolean;
   viewport: Viewport | null;
   /**
-   * The view the last fit chose and the size of the graph's area it was chosen for. While
-   * the view is still that one, a change of that size (a window narrowed or snapped to half
+   * The view the last fit chose and the size of the graph's area in sight it was chosen for
+   * (on a narrow screen the page scrolls, and part of the area can lie below the window's
+   * edge). While the view is still that one, a change of that size (a window narrowed or snapped to half
    * the screen after the file was opened, a tablet turned, the panels settling) fits it
    * again; one the user has moved is left as it is.
    */
