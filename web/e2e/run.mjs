@@ -12,6 +12,9 @@ import overlappingPositions from './tests/overlapping-positions.mjs';
 import largeGraphTab from './tests/large-graph-tab.mjs';
 import changedOnDisk from './tests/changed-on-disk.mjs';
 import duplicateIds from './tests/duplicate-ids.mjs';
+import windowFit from './tests/window-fit.mjs';
+import noticePlace from './tests/notice-place.mjs';
+import longNames from './tests/long-names.mjs';
 
 const TESTS = [
   ['build-model', buildModel],
@@ -24,6 +27,9 @@ const TESTS = [
   ['large-graph-tab', largeGraphTab],
   ['changed-on-disk', changedOnDisk],
   ['duplicate-ids', duplicateIds],
+  ['window-fit', windowFit],
+  ['notice-place', noticePlace],
+  ['long-names', longNames],
 ];
 const TIMEOUT_MS = 180_000;
 
