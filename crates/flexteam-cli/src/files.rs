@@ -161,6 +161,28 @@ fn output_target(path: &Path) -> Result<Target> {
             }
         );
     }
+    // Told before a long run rather than after it: the write at its end failed with "No
+    // such file or directory", and the run was lost.
+    if existing.is_none() {
+        let folder = match resolved.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        match std::fs::metadata(folder) {
+            Ok(m) if m.is_dir() => {}
+            Ok(_) => bail!(
+                "cannot write {}: {} is not a folder; give a file name in a folder",
+                path.display(),
+                folder.display()
+            ),
+            Err(_) => bail!(
+                "cannot write {}: the folder {} does not exist; create it first (mkdir -p {}), or give a name in another folder",
+                path.display(),
+                folder.display(),
+                folder.display()
+            ),
+        }
+    }
     Ok(Target {
         path: resolved,
         existing,

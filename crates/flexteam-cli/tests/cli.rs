@@ -746,6 +746,37 @@ fn links_are_written_through_and_read_only_files_and_devices_are_refused() {
     assert!(!p.join("nowhere.xml").exists());
 }
 
+/// Regression: `simulate --trace nodir/x.jsonl` ran the whole task (4.8 s on 20,000
+/// bottles) and only then said "No such file or directory"; the run was lost. An output in
+/// a folder that does not exist is refused before anything runs, with the folder named.
+#[test]
+fn an_output_in_a_missing_folder_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path();
+    std::fs::write(p.join("palletizing.xml"), example("palletizing.xml")).expect("write");
+    std::fs::write(p.join("file"), "").expect("write");
+    for (args, says) in [
+        (
+            vec!["simulate", "palletizing.xml", "--trace", "nodir/x.jsonl"],
+            "cannot write nodir/x.jsonl: the folder nodir does not exist; create it first",
+        ),
+        (
+            vec!["simulate", "palletizing.xml", "--report", "a/b/r.html"],
+            "the folder a/b does not exist",
+        ),
+        (
+            vec!["new", "palletizing", "--bottles", "1", "-o", "file/m.xml"],
+            "cannot write file/m.xml: file is not a folder",
+        ),
+    ] {
+        let (code, out, err) = run_in(p, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!out.contains("completed"), "{args:?} ran: {out}");
+    }
+    assert_eq!(listing(p), ["file", "palletizing.xml"]);
+}
+
 /// Regression: the size limits held for regular files only; `check /dev/zero` read until
 /// memory ran out (7 GB in 10 s).
 #[cfg(unix)]

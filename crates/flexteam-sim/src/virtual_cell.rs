@@ -22,7 +22,8 @@ use flexteam_render::RgbImage;
 use std::fmt;
 
 /// The latest time the clock can be advanced to and the longest wait, seconds (about 30
-/// years): far beyond any run, and far from overflowing the millisecond clock.
+/// years): far beyond any run, and far from overflowing the millisecond clock. A trace
+/// reader refuses a later time (`flexteam_trace::event::MAX_T_S`, the same).
 pub const MAX_TIME_S: f64 = 1e9;
 /// How far from the table's origin a camera pose can be, metres: a workcell is a few
 /// metres wide, and motions stay far from overflowing the clock.

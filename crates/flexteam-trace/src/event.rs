@@ -242,6 +242,10 @@ pub struct Line {
     pub event: Event,
 }
 
+/// The latest time a trace line may carry, seconds: the virtual cell's clock stops there
+/// (`flexteam_sim::virtual_cell::MAX_TIME_S`), and a simulation at 1e6 s.
+pub const MAX_T_S: f64 = 1e9;
+
 /// Reads one line of a trace; `line` only locates errors.
 pub fn parse_line(line: usize, text: &str) -> Result<Event, Error> {
     let value: serde_json::Value = serde_json::from_str(text)
@@ -259,8 +263,18 @@ pub fn parse_line(line: usize, text: &str) -> Result<Event, Error> {
         Some(serde_json::Value::String(_)) => {}
         Some(_) => return Err(Error::new(line, "`kind` must be a string")),
     }
-    if !value.get("t").is_some_and(serde_json::Value::is_number) {
+    let Some(t) = value.get("t").and_then(serde_json::Value::as_f64) else {
         return Err(Error::new(line, "the event has no numeric `t`"));
+    };
+    // A time no run reaches is a damaged trace: at 1e307 s the report's time axis went on
+    // allocating for ever (regression test `a_time_no_run_reaches_is_refused`).
+    if !(-MAX_T_S..=MAX_T_S).contains(&t) {
+        return Err(Error::new(
+            line,
+            format!(
+                "`t` is {t} s, and a trace's times are seconds from its run's start, at most {MAX_T_S} (about 30 years): this line was not written by flexteam; give the trace as it was recorded"
+            ),
+        ));
     }
     let kind = value
         .get("kind")

@@ -118,3 +118,17 @@ fn errors_have_line_numbers() {
         assert!(err.message.contains(want), "{line}: {err}");
     }
 }
+
+/// Regression: a trace with `"t":1e307` replayed "ok", and `replay --report` then drew a
+/// time axis that grew without end (1.6 GB in 15 s). A time no run reaches is refused.
+#[test]
+fn a_time_no_run_reaches_is_refused() {
+    for t in ["1e307", "-1e307", "1e10", "1.7e308"] {
+        let line = format!(r#"{{"t":{t},"kind":"end","completed":true,"stalled":false}}"#);
+        let err = parse_line(4, &line).expect_err(t);
+        assert_eq!(err.line, 4);
+        assert!(err.message.contains("at most 1000000000"), "{t}: {err}");
+    }
+    let longest = r#"{"t":1e9,"kind":"end","completed":true,"stalled":false}"#;
+    assert!(parse_line(1, longest).is_ok());
+}
