@@ -757,7 +757,30 @@ impl<'a> Checker<'a> {
                                 );
                         }
                     }
-                    Effect::Process { object, at, .. } => {
+                    Effect::Process { object, at, mark } => {
+                        // A mark cannot be made twice: the later operation's precondition
+                        // (`not-stamped`) could never hold, and even `oracle` stalled.
+                        let first = mark.and_then(|m| {
+                            (0..i).find(|&x| {
+                                refs_ok[x]
+                                    && world.effects[x].iter().any(|e| {
+                                        matches!(e, Effect::Process { object: o, mark: Some(k), .. } if o == object && *k == m)
+                                    })
+                            })
+                        });
+                        if let Some(x) = first {
+                            let other = &t.operations[x].id;
+                            self.push(
+                                Diagnostic::new(
+                                    Code::StampTarget,
+                                    op.loc.attr("object"),
+                                    path::attr(&path::operation(&op.id), "object"),
+                                    format!("`{}` stamps `{object}`, which `{other}` stamps already: an object is stamped once, so `{}` could never begin", op.id, op.id),
+                                )
+                                .with_help(format!("remove `{}` or `{other}`, or give one of them another object", op.id)),
+                            );
+                            continue;
+                        }
                         let stack = world.stack_before(i, at);
                         if stack.last() == Some(object) {
                             continue;

@@ -766,7 +766,9 @@ fn cases() -> Vec<Case> {
                 ],
                 &[r#"<edge from="bottle-1" to="s1"/>"#, r#"<edge from="bottle-1" to="s2"/>"#],
             ),
-            &[],
+            // No E203: the two need no order for the place's sake. But an object is
+            // stamped once, and the second could never begin.
+            &["E205"],
         ),
         // E204 covered-pick
         case(
@@ -828,6 +830,41 @@ fn cases() -> Vec<Case> {
             &["E205"],
         )
         .says(&["`stamp` works on `bottle-1` at `pallet-1`, but `bottle-1` is expected at `pallet-2` then"]),
+        // Regression: `check` called this valid, and even `oracle` stalled on it.
+        case(
+            "E205 an object stamped twice, in order",
+            b.with(
+                r#"<edge from="lid-1" to="stamp-1"/>"#,
+                r#"<edge from="lid-1" to="stamp-1"/><edge from="stamp-1" to="stamp-2"/>"#,
+            )
+            .with(
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/>"#,
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/><operation id="stamp-2" template="stamp" object="lid-1" at="pallet-1"/>"#,
+            ),
+            &["E205"],
+        )
+        .says(&["`stamp-2` stamps `lid-1`, which `stamp-1` stamps already: an object is stamped once, so `stamp-2` could never begin"]),
+        case(
+            "E205 an object stamped twice, unordered",
+            b.with(
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/>"#,
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/><operation id="stamp-2" template="stamp" object="lid-1" at="pallet-1"/>"#,
+            )
+            .with(
+                r#"<edge from="lid-1" to="stamp-1"/>"#,
+                r#"<edge from="lid-1" to="stamp-1"/><edge from="lid-1" to="stamp-2"/>"#,
+            ),
+            &["E205"],
+        )
+        .says(&["`stamp-2` stamps `lid-1`, which `stamp-1` stamps already"]),
+        case(
+            "E205 twin: two objects stamped once each",
+            b.with(
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/>"#,
+                r#"<operation id="stamp-1" template="stamp" object="lid-1" at="pallet-1"/><operation id="stamp-2" template="stamp" object="bottle-2" at="bottle-in-2"/>"#,
+            ),
+            &[],
+        ),
         case(
             "E205 twin: the stamp after its lid",
             b.clone(),
