@@ -94,10 +94,10 @@ fn model_text(args: &ImportArgs, registry: &Registry) -> Result<Result<String, u
     // Regression: `--time-unit-s 1e308` wrote `robot-duration-s="inf"`, a model that
     // `check` then refused, under "wrote".
     if let Some(longest) = durations.iter().flatten().copied().reduce(f64::max)
-        && !longest.is_finite()
+        && (longest.is_nan() || longest > flexteam_model::model::MAX_DURATION_S)
     {
         bail!(
-            "{name}: at --time-unit-s {:e} its longest task takes longer than any number of seconds; give a smaller --time-unit-s (no model written)",
+            "{name}: at --time-unit-s {:e} its longest task takes {longest:e} s, longer than the 1e6 s (about 11 days) an operation may take; give a smaller --time-unit-s (no model written)",
             args.time_unit_s
         );
     }

@@ -1008,7 +1008,7 @@ fn option_values_that_cannot_work_are_refused() {
                 "-o",
                 out.to_str().expect("UTF-8"),
             ],
-            "at --time-unit-s 1e308 its longest task takes longer than any number of seconds",
+            "at --time-unit-s 1e308 its longest task takes inf s, longer than the 1e6 s (about 11 days) an operation may take",
         ),
         (
             vec!["bench", "--scale", "10", "--strategies", "paper"],

@@ -114,6 +114,10 @@ pub struct Param {
     pub value: String,
 }
 
+/// The longest an operation's duration hint may be, seconds (about 11 days): the longest a
+/// simulated run may last.
+pub const MAX_DURATION_S: f64 = 1e6;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Operation {
     pub id: String,

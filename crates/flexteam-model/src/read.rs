@@ -303,27 +303,41 @@ impl<'r> Reader<'r> {
         } else {
             ("metres", "0.35")
         };
+        // A duration beyond what a run may last was accepted here, and then `simulate`
+        // refused the model and `schedule` added two of them up to infinity.
         let ok = |v: f64| match rule {
             NumberRule::Any => true,
             NumberRule::Positive => v > 0.0,
-            NumberRule::NonNegative => v >= 0.0,
+            NumberRule::NonNegative => (0.0..=crate::model::MAX_DURATION_S).contains(&v),
         };
         match parsed {
             Some(v) if ok(v) => Some(v),
             _ => {
+                let (message, help) = match parsed {
+                    Some(v) if v > crate::model::MAX_DURATION_S => (
+                        format!(
+                            "`{name}` is {v:e} {unit}, longer than the 1e6 (about 11 days) a run may last"
+                        ),
+                        "give a shorter time, or leave the hint out".to_string(),
+                    ),
+                    _ => (
+                        format!(
+                            "`{name}` must be {what} ({unit}), not `{}`",
+                            ellipsize(text, 30)
+                        ),
+                        format!(
+                            "write a plain number of {unit} with a decimal point, like {example}"
+                        ),
+                    ),
+                };
                 self.push(
                     Diagnostic::new(
                         Code::BadNumber,
                         value_span(a.node, name),
                         path::attr(&a.path, name),
-                        format!(
-                            "`{name}` must be {what} ({unit}), not `{}`",
-                            ellipsize(text, 30)
-                        ),
+                        message,
                     )
-                    .with_help(format!(
-                        "write a plain number of {unit} with a decimal point, like {example}"
-                    )),
+                    .with_help(help),
                 );
                 None
             }

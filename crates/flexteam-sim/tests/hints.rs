@@ -50,17 +50,25 @@ fn a_human_duration_hint_sets_the_humans_time() {
 
 /// Regression: hints of 1e20 s saturated the clock, and the run was reported as
 /// "completed in 18446744073709552.0 s"; a hint longer than any run may last is refused.
+/// Since `check` took such a model for valid (and `schedule` added two up to infinity),
+/// the reader refuses it, by name.
 #[test]
 fn a_hint_longer_than_any_run_is_refused_by_name() {
     let registry = Registry::default();
-    for hints in [r#" robot-duration-s="1e20""#, r#" human-duration-s="2e6""#] {
-        let model = flexteam_model::load(&model(hints), &registry).expect("valid");
-        let err = Cell::new(&model, &registry)
-            .map(|_| ())
-            .expect_err("refused")
-            .to_string();
+    for (hints, name) in [
+        (r#" robot-duration-s="1e20""#, "robot-duration-s"),
+        (r#" human-duration-s="2e6""#, "human-duration-s"),
+    ] {
+        assert!(flexteam_model::load(&model(hints), &registry).is_err());
+        let err: Vec<String> = flexteam_model::check_source(&model(hints), &registry)
+            .diagnostics
+            .into_iter()
+            .map(|d| d.message)
+            .collect();
+        let err = err.join("\n");
         assert!(
-            err.contains("operation `move`") && err.contains("about 11 days"),
+            err.contains(&format!("`{name}` is"))
+                && err.contains("longer than the 1e6 (about 11 days) a run may last"),
             "{err}"
         );
     }
