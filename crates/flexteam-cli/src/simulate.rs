@@ -421,7 +421,15 @@ fn human_summary(results: &[RunResult], args: &SimulateArgs, ops: &[&str]) -> St
                 .copied()
                 .filter(|op| !first.done.iter().any(|d| d.op == *op))
                 .collect();
-            if !undone.is_empty() {
+            // A few names point the user at the problem; 40,000 made one line of 450 KB.
+            const SHOWN: usize = 20;
+            if undone.len() > SHOWN {
+                s.push_str(&format!(
+                    "not done: {} and {} more\n",
+                    undone[..SHOWN].join(", "),
+                    undone.len() - SHOWN
+                ));
+            } else if !undone.is_empty() {
                 s.push_str(&format!("not done: {}\n", undone.join(", ")));
             }
         }

@@ -380,6 +380,24 @@ fn a_run_that_did_not_complete_names_what_was_left_undone() {
     assert!(!out.contains("not done"), "{out}");
 }
 
+/// Regression: 40,000 operations left undone made one line of 450 KB. Past 20 names, the
+/// rest are counted.
+#[test]
+fn a_long_list_of_undone_operations_is_cut_short() {
+    let dir = tmp();
+    let (task, scenario) = (dir.path().join("big.xml"), dir.path().join("short.toml"));
+    let (code, _, err) = flexteam(&["new", "palletizing", "--bottles", "15", "-o", &s(&task)]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(&scenario, "max_time_s = 1\n[[robot]]\nid = \"robot-1\"\n").expect("write");
+    let (_, out, _) = flexteam(&["simulate", &s(&task), "--scenario", &s(&scenario)]);
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("not done: "))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(line.ends_with(" and 10 more"), "{line}");
+    assert_eq!(line.matches(", ").count(), 19, "{line}");
+}
+
 /// Regression: the wrong model, or the model given as the trace, gave dozens of findings
 /// that all said the same, with exit status 1.
 #[test]

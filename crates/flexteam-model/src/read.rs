@@ -94,6 +94,20 @@ fn xml_error_text(e: &roxmltree::Error, found: Option<char>) -> String {
         roxmltree::Error::DtdDetected => {
             return "the file has a <!DOCTYPE>, which task models do not use".to_string();
         }
+        // roxmltree's own words ("attribute 'id'", "unknown token", "too many attributes
+        // were parsed") said neither what was wrong nor what to do.
+        roxmltree::Error::DuplicatedAttribute(name, _) => {
+            return format!("the attribute `{name}` is written twice in one element; keep one");
+        }
+        roxmltree::Error::UnknownToken(_) => {
+            return "this is not XML markup: after </task> only comments may follow, and between elements only whitespace, comments and elements".to_string();
+        }
+        roxmltree::Error::AttributesLimitReached => {
+            return "an element of the file has more than 65,535 attributes, more than any XML reader takes: this is not a task model".to_string();
+        }
+        roxmltree::Error::NodesLimitReached => {
+            return "the file has more elements than any XML reader takes: this is not a task model".to_string();
+        }
         // roxmltree shows the byte as a Latin-1 character, garbling anything beyond ASCII.
         roxmltree::Error::InvalidChar(expected, _, _) => {
             if let Some(c) = found {

@@ -226,6 +226,19 @@ fn cases() -> Vec<Case> {
             &["E001"],
         ),
         raw("E001 empty file", "", &["E001"]),
+        // Regression: roxmltree's words, "attribute 'id'" and "unknown token".
+        case(
+            "E001 an attribute written twice",
+            b.with(pallet_2, r#"<position id="pallet-2" x="0.60" y="0.05" x="0.70"/>"#),
+            &["E001"],
+        )
+        .says(&["the attribute `x` is written twice in one element"]),
+        raw(
+            "E001 text after </task>",
+            &format!("{}oops\n", b.xml()),
+            &["E001"],
+        )
+        .says(&["after </task> only comments may follow"]),
         case(
             "E001 twin: single quotes are quotes too",
             b.with(pallet_2, "<position id='pallet-2' x='0.60' y='0.05'/>"),
