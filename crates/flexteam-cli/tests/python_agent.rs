@@ -93,124 +93,164 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_default()
 }
 
+/// Whether the test can run; `false` (having said why) when it is skipped.
+fn python_ready() -> bool {
+    let Err(why) = python_with_zenoh() else {
+        return true;
+    };
+    if std::env::var("FLEXTEAM_REQUIRE_PYTHON").as_deref() == Ok("1") {
+        panic!("FLEXTEAM_REQUIRE_PYTHON=1, but {why}");
+    }
+    // A skipped check must be loud.
+    #[allow(clippy::print_stderr)]
+    {
+        eprintln!("skipped: {why} (FLEXTEAM_REQUIRE_PYTHON=1 makes this a failure)");
+    }
+    false
+}
+
+/// `flexteam run` of examples/palletizing.xml on a cell of its own whose only hardware
+/// agent is the Python one, both started and writing their output to files.
+struct PythonRun {
+    // Fields drop in this order: the processes end before their folder goes.
+    procs: Processes,
+    dir: tempfile::TempDir,
+    agent: usize,
+    run: usize,
+}
+
+impl PythonRun {
+    fn start(port: u16, humans: u32, speed: f64) -> PythonRun {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        let endpoint = format!("tcp/127.0.0.1:{port}");
+        let cell_name = "pyagent";
+        std::fs::write(
+            dir.path().join("cell.toml"),
+            format!(
+                "name = \"{cell_name}\"\nrobots = [\"r1\"]\n\n[network]\nlisten = [\"{endpoint}\"]\nconnect = [\"{endpoint}\"]\n\n[virtual]\nhumans = {humans}\nspeed = {speed}\nhardware = \"external\"\n"
+            ),
+        )
+        .expect("write the cell file");
+        let mut procs = Processes(Vec::new());
+        let (_, agent_err_file) = output_file(dir.path(), "agent.stderr");
+        // Started first: it keeps trying to reach the cell until the run listens.
+        let agent = procs.spawn(
+            Command::new("python3")
+                .arg(root().join("examples/agents/hardware_agent.py"))
+                .args([
+                    "--cell-name",
+                    cell_name,
+                    "--robot",
+                    "r1",
+                    "--connect",
+                    &endpoint,
+                ])
+                .stdin(Stdio::null())
+                .stdout(Stdio::null())
+                .stderr(agent_err_file),
+        );
+        let (_, run_out_file) = output_file(dir.path(), "run.stdout");
+        let (_, run_err_file) = output_file(dir.path(), "run.stderr");
+        let run = procs.spawn(
+            Command::new(env!("CARGO_BIN_EXE_flexteam"))
+                .current_dir(root())
+                .args(["run", "examples/palletizing.xml", "--cell"])
+                .arg(dir.path().join("cell.toml"))
+                .arg("--journal")
+                .arg(dir.path().join("runs.sqlite"))
+                .arg("--trace")
+                .arg(dir.path().join("trace.jsonl"))
+                .stdin(Stdio::null())
+                .stdout(run_out_file)
+                .stderr(run_err_file),
+        );
+        PythonRun {
+            dir,
+            procs,
+            agent,
+            run,
+        }
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    /// What the run and the agent have said so far, for a failed assertion.
+    fn context(&self) -> String {
+        format!(
+            "--- run stdout\n{}\n--- run stderr\n{}\n--- agent stderr\n{}",
+            read(&self.path("run.stdout")),
+            read(&self.path("run.stderr")),
+            read(&self.path("agent.stderr"))
+        )
+    }
+
+    /// Waits for the run to exit by itself: its status.
+    fn run_exit(&mut self, within: Duration) -> std::process::ExitStatus {
+        let status = self.procs.wait(self.run, Instant::now() + within);
+        status.unwrap_or_else(|| panic!("the run did not end in {within:?}\n{}", self.context()))
+    }
+
+    /// Waits for the agent to exit by itself on the run's Stop, successfully.
+    fn agent_exits_by_itself(&mut self) {
+        let status = self
+            .procs
+            .wait(self.agent, Instant::now() + Duration::from_secs(15));
+        assert!(
+            status.is_some_and(|s| s.success()),
+            "the Python agent did not exit on the run's Stop: {status:?}\n{}",
+            self.context()
+        );
+    }
+}
+
 #[test]
 fn the_python_hardware_agent_drives_a_robot_of_the_virtual_cell() {
-    if let Err(why) = python_with_zenoh() {
-        if std::env::var("FLEXTEAM_REQUIRE_PYTHON").as_deref() == Ok("1") {
-            panic!("FLEXTEAM_REQUIRE_PYTHON=1, but {why}");
-        }
-        // A skipped check must be loud.
-        #[allow(clippy::print_stderr)]
-        {
-            eprintln!("skipped: {why} (FLEXTEAM_REQUIRE_PYTHON=1 makes this a failure)");
-        }
+    if !python_ready() {
         return;
     }
-    let dir = tempfile::tempdir().expect("temporary folder");
-    let endpoint = format!("tcp/127.0.0.1:{}", free_port());
-    let cell_name = "pyagent";
-    let cell = dir.path().join("cell.toml");
-    std::fs::write(
-        &cell,
-        format!(
-            "name = \"{cell_name}\"\nrobots = [\"r1\"]\n\n[network]\nlisten = [\"{endpoint}\"]\nconnect = [\"{endpoint}\"]\n\n[virtual]\nhumans = 1\nspeed = 5\nhardware = \"external\"\n"
-        ),
-    )
-    .expect("write the cell file");
-    let journal = dir.path().join("runs.sqlite");
-    let trace = dir.path().join("trace.jsonl");
-
-    let mut procs = Processes(Vec::new());
-    let (agent_err, agent_err_file) = output_file(dir.path(), "agent.stderr");
-    // Started first: it keeps trying to reach the cell until the run listens.
-    let agent = procs.spawn(
-        Command::new("python3")
-            .arg(root().join("examples/agents/hardware_agent.py"))
-            .args([
-                "--cell-name",
-                cell_name,
-                "--robot",
-                "r1",
-                "--connect",
-                &endpoint,
-            ])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(agent_err_file),
-    );
-    let (run_out, run_out_file) = output_file(dir.path(), "run.stdout");
-    let (run_err, run_err_file) = output_file(dir.path(), "run.stderr");
-    let run = procs.spawn(
-        Command::new(env!("CARGO_BIN_EXE_flexteam"))
-            .current_dir(root())
-            .args(["run", "examples/palletizing.xml", "--cell"])
-            .arg(&cell)
-            .arg("--journal")
-            .arg(&journal)
-            .arg("--trace")
-            .arg(&trace)
-            .stdin(Stdio::null())
-            .stdout(run_out_file)
-            .stderr(run_err_file),
-    );
+    let mut team = PythonRun::start(free_port(), 1, 5.0);
     // About 30 simulated seconds at speed 5 (at 20, on a loaded machine, the simulated
     // person had done everything before the robot's first image, and the robot did
     // nothing); the margin is for a loaded CI machine.
-    let status = procs.wait(run, Instant::now() + Duration::from_secs(180));
-    let (stdout, stderr) = (read(&run_out), read(&run_err));
-    let context = || {
-        format!(
-            "--- run stdout\n{stdout}\n--- run stderr\n{stderr}\n--- agent stderr\n{}",
-            read(&agent_err)
-        )
-    };
-    let status = status.unwrap_or_else(|| panic!("the run did not end in 180 s\n{}", context()));
-    assert!(status.success(), "the run failed: {status}\n{}", context());
+    let status = team.run_exit(Duration::from_secs(180));
+    let context = team.context();
+    assert!(status.success(), "the run failed: {status}\n{context}");
     assert!(
-        stderr.contains("completed"),
-        "the run did not complete\n{}",
-        context()
+        read(&team.path("run.stderr")).contains("completed"),
+        "the run did not complete\n{context}"
     );
     assert!(
-        stdout
+        read(&team.path("run.stdout"))
             .lines()
             .any(|l| l.contains("r1") && l.contains("dispatched ")),
-        "the robot dispatched no operation\n{}",
-        context()
+        "the robot dispatched no operation\n{context}"
     );
 
     // The run's Stop ends the agent by itself.
-    let agent_status = procs.wait(agent, Instant::now() + Duration::from_secs(15));
-    let agent_log = read(&agent_err);
-    assert!(
-        agent_status.is_some_and(|s| s.success()),
-        "the Python agent did not exit on the run's Stop: {agent_status:?}\n{}",
-        context()
-    );
-    assert!(
-        agent_log.contains("stopped by the operator"),
-        "{}",
-        context()
-    );
+    team.agent_exits_by_itself();
+    let agent_log = read(&team.path("agent.stderr"));
+    let context = team.context();
+    assert!(agent_log.contains("stopped by the operator"), "{context}");
     // It, not some other agent, carried the robot's commands and images.
     let passed_on = agent_log
         .lines()
         .find_map(|l| l.strip_prefix("hardware_agent.py: passed on "))
-        .unwrap_or_else(|| panic!("no summary from the agent\n{}", context()));
+        .unwrap_or_else(|| panic!("no summary from the agent\n{context}"));
     let counts: Vec<u64> = passed_on
         .split_whitespace()
         .filter_map(|w| w.parse().ok())
         .collect();
     assert!(
         counts.len() == 3 && counts.iter().all(|&n| n > 0),
-        "the agent passed on: {passed_on}\n{}",
-        context()
+        "the agent passed on: {passed_on}\n{context}"
     );
 
     let replay = Command::new(env!("CARGO_BIN_EXE_flexteam"))
         .current_dir(root())
         .args(["replay", "examples/palletizing.xml"])
-        .arg(&trace)
+        .arg(team.path("trace.jsonl"))
         .output()
         .expect("run flexteam replay");
     let replay_out = String::from_utf8_lossy(&replay.stdout);
