@@ -14,7 +14,9 @@ it can be run and tested without hardware. It does exactly what flexteam's own a
 - it declares the liveliness token          flexteam/<cell>/alive/hardware/<robot>
   once it reaches the virtual cell and a perception agent: the coordinator waits for
   the token, and notices when it goes;
-- it exits when an operator stops the cell  (a Stop on flexteam/<cell>/control).
+- it exits when an operator stops the cell  (a Stop on flexteam/<cell>/control), once the
+  operation in progress, if any, has ended and its result is passed on: it forwards no
+  new command meanwhile, and waits at most STOP_MOTION_PATIENCE for that result.
 
 To drive a real robot, keep everything but the forwarding: where this agent forwards a
 command, carry it out on your robot and publish the answer yourself (see the comments in
@@ -34,6 +36,7 @@ import json
 import queue
 import re
 import sys
+import time
 
 import zenoh
 
@@ -43,6 +46,11 @@ PROTOCOL_VERSION = 1
 
 # Cell and robot names are single key-expression chunks (flexteam checks the same).
 NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+# After a stop, how long the operation in progress is waited for (wall-clock seconds): the
+# coordinator waits as long for its result (crates/flexteam-zenoh/src/coordinator.rs), so
+# an agent that gave up earlier would leave the operation's outcome unknown in the journal.
+STOP_MOTION_PATIENCE = 60.0
 
 
 def log(message):
@@ -224,9 +232,24 @@ def main():
     alive = None
     log(f"robot {args.robot} of cell {args.cell_name}: waiting for the virtual cell and a perception agent")
     passed_on = {"command": 0, "done": 0, "image": 0}
+    # The operation passed on and not yet answered, as (session, seq) and its id: a stop
+    # waits for its result.
+    executing = None
+    # When the operator's stop came, while an operation was in progress.
+    stopping = None
 
     try:
         while True:
+            if stopping is not None:
+                if executing is None:
+                    break
+                if time.monotonic() - stopping > STOP_MOTION_PATIENCE:
+                    log(f"operation {executing[2]} did not end within {STOP_MOTION_PATIENCE:.0f} s of the stop: exiting without its result")
+                    break
+                # The robot (here the virtual cell) gone: no result can come any more.
+                if keys.virtual_cell_alive not in reachable:
+                    log(f"the virtual cell ended before operation {executing[2]} did: exiting without its result")
+                    break
             try:
                 tag, payload, attachment = inbox.get(timeout=0.2)
             except queue.Empty:
@@ -244,6 +267,9 @@ def main():
             # Each message is read before it is passed on: a garbled command must not
             # reach the robot, and a garbled answer must not reach the coordinator.
             elif tag == "command":
+                # Stopped: nothing new for the robot.
+                if stopping is not None:
+                    continue
                 command = read(payload, "command", ("session", "seq", "action"))
                 if command is None:
                     continue
@@ -251,6 +277,10 @@ def main():
                 if not isinstance(action, dict) or action.get("kind") not in ("sense", "execute", "wait"):
                     log(f"dropped a command with an unknown action: {action!r}")
                     continue
+                # Only an operation is waited for on a stop: a look or a wait may end at once.
+                executing = (
+                    (command["session"], command["seq"], action.get("op")) if action["kind"] == "execute" else None
+                )
                 carry_out(session, keys, command)
                 passed_on["command"] += 1
             elif tag == "done":
@@ -259,6 +289,10 @@ def main():
                 if result is not None:
                     put(session, keys.result, payload)
                     passed_on["done"] += 1
+                    if executing is not None and executing[:2] == (result["session"], result["seq"]):
+                        if stopping is not None:
+                            log(f"operation {executing[2]} ended and its result is passed on: exiting")
+                        executing = None
             elif tag == "image":
                 # Only for the virtual cell: a real robot's agent publishes its own images.
                 if attachment is None:
@@ -279,19 +313,28 @@ def main():
                 passed_on["image"] += 1
             elif tag == "control":
                 control = read(payload, "control message", ("command",))
-                if control is not None and isinstance(control["command"], dict) and control["command"].get("kind") == "stop":
-                    log("stopped by the operator")
-                    break
+                if (
+                    control is not None
+                    and isinstance(control["command"], dict)
+                    and control["command"].get("kind") == "stop"
+                    and stopping is None
+                ):
+                    # The robot finishes the operation in progress and the coordinator hears
+                    # how it ended: leaving at once kept it `executing` in the run's journal.
+                    if executing is None:
+                        log("stopped by the operator")
+                        break
+                    log(f"stopped by the operator: letting the robot finish operation {executing[2]} first")
+                    stopping = time.monotonic()
     except KeyboardInterrupt:
         log("interrupted")
     finally:
         log(f"passed on {passed_on['command']} commands, {passed_on['done']} results and {passed_on['image']} images")
         # Closing the session withdraws the token at once, so the coordinator hears of it
-        # now rather than when the link times out.
-        if alive is not None:
-            alive.undeclare()
-        for s in subscribers:
-            s.undeclare()
+        # now rather than when the link times out; and only after what is still queued (the
+        # last result) has gone out. Undeclared first, the token went ahead of that result,
+        # as Zenoh sends declarations at a higher priority than data: the coordinator saw
+        # the agent gone, and counted an operation finished after a stop as unknown.
         session.close()
     return 0
 

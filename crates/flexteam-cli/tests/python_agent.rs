@@ -117,10 +117,16 @@ struct PythonRun {
     dir: tempfile::TempDir,
     agent: usize,
     run: usize,
+    _one_at_a_time: std::sync::MutexGuard<'static, ()>,
 }
+
+/// One run at a time: on a loaded two-core machine two cells starve each other's agents,
+/// and the stop during an operation below depends on the robot's pace.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl PythonRun {
     fn start(port: u16, humans: u32, speed: f64) -> PythonRun {
+        let guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
         let dir = tempfile::tempdir().expect("temporary folder");
         let endpoint = format!("tcp/127.0.0.1:{port}");
         let cell_name = "pyagent";
@@ -169,6 +175,7 @@ impl PythonRun {
             procs,
             agent,
             run,
+            _one_at_a_time: guard,
         }
     }
 
@@ -259,5 +266,89 @@ fn the_python_hardware_agent_drives_a_robot_of_the_virtual_cell() {
         "replay of the run's trace: {}\n{replay_out}{}",
         replay.status,
         String::from_utf8_lossy(&replay.stderr)
+    );
+}
+
+/// Regression: on a stop the Python agent exited at once, so the robot's coordinator never
+/// heard how the operation in progress ended and the stopped run's journal kept it
+/// `executing`. docs/agent-protocol.md: the agent first lets the robot finish it and passes
+/// its result on, as flexteam's own hardware agent does
+/// (`a_stop_during_an_operation_lets_the_robot_finish_it` in run_real.rs). Once it waited,
+/// most runs still kept it `executing`: the agent withdrew its token before closing its
+/// session, and the withdrawal overtook the result.
+#[test]
+fn a_stop_during_an_operation_lets_the_python_agent_finish_it() {
+    if !python_ready() {
+        return;
+    }
+    // Speed 1 and nobody else at the table: a pick-and-place then takes the robot some
+    // 3 s, which the stop below lands in.
+    let mut team = PythonRun::start(27101, 0, 1.0);
+    let until = Instant::now() + Duration::from_secs(120);
+    let op = loop {
+        let dispatched = read(&team.path("run.stdout"))
+            .lines()
+            .find(|l| l.contains("r1") && l.contains("dispatched "))
+            .and_then(|l| l.split_whitespace().last().map(str::to_string));
+        if let Some(op) = dispatched {
+            break op;
+        }
+        assert!(
+            Instant::now() < until,
+            "the robot dispatched nothing in 120 s\n{}",
+            team.context()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    // Long enough for the command to reach the agent, well short of the motion's end.
+    std::thread::sleep(Duration::from_millis(300));
+    // SIGTERM: `flexteam run` stops the cell as `flexteam control stop` does, at once.
+    let pid = team.procs.0[team.run].id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .is_ok_and(|s| s.success()),
+        "kill -TERM {pid}"
+    );
+    let status = team.run_exit(Duration::from_secs(120));
+    assert!(
+        status.success(),
+        "the run failed: {status}\n{}",
+        team.context()
+    );
+    team.agent_exits_by_itself();
+
+    let journal = flexteam_journal::Journal::open(&team.path("runs.sqlite")).expect("the journal");
+    let runs = journal.runs().expect("the journal's runs");
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let state = journal
+        .ops(runs[0].id)
+        .expect("the run's operations")
+        .into_iter()
+        .find(|o| o.0 == op)
+        .map(|o| o.1);
+    assert_eq!(
+        (runs[0].status, state),
+        (
+            flexteam_journal::RunStatus::Stopped,
+            Some(flexteam_journal::OpState::Done)
+        ),
+        "operation {op} after a stop during it\n{}",
+        team.context()
+    );
+    // The stop came while the robot was at it (not before the command, nor after the
+    // result), and the agent waited for its end.
+    let agent_log = read(&team.path("agent.stderr"));
+    assert!(
+        agent_log.contains(&format!("letting the robot finish operation {op} first"))
+            && agent_log.contains(&format!("operation {op} ended and its result is passed on")),
+        "{}",
+        team.context()
+    );
+    assert!(
+        read(&team.path("run.stdout")).contains(&format!("executed {op}")),
+        "{}",
+        team.context()
     );
 }
