@@ -351,8 +351,10 @@ pub fn run(args: RunArgs) -> Result<u8> {
     let (status, failed, agent_failed) = match driven {
         Ok(ended) => ended,
         Err(e) => {
-            // Regression test `a_reload_that_drops_the_operation_in_progress_is_refused`:
-            // a journal error ended `flexteam run` and left its agents as orphans.
+            // A journal error used to end `flexteam run` here with its agents left as
+            // orphans and the run `running` (then a reload that dropped the operation in
+            // progress, now refused before it is sent). Test: a journal locked by another
+            // process, `a_journal_locked_mid_run_fails_the_run_and_stops_its_agents`.
             stderr(&format!(
                 "flexteam run: stopping the cell and recording run {run_id} as failed, after: {e:#}\n"
             ));

@@ -1,4 +1,4 @@
-//! `flexteam run` with real processes on loopback: faults (an agent killed and restarted, a coordinator crashed and resumed, a robot leaving, a frozen link) and the operator's pause, resume, reload and stop.
+//! `flexteam run` with real processes on loopback: faults (an agent killed and restarted, a coordinator crashed and resumed, a robot leaving, a frozen link, a journal locked by another process) and the operator's pause, resume, reload and stop.
 //!
 //! Each test runs the agents of a virtual cell as separate `flexteam` processes, injects
 //! the fault, and then checks the virtual cell's physical trace (the truth of the table)
@@ -43,24 +43,43 @@ impl Drop for Proc {
     }
 }
 
+/// Sends each line `out` writes to `tx`, from a thread of its own.
+fn forward_lines(out: impl std::io::Read + Send + 'static, tx: mpsc::Sender<String>) {
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+}
+
 impl Proc {
     fn start(name: &str, args: &[&str], capture: bool) -> Proc {
+        Proc::started(name, args, capture, false)
+    }
+
+    /// A process whose stderr is read with its stdout, as one stream of lines.
+    fn start_telling_all(name: &str, args: &[&str]) -> Proc {
+        Proc::started(name, args, true, true)
+    }
+
+    fn started(name: &str, args: &[&str], capture: bool, stderr_too: bool) -> Proc {
         let mut cmd = Command::new(BIN);
         cmd.args(args).stdin(Stdio::null());
         if capture {
             cmd.stdout(Stdio::piped());
         }
+        if stderr_too {
+            cmd.stderr(Stdio::piped());
+        }
         let mut child = cmd.spawn().unwrap();
         let lines = capture.then(|| {
-            let out = child.stdout.take().unwrap();
             let (tx, rx) = mpsc::channel();
-            std::thread::spawn(move || {
-                for line in BufReader::new(out).lines().map_while(Result::ok) {
-                    if tx.send(line).is_err() {
-                        break;
-                    }
-                }
-            });
+            if let Some(err) = child.stderr.take() {
+                forward_lines(err, tx.clone());
+            }
+            forward_lines(child.stdout.take().unwrap(), tx);
             rx
         });
         Proc {
@@ -201,6 +220,15 @@ impl Cell {
     }
 
     fn run(&self, extra: &[&str]) -> Proc {
+        self.run_args(extra, |args| Proc::start("run", args, true))
+    }
+
+    /// `flexteam run`, its stderr read with its stdout.
+    fn run_telling_all(&self, extra: &[&str]) -> Proc {
+        self.run_args(extra, |args| Proc::start_telling_all("run", args))
+    }
+
+    fn run_args(&self, extra: &[&str], start: impl FnOnce(&[&str]) -> Proc) -> Proc {
         let (task, cell, journal) = (
             self.task(),
             self.file("cell.toml"),
@@ -215,7 +243,7 @@ impl Cell {
             journal.as_str(),
         ];
         args.extend_from_slice(extra);
-        Proc::start("run", &args, true)
+        start(&args)
     }
 
     /// A run killed with `kill -9` once its robot has dispatched an operation.
@@ -798,5 +826,87 @@ fn a_reload_that_drops_the_operation_in_progress_is_refused() {
         runs[0].status,
         flexteam_journal::RunStatus::Stopped,
         "{runs:?}"
+    );
+}
+
+/// The processes whose command line names `arg`: the agents a run started with that cell
+/// file, as `pid: command line`.
+fn processes_naming(arg: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.bytes().all(|b| b.is_ascii_digit()) {
+            continue;
+        }
+        // A process that ended meanwhile, or a zombie (an empty command line), is gone.
+        let Ok(cmdline) = std::fs::read(entry.path().join("cmdline")) else {
+            continue;
+        };
+        let args: Vec<String> = cmdline
+            .split(|&b| b == 0)
+            .map(|a| String::from_utf8_lossy(a).into_owned())
+            .collect();
+        if args.iter().any(|a| a == arg) {
+            found.push(format!("{name}: {}", args.join(" ")));
+        }
+    }
+    found
+}
+
+/// An error of `flexteam run` after the run began, here the journal kept locked by another
+/// process past SQLite's 5 s wait: the run publishes the stop, waits for the agents it
+/// started, records the run `failed` and exits with status 2. Before that was handled, such
+/// an error exited at once, left the agents as orphans and the run `running`.
+#[test]
+fn a_journal_locked_mid_run_fails_the_run_and_stops_its_agents() {
+    // Nobody else at the table and speed 2: the run is still going when the error comes,
+    // and an operation the stop lands in ends well within the run's wait for its agents.
+    let cell = Cell::new(27100, &["r1"], 0, 2.0);
+    cell.spawning();
+    let trace = cell.file("trace.jsonl");
+    let mut run = cell.run_telling_all(&["--trace", &trace]);
+    run.wait_for("dispatched");
+    // Another program writing to the journal (a backup, an `sqlite3` shell) holds its write
+    // lock: the run's next write waits 5 s for it, then fails.
+    let other = rusqlite::Connection::open(cell.file("runs.sqlite")).unwrap();
+    other.busy_timeout(Duration::from_secs(5)).unwrap();
+    other.execute_batch("BEGIN IMMEDIATE").unwrap();
+    let failing = run.wait_for("stopping the cell and recording run 1 as failed");
+    // Let go, so that the run can record its failure.
+    other.execute_batch("ROLLBACK").unwrap();
+    drop(other);
+    assert!(
+        failing.contains("failed to record") && failing.contains("locked"),
+        "{failing}"
+    );
+    let said_error = run.wait_for("error: ");
+    assert!(
+        said_error.starts_with("error: ") && said_error.contains("locked"),
+        "{said_error}"
+    );
+    assert_eq!(run.exit(), 2, "{}", run.said.join("\n"));
+    let runs = cell.journal().runs().unwrap();
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    assert_eq!(
+        runs[0].status,
+        flexteam_journal::RunStatus::Failed,
+        "{runs:?}"
+    );
+    // The run waited for the agents it started.
+    let left = processes_naming(&cell.file("cell.toml"));
+    assert!(
+        left.is_empty(),
+        "agents the run started are left running: {left:?}"
+    );
+    // The agents heard the stop and ended by themselves (the virtual cell ended its
+    // trace), rather than being killed at the end of the run's wait for them.
+    let written = std::fs::read_to_string(&trace).unwrap();
+    assert!(
+        written
+            .lines()
+            .last()
+            .is_some_and(|l| l.contains("\"kind\":\"end\"")),
+        "the virtual cell, ended when the run did, had not ended its trace: it never heard the stop\n{}",
+        written.lines().last().unwrap_or("")
     );
 }
