@@ -503,6 +503,8 @@ impl Agent {
     /// `a_stop_while_the_robot_looks_or_waits_ends_the_run`).
     fn await_answer(&mut self, mut pending: Pending) -> Result<Feedback, ZenohError> {
         let mut stopped_at: Option<Instant> = None;
+        // When the hardware agent was last seen going while the cell stops.
+        let mut gone_at: Option<Instant> = None;
         loop {
             if let Some(fb) = self.pump(Some(&mut pending))? {
                 return Ok(fb);
@@ -520,7 +522,17 @@ impl Agent {
                     Pending::Wait { .. } => return Ok(Feedback::Woke { t: self.t }),
                     Pending::Execute { op, .. } => {
                         let since = *stopped_at.get_or_insert_with(Instant::now);
-                        if !self.hardware_up || since.elapsed() > STOP_MOTION_PATIENCE {
+                        // An agent that ends on the stop sends its last result and then
+                        // leaves; the news of its leaving can overtake the result (Zenoh
+                        // sends a token's withdrawal first), which is then waited for a
+                        // moment rather than taken for unknown.
+                        let gone_for = if self.hardware_up {
+                            gone_at = None;
+                            Duration::ZERO
+                        } else {
+                            gone_at.get_or_insert_with(Instant::now).elapsed()
+                        };
+                        if gone_for > STOP_GRACE || since.elapsed() > STOP_MOTION_PATIENCE {
                             return Ok(Feedback::Executed {
                                 t: self.t,
                                 op,
