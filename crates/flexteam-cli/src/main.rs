@@ -305,6 +305,24 @@ fn run(cli: Cli) -> Result<u8> {
                     "{}; exporting the graph as written (run `flexteam check` for details)\n",
                     render::summary(&name, &report.diagnostics)
                 ));
+                // An edge to an operation that does not exist cannot be drawn: said, so
+                // that the drawing is not taken for the whole graph.
+                let ids: std::collections::HashSet<&str> =
+                    task.operations.iter().map(|o| o.id.as_str()).collect();
+                for e in &task.edges {
+                    let missing: Vec<&str> = [e.from.as_str(), e.to.as_str()]
+                        .into_iter()
+                        .filter(|id| !ids.contains(id))
+                        .collect();
+                    if !missing.is_empty() {
+                        stderr(&format!(
+                            "note: the edge from `{}` to `{}` is left out: there is no operation `{}`\n",
+                            e.from,
+                            e.to,
+                            missing.join("` or `")
+                        ));
+                    }
+                }
             }
             let text = export::export(&task, to);
             if let Some(o) = &output {

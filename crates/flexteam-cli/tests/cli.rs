@@ -281,6 +281,30 @@ fn export_dot_and_mermaid_have_every_edge() {
     assert!(mermaid.starts_with("flowchart LR\n"));
 }
 
+/// Regression: an invalid model's export said "exporting the graph as written" and quietly
+/// drew `start -> lid-1` for an edge to a misspelt `lid1`.
+#[test]
+fn export_of_an_invalid_model_names_the_edges_it_leaves_out() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let xml = example("palletizing.xml").replace(
+        r#"<edge from="bottle-1" to="lid-1"/>"#,
+        r#"<edge from="bottle-1" to="lid1"/>"#,
+    );
+    std::fs::write(dir.path().join("typo.xml"), xml).expect("write");
+    let (code, dot, err) = run_in(dir.path(), &["export", "--to", "dot", "typo.xml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("exporting the graph as written"), "{err}");
+    assert!(
+        err.contains(
+            "note: the edge from `bottle-1` to `lid1` is left out: there is no operation `lid1`"
+        ),
+        "{err}"
+    );
+    // The 3 edges left, and, bottle-1 and lid-1 now unjoined, 5 from start and 5 to goal.
+    assert_eq!(dot.matches(" -> ").count(), 13, "{dot}");
+    assert!(!dot.contains("lid1"), "{dot}");
+}
+
 // ---- new ----
 
 #[test]
