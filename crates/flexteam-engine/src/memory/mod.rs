@@ -97,9 +97,14 @@ pub struct MemoryConfig {
     pub probe_depth: usize,
     /// At most this many descendants per stuck operation, nearest levels first.
     pub max_probes: usize,
-    /// An operation seen begun by someone else counts as done this long after: partners
-    /// finish what they began (a human leaving finishes the operation in hand first), and
-    /// its result may be hidden for good under the next one (a lid on the bottle).
+    /// An operation seen begun by someone else counts as done this long after, unless an
+    /// image since showed where it ends not reached yet (see `Memory::under_way`):
+    /// partners finish what they began (a human leaving finishes the operation in hand
+    /// first), and where its end was never seen, it may be out of the camera's sight for
+    /// good. Once the end was seen not reached, only seeing it done (or a later state)
+    /// completes the operation: a robot slow to put down (`release_s` 25 s) held its part
+    /// past this bound, and the other robot took the part's station for done and loaded
+    /// the next part there before the first had left it.
     pub begun_done_after_s: f64,
     /// An operation seen begun by someone else is most likely done this long after, and a
     /// verification image shows where it ends when it can (see `Memory::likely_done`),
@@ -351,6 +356,11 @@ pub struct Memory {
     started: Vec<bool>,
     /// When each started operation was first seen begun.
     started_at: Vec<Option<f64>>,
+    /// Per started operation: a clear image taken since it was seen begun showed one of
+    /// its postconditions false, at the place it puts to: whoever began it still holds
+    /// its object, however long they take, so it is not taken for done after
+    /// [`MemoryConfig::begun_done_after_s`].
+    under_way: Vec<bool>,
     /// The operations seen begun, in that order.
     begun: Vec<usize>,
     /// Per position: the last time a hand (`unknown`) was seen there.
@@ -530,6 +540,7 @@ impl Memory {
             last_step,
             started: vec![false; n],
             started_at: vec![None; n],
+            under_way: vec![false; n],
             begun: Vec::new(),
             hand_at: vec![None; world.len()],
             sweep_start: None,
@@ -667,8 +678,8 @@ impl Memory {
         steps[j].op.map(|x| (x, steps[j].finishes))
     }
 
-    /// Someone else has begun `x`: never dispatch it, wait for it to be seen done (or for
-    /// [`MemoryConfig::begun_done_after_s`]).
+    /// Someone else has begun `x`: never dispatch it, wait for it to be seen done (or, while
+    /// no image showed its end not reached, for [`MemoryConfig::begun_done_after_s`]).
     fn begin(&mut self, x: usize, t: f64) {
         self.started[x] = true;
         self.others_seen = true;
@@ -691,6 +702,7 @@ impl Memory {
 
     fn observe(&mut self, seen: Vec<(String, Observation)>, t: f64) {
         let mut changed = Vec::with_capacity(seen.len());
+        let mut clear = Vec::with_capacity(seen.len());
         let mut implied = Vec::new();
         for (id, obs) in seen {
             let Some(p) = self.world.index(&id) else {
@@ -729,8 +741,12 @@ impl Memory {
                 if unchanged && !self.progress.is_completed(x) {
                     self.started[x] = false;
                     self.started_at[x] = None;
+                    self.under_way[x] = false;
                     self.begun.retain(|&o| o != x);
                 }
+            }
+            if !obs.is_unknown() {
+                clear.push(p);
             }
             self.world.observe(p, obs, t);
             changed.push(p);
@@ -748,6 +764,31 @@ impl Memory {
         }
         changed.extend(work.iter().flat_map(|&o| self.places[o].clone()));
         self.absorb(&changed, t);
+        self.under_way(&clear);
+    }
+
+    /// Notes every operation someone else began that a clear sighting of `clear` shows
+    /// not finished: a postcondition there false. After the beliefs took the sighting in,
+    /// so that one it completed (a later state there proves it done) is left alone.
+    fn under_way(&mut self, clear: &[usize]) {
+        let mut found = Vec::new();
+        for &p in clear {
+            let Some(b) = self.world.belief(p) else {
+                continue;
+            };
+            for &o in &self.ops_at[p] {
+                if !self.started[o] || self.progress.is_completed(o) {
+                    continue;
+                }
+                let mut post = self.plan.ops[o].post.iter().zip(&self.post_at[o]);
+                if post.any(|(c, &q)| q == Some(p) && !b.seen.fulfils(c)) {
+                    found.push(o);
+                }
+            }
+        }
+        for o in found {
+            self.under_way[o] = true;
+        }
     }
 
     /// What the robot knows after executing `op` itself: its postconditions hold, and what
@@ -1511,7 +1552,9 @@ impl Memory {
             .copied()
             // An operation known to take long (a duration hint) is given three times its
             // duration before it is taken for done.
-            .filter(|&o| self.begun_for(o, self.cfg.begun_done_after_s, 3.0, now))
+            .filter(|&o| {
+                !self.under_way[o] && self.begun_for(o, self.cfg.begun_done_after_s, 3.0, now)
+            })
             .collect();
         if !overdue.is_empty() {
             self.begun.retain(|o| !overdue.contains(o));

@@ -757,3 +757,30 @@ fn an_image_glances_at_another_candidates_place_only_at_little_more_travel() {
     let (_, shown) = agent.glance_too(plain, (plain, vec![o1]), &[o2], away);
     assert_eq!(shown, vec![o1, o2], "not widened within 0.2 m more way");
 }
+
+/// Someone took part 1 from in-1: after `MemoryConfig::begun_done_after_s`, whether
+/// `load-1` is taken for done, with S seen still empty at 2 s (`still_empty`) or never seen.
+fn load_1_done_long_after_it_began(still_empty: bool) -> bool {
+    let mut robot = agent(&through_one_station("", ""), MemoryConfig::default());
+    robot.observe(vec![("in-1".to_string(), Observation::Empty)], 1.0);
+    let load = robot.plan.op_index("load-1").expect("op");
+    assert!(robot.started[load], "the part's leaving shows load-1 begun");
+    if still_empty {
+        robot.observe(vec![("S".to_string(), Observation::Empty)], 2.0);
+    }
+    robot.t = 2.0 + robot.config().begun_done_after_s + 10.0;
+    robot.decide();
+    robot.progress.is_completed(load)
+}
+
+/// Another robot, slow to put down (`release_s = 25`), was still carrying its part when
+/// this one took the operation for done 20 s after it began, though it had seen the
+/// station still empty: it then read the empty station as the part taken away again, and
+/// loaded the next part there while the first was still in the other's gripper. Seen not
+/// reached, the end is waited for, however long; never seen, the bound still holds, so
+/// an end out of sight cannot hold the robot for ever.
+#[test]
+fn an_operation_seen_unfinished_is_not_taken_for_done_however_long_it_takes() {
+    assert!(!load_1_done_long_after_it_began(true));
+    assert!(load_1_done_long_after_it_began(false));
+}
