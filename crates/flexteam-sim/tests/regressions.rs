@@ -96,6 +96,47 @@ fn the_end_of_a_chain_done_by_hand_is_seen_soon_after_it_is_done() {
     );
 }
 
+/// Two robots on the stamping example, robot-1 taking `release_s` seconds to put an object
+/// down: whether the run completed, and the trace checker's findings.
+fn slow_release(release_s: f64, seed: u64) -> (bool, Vec<String>) {
+    let model = common::model("stamping.xml");
+    let cell = Cell::new(&model, &Registry::default()).expect("cell");
+    let scenario = Scenario::from_toml(&format!(
+        "[[robot]]\nid = \"robot-1\"\nrelease_s = {release_s}\n[[robot]]\nid = \"robot-2\"\n"
+    ))
+    .expect("scenario");
+    let run = simulate(
+        &cell,
+        &scenario,
+        Strategy::Memory,
+        seed,
+        &RunOptions::default(),
+    )
+    .expect("run");
+    let report = flexteam_trace::check(&model.task, &model.conditions, &run.trace.join("\n"));
+    let found = report
+        .violations
+        .iter()
+        .map(|v| format!("line {}: {:?} {}", v.line, v.kind, v.message))
+        .collect();
+    (run.report.completed, found)
+}
+
+/// Two robots, robot-1 slow to put down (`release_s = 25`): robot-2 saw it take part-1 from
+/// the input tray, and 20 s later took `load-1` for done although it had just seen the
+/// station still empty; that made the empty station read as part-1 taken away again, so it
+/// took `stamp-1` and `unload-1` for done too and loaded part-3 onto station-1 while robot-1
+/// was still carrying part-1 to the output tray. With `release_s = 60` robot-1 then put
+/// part-1 down on the station part-3 had left, and the run stalled.
+#[test]
+fn a_slow_robot_s_operation_is_not_taken_for_done_before_its_part_is_put_down() {
+    for release_s in [25.0, 60.0] {
+        let (completed, found) = slow_release(release_s, 1);
+        assert!(found.is_empty(), "release_s {release_s}: {found:#?}");
+        assert!(completed, "release_s {release_s}: did not complete");
+    }
+}
+
 /// A run of `scenario` (TOML) on the palletizing example with `memory`.
 fn run_toml(scenario: &str) -> flexteam_sim::RunReport {
     let cell = Cell::new(&common::model("palletizing.xml"), &Registry::default()).expect("cell");
