@@ -97,14 +97,11 @@ pub struct MemoryConfig {
     pub probe_depth: usize,
     /// At most this many descendants per stuck operation, nearest levels first.
     pub max_probes: usize,
-    /// An operation seen begun by someone else counts as done this long after, unless an
-    /// image since showed where it ends not reached yet (see `Memory::under_way`):
+    /// An operation seen begun by someone else counts as done this long after it was seen
+    /// begun, or after an image last showed its end not reached (see `Memory::overdue`):
     /// partners finish what they began (a human leaving finishes the operation in hand
-    /// first), and where its end was never seen, it may be out of the camera's sight for
-    /// good. Once the end was seen not reached, only seeing it done (or a later state)
-    /// completes the operation: a robot slow to put down (`release_s` 25 s) held its part
-    /// past this bound, and the other robot took the part's station for done and loaded
-    /// the next part there before the first had left it.
+    /// first), and its end may be out of the camera's sight for good, or undone by the
+    /// next operation into a state that looks like the one before.
     pub begun_done_after_s: f64,
     /// An operation seen begun by someone else is most likely done this long after, and a
     /// verification image shows where it ends when it can (see `Memory::likely_done`),
@@ -356,11 +353,11 @@ pub struct Memory {
     started: Vec<bool>,
     /// When each started operation was first seen begun.
     started_at: Vec<Option<f64>>,
-    /// Per started operation: a clear image taken since it was seen begun showed one of
-    /// its postconditions false, at the place it puts to: whoever began it still holds
-    /// its object, however long they take, so it is not taken for done after
-    /// [`MemoryConfig::begun_done_after_s`].
-    under_way: Vec<bool>,
+    /// Per started operation: the last clear image that showed one of its postconditions
+    /// false in a state that cannot come after its end (see [`Memory::under_way`]):
+    /// whoever began it still held its object then, however long they take, so
+    /// [`MemoryConfig::begun_done_after_s`] counts from there.
+    unfinished_at: Vec<Option<f64>>,
     /// The operations seen begun, in that order.
     begun: Vec<usize>,
     /// Per position: the last time a hand (`unknown`) was seen there.
@@ -540,7 +537,7 @@ impl Memory {
             last_step,
             started: vec![false; n],
             started_at: vec![None; n],
-            under_way: vec![false; n],
+            unfinished_at: vec![None; n],
             begun: Vec::new(),
             hand_at: vec![None; world.len()],
             sweep_start: None,
@@ -678,8 +675,8 @@ impl Memory {
         steps[j].op.map(|x| (x, steps[j].finishes))
     }
 
-    /// Someone else has begun `x`: never dispatch it, wait for it to be seen done (or, while
-    /// no image showed its end not reached, for [`MemoryConfig::begun_done_after_s`]).
+    /// Someone else has begun `x`: never dispatch it, wait for it to be seen done (or for
+    /// [`MemoryConfig::begun_done_after_s`] with no image showing it unfinished).
     fn begin(&mut self, x: usize, t: f64) {
         self.started[x] = true;
         self.others_seen = true;
@@ -702,7 +699,6 @@ impl Memory {
 
     fn observe(&mut self, seen: Vec<(String, Observation)>, t: f64) {
         let mut changed = Vec::with_capacity(seen.len());
-        let mut clear = Vec::with_capacity(seen.len());
         let mut implied = Vec::new();
         for (id, obs) in seen {
             let Some(p) = self.world.index(&id) else {
@@ -741,12 +737,9 @@ impl Memory {
                 if unchanged && !self.progress.is_completed(x) {
                     self.started[x] = false;
                     self.started_at[x] = None;
-                    self.under_way[x] = false;
+                    self.unfinished_at[x] = None;
                     self.begun.retain(|&o| o != x);
                 }
-            }
-            if !obs.is_unknown() {
-                clear.push(p);
             }
             self.world.observe(p, obs, t);
             changed.push(p);
@@ -764,31 +757,71 @@ impl Memory {
         }
         changed.extend(work.iter().flat_map(|&o| self.places[o].clone()));
         self.absorb(&changed, t);
-        self.under_way(&clear);
+        self.under_way();
     }
 
-    /// Notes every operation someone else began that a clear sighting of `clear` shows
-    /// not finished: a postcondition there false. After the beliefs took the sighting in,
-    /// so that one it completed (a later state there proves it done) is left alone.
-    fn under_way(&mut self, clear: &[usize]) {
+    /// Notes, for every operation someone else began, the latest clear image that shows
+    /// its end not reached: a postcondition false, in a state that cannot come after its
+    /// end (see [`Memory::maybe_later`]). After the beliefs took the images in, so that one
+    /// they completed is left alone.
+    fn under_way(&mut self) {
         let mut found = Vec::new();
-        for &p in clear {
-            let Some(b) = self.world.belief(p) else {
+        for &o in &self.begun {
+            if self.progress.is_completed(o) {
                 continue;
-            };
-            for &o in &self.ops_at[p] {
-                if !self.started[o] || self.progress.is_completed(o) {
-                    continue;
-                }
-                let mut post = self.plan.ops[o].post.iter().zip(&self.post_at[o]);
-                if post.any(|(c, &q)| q == Some(p) && !b.seen.fulfils(c)) {
-                    found.push(o);
-                }
+            }
+            let since = self.started_at[o].unwrap_or(f64::INFINITY);
+            let post = self.plan.ops[o].post.iter().zip(&self.post_at[o]);
+            let latest = post
+                .filter_map(|(c, p)| p.map(|p| (c, p)))
+                .filter_map(|(c, p)| {
+                    let b = self.world.belief(p)?;
+                    let unfinished = b.source == Source::Image
+                        && b.t >= since
+                        && !b.seen.is_unknown()
+                        && !b.seen.fulfils(c)
+                        && !self.maybe_later(o, p, &b.seen, b.t);
+                    unfinished.then_some(b.t)
+                })
+                .reduce(f64::max);
+            if let Some(t) = latest {
+                found.push((o, t));
             }
         }
-        for o in found {
-            self.under_way[o] = true;
+        for (o, t) in found {
+            let at = self.unfinished_at[o].get_or_insert(t);
+            *at = at.max(t);
         }
+    }
+
+    /// Whether `seen` at `p` at time `t` may be a state after `o`'s end there rather than
+    /// one before it (an empty station before the part comes, or after the next operation
+    /// took it away): unless the first operation to bring such a later state was seen not
+    /// done at another of its places, in an image no older than `t`. In a random model a
+    /// place went back to what it showed before `o` and the operation that took it back
+    /// had no other place to tell it done by: every image of the place renewed the wait,
+    /// and the run stalled (the safety property test).
+    fn maybe_later(&self, o: usize, p: usize, seen: &Observation, t: f64) -> bool {
+        let steps = &self.chain[p];
+        let Some(end) = steps.iter().rposition(|s| s.op == Some(o)) else {
+            return true;
+        };
+        let top = Self::top_of(seen);
+        // The model orders every operation at `p`: the first that brings the look-alike
+        // back not done, none after it is either.
+        let Some(next) = steps[end + 1..].iter().find(|s| s.top == top) else {
+            return false;
+        };
+        let Some(w) = next.op else {
+            return true;
+        };
+        let post = self.plan.ops[w].post.iter().zip(&self.post_at[w]);
+        let mut others = post.filter_map(|(c, q)| q.filter(|&q| q != p).map(|q| (c, q)));
+        !others.any(|(c, q)| {
+            self.world.belief(q).is_some_and(|b| {
+                b.source == Source::Image && b.t >= t && !b.seen.is_unknown() && !b.seen.fulfils(c)
+            })
+        })
     }
 
     /// What the robot knows after executing `op` itself: its postconditions hold, and what
@@ -1242,6 +1275,24 @@ impl Memory {
         }
     }
 
+    /// Whether `op`, begun by someone else, is taken for done: [`Memory::begun_for`]'s
+    /// bound passed since it was seen begun, or since an image last showed it unfinished
+    /// (see `Memory::unfinished_at`). Counted from its beginning alone, a robot slow to
+    /// put down (`release_s` 25 s) still held its part when the other robot took its
+    /// operation for done, read the empty station as the part taken away again, and
+    /// loaded the next part there.
+    fn overdue(&self, op: usize, now: f64) -> bool {
+        let Some(began) = self.started_at[op] else {
+            return false;
+        };
+        let since = self.unfinished_at[op].map_or(began, |u| u.max(began));
+        let at_least = self.cfg.begun_done_after_s;
+        let after = self.plan.ops[op]
+            .expected_s
+            .map_or(at_least, |d| at_least.max(3.0 * d));
+        now - since >= after
+    }
+
     /// Whether `op`, seen begun by someone else, was seen so at least `at_least` seconds
     /// before `now`, and at least `hints` times its duration hint, if it has one.
     fn begun_for(&self, op: usize, at_least: f64, hints: f64, now: f64) -> bool {
@@ -1552,9 +1603,7 @@ impl Memory {
             .copied()
             // An operation known to take long (a duration hint) is given three times its
             // duration before it is taken for done.
-            .filter(|&o| {
-                !self.under_way[o] && self.begun_for(o, self.cfg.begun_done_after_s, 3.0, now)
-            })
+            .filter(|&o| self.overdue(o, now))
             .collect();
         if !overdue.is_empty() {
             self.begun.retain(|o| !overdue.contains(o));

@@ -758,29 +758,33 @@ fn an_image_glances_at_another_candidates_place_only_at_little_more_travel() {
     assert_eq!(shown, vec![o1, o2], "not widened within 0.2 m more way");
 }
 
-/// Someone took part 1 from in-1: after `MemoryConfig::begun_done_after_s`, whether
-/// `load-1` is taken for done, with S seen still empty at 2 s (`still_empty`) or never seen.
-fn load_1_done_long_after_it_began(still_empty: bool) -> bool {
+/// Someone took part 1 from in-1 at 1 s: whether `load-1` is taken for done at 30 s, after
+/// images at `looks` showed S still empty and out-1 too (so that S is not empty again
+/// because `unload-1` took the part away).
+fn load_1_done_at_30_s(looks: &[f64]) -> bool {
     let mut robot = agent(&through_one_station("", ""), MemoryConfig::default());
     robot.observe(vec![("in-1".to_string(), Observation::Empty)], 1.0);
     let load = robot.plan.op_index("load-1").expect("op");
     assert!(robot.started[load], "the part's leaving shows load-1 begun");
-    if still_empty {
-        robot.observe(vec![("S".to_string(), Observation::Empty)], 2.0);
+    for &t in looks {
+        robot.observe(vec![("S".to_string(), Observation::Empty)], t);
+        robot.observe(vec![("out-1".to_string(), Observation::Empty)], t + 0.5);
     }
-    robot.t = 2.0 + robot.config().begun_done_after_s + 10.0;
+    assert!(robot.config().begun_done_after_s < 29.0);
+    robot.t = 30.0;
     robot.decide();
     robot.progress.is_completed(load)
 }
 
 /// Another robot, slow to put down (`release_s = 25`), was still carrying its part when
 /// this one took the operation for done 20 s after it began, though it had seen the
-/// station still empty: it then read the empty station as the part taken away again, and
-/// loaded the next part there while the first was still in the other's gripper. Seen not
-/// reached, the end is waited for, however long; never seen, the bound still holds, so
-/// an end out of sight cannot hold the robot for ever.
+/// station still empty since: it then read the empty station as the part taken away
+/// again, and loaded the next part there while the first was still in the other's
+/// gripper. The bound now counts from the last image that showed the part not there yet;
+/// with none, from the start, so that an end out of sight cannot hold the robot for ever.
 #[test]
 fn an_operation_seen_unfinished_is_not_taken_for_done_however_long_it_takes() {
-    assert!(!load_1_done_long_after_it_began(true));
-    assert!(load_1_done_long_after_it_began(false));
+    assert!(!load_1_done_at_30_s(&[2.0, 15.0, 25.0]));
+    assert!(load_1_done_at_30_s(&[]));
+    assert!(load_1_done_at_30_s(&[2.0, 5.0]), "not looked at for 25 s");
 }
