@@ -46,7 +46,8 @@ pub enum Kind {
     /// A dispatch while the robot still executes another operation.
     Busy,
     /// A robot's pick, place, stamp, executed `complete` or `fail` without a dispatch of that operation.
-    /// (Humans do not dispatch; a human's `executed` completion is checked against its effects.)
+    /// (Humans do not dispatch; a human's `executed` completion is checked against its effects,
+    /// and a human's `fail` is a race lost to a quicker agent.)
     Undispatched,
     /// An agent completes an operation twice, or two agents claim to have executed it.
     CompleteTwice,
@@ -122,7 +123,7 @@ pub struct Stats {
     pub dispatches: u64,
     /// Dispatches whose preconditions were false in the replayed true world.
     pub invalid_dispatches: u64,
-    /// `fail` events.
+    /// Robots' `fail` events (a person's failed attempt is no dispatch).
     pub failed_dispatches: u64,
     pub completes: u64,
     /// `sense` events.
@@ -262,6 +263,38 @@ pub fn check_with(
     }
 }
 
+/// The agents of a trace that act as robots: those that dispatch or sense, and those that
+/// report a `fail` but never join, leave or take a break, as only people do.
+///
+/// A `fail` alone does not make a robot: a person who finds the object gone or already
+/// stamped (someone was quicker) fails too, and taking that person for a robot made every
+/// one of their steps an undispatched one. A `complete` says nothing either: the simulator
+/// also completes a person's own operations (`executed`).
+pub fn robots<'e>(bodies: impl IntoIterator<Item = &'e Body> + Clone) -> HashSet<&'e str> {
+    let people: HashSet<&str> = bodies
+        .clone()
+        .into_iter()
+        .filter(|b| {
+            matches!(
+                b,
+                Body::Join { .. }
+                    | Body::Leave { .. }
+                    | Body::BreakStart { .. }
+                    | Body::BreakEnd { .. }
+            )
+        })
+        .filter_map(Body::agent)
+        .collect();
+    bodies
+        .into_iter()
+        .filter_map(|b| match b {
+            Body::Dispatch { agent, .. } | Body::Sense { agent, .. } => Some(agent.as_str()),
+            Body::Fail { agent, .. } if !people.contains(agent.as_str()) => Some(agent.as_str()),
+            _ => None,
+        })
+        .collect()
+}
+
 /// A robot's dispatch that has not yet ended in `complete` or `fail`.
 #[derive(Clone, Debug)]
 struct Open {
@@ -282,7 +315,7 @@ struct Checker<'t> {
     executed_by: Vec<Option<String>>,
     completed_any: Vec<bool>,
     completed_by: HashSet<(String, usize)>,
-    /// Agents that act as robots: they dispatch, sense or fail.
+    /// Agents that act as robots ([`robots`]).
     robots: HashSet<String>,
     open: HashMap<String, Open>,
     /// Agents that left or are on a break, with the reason.
@@ -332,17 +365,9 @@ impl<'t> Checker<'t> {
                 ),
             });
         }
-        // Robots dispatch, sense and fail; humans do none of these. A `complete` says
-        // nothing: the simulator also completes a human's own operations (`executed`).
-        let robots = lines
-            .iter()
-            .filter(|l| {
-                matches!(
-                    l.event.body,
-                    Body::Dispatch { .. } | Body::Sense { .. } | Body::Fail { .. }
-                )
-            })
-            .filter_map(|l| l.event.body.agent().map(str::to_string))
+        let robots = robots(lines.iter().map(|l| &l.event.body))
+            .into_iter()
+            .map(str::to_string)
             .collect();
         // An agent whose first `join` or `leave` is a `join` is not in the cell before it
         // (one whose first is a `leave` was there from the start).
@@ -497,6 +522,11 @@ impl<'t> Checker<'t> {
                 position,
             } => self.stamp(line, agent, op, position),
             Body::Complete { agent, op, how } => self.complete(line, agent, op, *how),
+            Body::Fail { agent, op, .. } if !self.robots.contains(agent.as_str()) => {
+                // A person's failed attempt (someone was quicker) dispatched nothing, so
+                // it is neither a failed dispatch nor a finding, as the run counts it.
+                self.op(line, op);
+            }
             Body::Fail { agent, op, .. } => {
                 self.stats.failed_dispatches += 1;
                 self.op(line, op);

@@ -15,7 +15,7 @@ mod error;
 pub mod event;
 pub mod world;
 
-pub use check::{Kind, Options, Report, Reported, Stats, Violation, check, check_with};
+pub use check::{Kind, Options, Report, Reported, Stats, Violation, check, check_with, robots};
 pub use error::Error;
 pub use event::{
     Body, Event, How, KINDS, Line, Point, Saw, Seen, parse, parse_lenient, parse_line, to_jsonl,

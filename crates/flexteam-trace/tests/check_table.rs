@@ -227,6 +227,37 @@ fn cases() -> Vec<Case> {
             &[Delete(12)],
             &[(12, Undispatched), (13, Undispatched), (14, Undispatched)],
         ),
+        Case {
+            // The person reached for the lid as the robot took it: a lost race, which the
+            // run does not count as a failed dispatch. Taking the person for a robot made
+            // their own stamp and the `fail` undispatched.
+            name: "a person who loses a race is still a person",
+            edits: vec![Insert(
+                14,
+                r#"{"t":12.0,"kind":"fail","agent":"human-1","op":"lid","reason":"nothing to grasp"}"#,
+            )],
+            expect: &[],
+            reported: Reported {
+                failed_dispatches: Some(0),
+                ..Reported::default()
+            },
+        },
+        case(
+            "a robot's fail without a dispatch",
+            &[Insert(
+                9,
+                r#"{"t":6.0,"kind":"fail","agent":"robot-1","op":"stamp","reason":"nothing to grasp"}"#,
+            )],
+            &[(9, Undispatched)],
+        ),
+        case(
+            "a fail by an agent that never joined is a robot's",
+            &[Insert(
+                9,
+                r#"{"t":6.0,"kind":"fail","agent":"robot-2","op":"stamp","reason":"nothing to grasp"}"#,
+            )],
+            &[(9, Undispatched)],
+        ),
         case(
             "a human acts after leaving",
             &[Insert(3, r#"{"t":0.5,"kind":"leave","agent":"human-1"}"#)],
