@@ -42,6 +42,17 @@ fn a_repeated_state_is_not_taken_for_an_earlier_one() {
     );
 }
 
+/// Stamping, seed 27, `oracle`, two people: human-1 went to stamp part-3 as the robot
+/// stamped it, and wrote `fail ... already stamped`. The checker took every agent with a
+/// `fail` for a robot, so each of human-1's events was an undispatched one (12 findings).
+#[test]
+fn a_person_who_loses_a_race_is_still_a_person() {
+    assert_eq!(
+        violations("stamping.xml", 2, Strategy::Oracle, 27),
+        Vec::<String>::new()
+    );
+}
+
 /// Every seed of the bench's stamping runs with people: the repeated station states are
 /// where an operation could be done twice.
 #[test]
