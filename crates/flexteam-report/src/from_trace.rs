@@ -77,20 +77,10 @@ impl Builder {
     }
 }
 
-/// The agents of a trace: robots (they dispatch, sense or fail; a `complete` says nothing,
-/// the simulator also completes a human's own operations) first, then humans, each group
-/// in order of first appearance.
+/// The agents of a trace: robots (as the checker tells them, [`flexteam_trace::robots`])
+/// first, then humans, each group in order of first appearance.
 fn agents(events: &[Event]) -> Vec<AgentRow> {
-    let robots: HashSet<&str> = events
-        .iter()
-        .filter(|e| {
-            matches!(
-                e.body,
-                Body::Dispatch { .. } | Body::Sense { .. } | Body::Fail { .. }
-            )
-        })
-        .filter_map(|e| e.body.agent())
-        .collect();
+    let robots = flexteam_trace::robots(events.iter().map(|e| &e.body));
     let mut seen = HashSet::new();
     let mut order: Vec<&str> = Vec::new();
     for a in events.iter().filter_map(|e| e.body.agent()) {
@@ -308,12 +298,6 @@ pub fn metrics_from_trace(events: &[Event], timeline: &Timeline) -> RunMetrics {
         .count() as u64;
     m.sensor_ops = Some(images);
     m.images = Some(images);
-    m.failed_dispatches = Some(
-        events
-            .iter()
-            .filter(|e| matches!(e.body, Body::Fail { .. }))
-            .count() as u64,
-    );
     let count = |k| timeline.agents.iter().filter(|a| a.kind == k).count() as u64;
     m.robots = Some(count(AgentKind::Robot));
     m.humans = Some(count(AgentKind::Human));
@@ -323,6 +307,15 @@ pub fn metrics_from_trace(events: &[Event], timeline: &Timeline) -> RunMetrics {
         .filter(|a| a.kind == AgentKind::Robot)
         .map(|a| a.id.as_str())
         .collect();
+    // A person's `fail` is a race lost, not a dispatch: the run does not count it either.
+    m.failed_dispatches = Some(
+        events
+            .iter()
+            .filter(
+                |e| matches!(&e.body, Body::Fail { agent, .. } if robots.contains(agent.as_str())),
+            )
+            .count() as u64,
+    );
     let mut time = RobotTime::default();
     for a in timeline
         .activities

@@ -252,6 +252,42 @@ fn a_human_stamp_span_is_estimated_from_its_moves() {
     assert_eq!(idle, vec![(0.0, 1.0), (3.5, 7.5), (10.0, 12.0)]);
 }
 
+/// A person who finds the part stamped already writes a `fail` too (human-1 in stamping,
+/// `oracle`, two people, seed 27). That made the person a robot's row, with their work
+/// drawn as no human task, and one failed dispatch more than the run had.
+#[test]
+fn a_person_who_loses_a_race_is_still_a_persons_row() {
+    let trace = r#"{"t":0.0,"kind":"start","task":"t","strategy":"oracle","seed":27}
+{"t":0.0,"kind":"join","agent":"human-1"}
+{"t":0.5,"kind":"dispatch","agent":"robot-1","op":"stamp"}
+{"t":1.0,"kind":"pick","agent":"human-1","op":"move","object":"o1","position":"a"}
+{"t":2.0,"kind":"fail","agent":"robot-1","op":"stamp","reason":"nothing to grasp"}
+{"t":3.5,"kind":"place","agent":"human-1","op":"move","object":"o1","position":"b"}
+{"t":4.0,"kind":"dispatch","agent":"robot-1","op":"stamp"}
+{"t":6.0,"kind":"stamp","agent":"robot-1","op":"stamp","position":"b"}
+{"t":6.0,"kind":"complete","agent":"robot-1","op":"stamp","how":"executed"}
+{"t":6.1,"kind":"fail","agent":"human-1","op":"stamp","reason":"already stamped"}
+{"t":7.0,"kind":"end","completed":true,"stalled":false}
+"#;
+    let ev = events(trace);
+    let t = timeline_from_trace(&ev);
+    let ids: Vec<(&str, AgentKind)> = t.agents.iter().map(|a| (a.id.as_str(), a.kind)).collect();
+    assert_eq!(
+        ids,
+        vec![("robot-1", AgentKind::Robot), ("human-1", AgentKind::Human)]
+    );
+    assert!(
+        t.activities.iter().any(|a| a.agent == "human-1"
+            && a.kind == ActivityKind::HumanTask
+            && a.label == "move"),
+        "{:?}",
+        t.activities
+    );
+    let m = metrics_from_trace(&ev, &t);
+    assert_eq!(m.failed_dispatches, Some(1));
+    assert_eq!((m.robots, m.humans), (Some(1), Some(1)));
+}
+
 #[test]
 fn the_palletizing_report_from_its_trace() {
     let html = render_trace(&common::palletizing_trace()).expect("valid trace");
