@@ -207,6 +207,25 @@ impl Cell {
         )
     }
 
+    /// One robot's coordinator as a process of its own (`flexteam agent coordinator`), as a
+    /// robot joining from another machine runs it.
+    fn coordinator(&self, robot: &str) -> Proc {
+        let (task, cell) = (self.task(), self.file("cell.toml"));
+        Proc::start(
+            robot,
+            &[
+                "agent",
+                "coordinator",
+                &task,
+                "--robot",
+                robot,
+                "--cell",
+                &cell,
+            ],
+            true,
+        )
+    }
+
     /// `flexteam run`, its stderr read with its stdout.
     fn run(&self, extra: &[&str]) -> Proc {
         let (task, cell, journal) = (
@@ -379,20 +398,7 @@ fn two_robots_one_leaving_halfway_the_other_finishes_and_nothing_is_done_twice()
     let cell = Cell::new(17613, &["r1", "r2"], 0, 10.0);
     let mut agents = cell.agents();
     let mut run = cell.run(&["--robot", "r1"]);
-    let (task, cfile) = (cell.task(), cell.file("cell.toml"));
-    let mut r2 = Proc::start(
-        "r2",
-        &[
-            "agent",
-            "coordinator",
-            &task,
-            "--robot",
-            "r2",
-            "--cell",
-            &cfile,
-        ],
-        true,
-    );
+    let mut r2 = cell.coordinator("r2");
     r2.wait_for("dispatched");
     r2.wait_for("dispatched");
     // r2 leaves with an operation in flight: its robot finishes the motion, its claim goes
@@ -416,20 +422,7 @@ fn a_robot_coordinated_from_another_process_gets_its_hardware_agent_from_the_run
     cell.spawning();
     let trace = cell.file("trace.jsonl");
     let mut run = cell.run(&["--robot", "r1", "--trace", &trace]);
-    let (task, cfile) = (cell.task(), cell.file("cell.toml"));
-    let mut r2 = Proc::start(
-        "r2",
-        &[
-            "agent",
-            "coordinator",
-            &task,
-            "--robot",
-            "r2",
-            "--cell",
-            &cfile,
-        ],
-        true,
-    );
+    let mut r2 = cell.coordinator("r2");
     r2.wait_for("dispatched");
     run.wait_for("finished: every operation is done");
     assert_eq!(run.exit(), 0);
